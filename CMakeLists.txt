@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(ecgrasp VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Grasp planning that exploits environmental constraints")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ECGRASP_WERROR "Treat compiler warnings as errors" OFF)
+option(ECGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ECGRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(BUILD_SHARED_LIBS "Build libecgrasp as a shared library" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# -O2, never -march=native: Debian's PCL and Eigen users must agree on alignment (PITFALLS.md).
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+find_program(ECGRASP_CCACHE ccache)
+if(ECGRASP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${ECGRASP_CCACHE}")
+endif()
+
+include(GNUInstallDirs)
+include(cmake/EcgraspWarnings.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(ECGRASP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+if(ECGRASP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/EcgraspInstall.cmake)

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ecgrasp/ece/ece.h"
+#include "ecgrasp/planning/ece_graph.h"
+
+namespace ecgrasp::planning {
+
+/// One grasp plan: a sequence of ECE exploitations X_1 ↦ X_2 ↦ … ↦ X_n ending in a grasp.
+struct Plan {
+  std::vector<int> ece_ids;   ///< ECE ids (not vertex indices), start first
+  ece::EceKind grasp_kind{};  ///< kind of the last ECE
+};
+
+struct PlanSearchOptions {
+  /// Longest plan, in ECEs (start and goal included). Longer paths are not explored.
+  int max_plan_length = 12;
+  /// Most plans returned; the search stops when one more is found.
+  int max_plans = 10000;
+  /// A grasp ends the plan: paths are not continued through a goal vertex.
+  bool stop_at_first_goal = true;
+};
+
+struct PlanSearchResult {
+  std::vector<Plan> plans;
+  /// A path was cut at max_plan_length while it could still have been extended.
+  bool length_limit_hit = false;
+  /// More than max_plans plans exist.
+  bool count_limit_hit = false;
+  /// Why plans is empty ("" otherwise).
+  std::string reason;
+};
+
+/// Paths of a plain directed graph, vertex indices start first.
+struct PathSearchResult {
+  std::vector<std::vector<int>> paths;
+  bool length_limit_hit = false;
+  bool count_limit_hit = false;
+};
+
+/// The search behind FindPlans on a plain graph: every simple path from `start` to a vertex v
+/// with is_goal[v], by an iterative depth-first search with an on-path bitset. `successors[v]`
+/// lists v's successors; they are visited in that order. A start that is itself a goal yields
+/// the one-vertex path. @throws std::invalid_argument on sizes that disagree, a successor out
+/// of range, a bad start or non-positive limits.
+PathSearchResult FindGoalPaths(const std::vector<std::vector<int>>& successors,
+                               const std::vector<char>& is_goal, int start,
+                               const PlanSearchOptions& options = PlanSearchOptions());
+
+/// Every simple path from `start_vertex` to a goal vertex (step 4 of the paper's scheme), by
+/// FindGoalPaths; successors are visited in increasing vertex order, so the order of plans is
+/// deterministic. A start that is itself a goal yields the one-ECE plan. @throws
+/// std::invalid_argument on a bad start vertex or non-positive limits.
+PlanSearchResult FindPlans(const EceGraph& graph, int start_vertex,
+                           const PlanSearchOptions& options = PlanSearchOptions());
+
+}  // namespace ecgrasp::planning

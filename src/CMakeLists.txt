@@ -1,0 +1,27 @@
+add_library(ecgrasp
+  core/contact_modes.cc
+  core/obb.cc
+  core/orientation_set.cc
+  core/so3_grid.cc
+  ece/ece.cc
+  io/graphviz.cc
+  io/plan_file.cc
+  planning/ece_graph.cc
+  planning/find_plans.cc
+  planning/planner.cc
+  planning/transition_rule.cc
+)
+add_library(ecgrasp::ecgrasp ALIAS ecgrasp)
+ecgrasp_set_warnings(ecgrasp)
+set_target_properties(ecgrasp PROPERTIES
+  VERSION "${PROJECT_VERSION}"
+  SOVERSION "${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}"
+  EXPORT_NAME ecgrasp)
+target_compile_features(ecgrasp PUBLIC cxx_std_17)
+target_include_directories(ecgrasp PUBLIC
+  "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+# Public headers use Eigen and Boost.Graph (header-only); the rest stays private.
+target_link_libraries(ecgrasp
+  PUBLIC Eigen3::Eigen Boost::headers
+  PRIVATE nlohmann_json::nlohmann_json)

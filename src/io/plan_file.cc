@@ -1,0 +1,555 @@
+#include "ecgrasp/io/plan_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace ecgrasp::io {
+namespace {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+constexpr const char* kFormat = "ecgrasp.plans";
+constexpr int kVersion = 1;
+
+std::string Describe(const json& j) {
+  std::string text = j.dump();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  return std::string(j.type_name()) + " " + text;
+}
+
+// Reads JSON values and reports every problem as "<source>: <path>: <problem>".
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void Fail(const std::string& path, const std::string& problem) const {
+    throw std::runtime_error(source_ + ": " + (path.empty() ? "top level" : path) + ": " + problem);
+  }
+
+  void ExpectObject(const json& j, const std::string& path) const {
+    if (!j.is_object()) Fail(path, "expected an object, got " + Describe(j));
+  }
+
+  const json* Find(const json& object, const std::string& path, const char* key) const {
+    ExpectObject(object, path);
+    const auto it = object.find(key);
+    return it == object.end() ? nullptr : &*it;
+  }
+
+  const json& Get(const json& object, const std::string& path, const char* key) const {
+    const json* value = Find(object, path, key);
+    if (value == nullptr) Fail(Join(path, key), "missing");
+    return *value;
+  }
+
+  static std::string Join(const std::string& path, const char* key) {
+    return path.empty() ? std::string(key) : path + "." + key;
+  }
+  static std::string Index(const std::string& path, size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+  }
+
+  const json& Array(const json& j, const std::string& path) const {
+    if (!j.is_array()) Fail(path, "expected an array, got " + Describe(j));
+    return j;
+  }
+
+  double Number(const json& j, const std::string& path) const {
+    if (!j.is_number()) Fail(path, "expected a number, got " + Describe(j));
+    const double value = j.get<double>();
+    if (!std::isfinite(value)) Fail(path, "expected a finite number");
+    return value;
+  }
+
+  int Integer(const json& j, const std::string& path) const {
+    if (!j.is_number_integer()) Fail(path, "expected an integer, got " + Describe(j));
+    const auto value = j.get<long long>();
+    if (value < -(1LL << 31) || value >= (1LL << 31)) Fail(path, "integer out of range");
+    return static_cast<int>(value);
+  }
+
+  bool Boolean(const json& j, const std::string& path) const {
+    if (!j.is_boolean()) Fail(path, "expected true or false, got " + Describe(j));
+    return j.get<bool>();
+  }
+
+  std::string String(const json& j, const std::string& path) const {
+    if (!j.is_string()) Fail(path, "expected a string, got " + Describe(j));
+    return j.get<std::string>();
+  }
+
+  template <int N>
+  Eigen::Matrix<double, N, 1> Vector(const json& j, const std::string& path) const {
+    if (!j.is_array() || j.size() != N) {
+      Fail(path, "expected an array of " + std::to_string(N) + " numbers, got " + Describe(j));
+    }
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) v[i] = Number(j[static_cast<size_t>(i)], Index(path, i));
+    return v;
+  }
+
+  Eigen::Vector3d NonNegativeVector3(const json& j, const std::string& path) const {
+    const Eigen::Vector3d v = Vector<3>(j, path);
+    for (int i = 0; i < 3; ++i) {
+      if (v[i] < 0.0) {
+        Fail(Index(path, static_cast<size_t>(i)),
+             "expected a number >= 0, got " + std::to_string(v[i]));
+      }
+    }
+    return v;
+  }
+
+  Eigen::Vector3d Direction(const json& j, const std::string& path) const {
+    const Eigen::Vector3d v = Vector<3>(j, path);
+    if (v.norm() < 1e-9) Fail(path, "expected a non-zero direction");
+    return v.normalized();
+  }
+
+  // Unit quaternion w, x, y, z; |q| must be within 1e-3 of 1 (it is then normalized).
+  Eigen::Quaterniond Quaternion(const json& j, const std::string& path) const {
+    const Eigen::Vector4d v = Vector<4>(j, path);
+    if (std::abs(v.norm() - 1.0) > 1e-3) {
+      std::ostringstream problem;
+      problem << "expected a unit quaternion [w, x, y, z], got norm " << v.norm();
+      Fail(path, problem.str());
+    }
+    return Eigen::Quaterniond(v[0], v[1], v[2], v[3]).normalized();
+  }
+
+  double Tolerance(const json& object, const std::string& path) const {
+    const std::string field = Join(path, "tolerance_rad");
+    const double t = Number(Get(object, path, "tolerance_rad"), field);
+    if (t < 0.0 || t > M_PI) Fail(field, "expected an angle in [0, pi] rad");
+    return t;
+  }
+
+ private:
+  std::string source_;
+};
+
+Eigen::Isometry3d PoseFromJson(const Reader& r, const json& j, const std::string& path) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = r.Vector<3>(r.Get(j, path, "translation"), Reader::Join(path, "translation"));
+  X.linear() =
+      r.Quaternion(r.Get(j, path, "rotation_quat_wxyz"), Reader::Join(path, "rotation_quat_wxyz"))
+          .toRotationMatrix();
+  return X;
+}
+
+ordered_json Vector3Json(const Eigen::Vector3d& v) {
+  return ordered_json::array({v[0], v[1], v[2]});
+}
+
+ordered_json QuaternionJson(const Eigen::Matrix3d& R) {
+  Eigen::Quaterniond q(R);
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // One sign for the same rotation.
+  return ordered_json::array({q.w(), q.x(), q.y(), q.z()});
+}
+
+ordered_json PoseJson(const Eigen::Isometry3d& X) {
+  ordered_json j;
+  j["translation"] = Vector3Json(X.translation());
+  j["rotation_quat_wxyz"] = QuaternionJson(X.linear());
+  return j;
+}
+
+core::Obb ObbFromJson(const Reader& r, const json& j, const std::string& path) {
+  const Eigen::Vector3d center =
+      r.Vector<3>(r.Get(j, path, "center"), Reader::Join(path, "center"));
+  const Eigen::Quaterniond q =
+      r.Quaternion(r.Get(j, path, "rotation_quat_wxyz"), Reader::Join(path, "rotation_quat_wxyz"));
+  const Eigen::Vector3d half =
+      r.NonNegativeVector3(r.Get(j, path, "half_extents_m"), Reader::Join(path, "half_extents_m"));
+  return core::Obb(center, q.toRotationMatrix(), half);
+}
+
+ordered_json ObbJson(const core::Obb& obb) {
+  ordered_json j;
+  j["center"] = Vector3Json(obb.center());
+  j["rotation_quat_wxyz"] = QuaternionJson(obb.rotation());
+  j["half_extents_m"] = Vector3Json(obb.half_extents());
+  return j;
+}
+
+// Orientation sets: exactly one of "all", "approach_within", "about_axis", "rotations",
+// "cells", "ranges" (inclusive [first, last] runs), optionally with "cell_count" to check.
+core::OrientationSet OrientationsFromJson(const Reader& r, const json& j, const std::string& path,
+                                          int level) {
+  r.ExpectObject(j, path);
+  if (const json* count = r.Find(j, path, "cell_count")) {
+    const int cells = r.Integer(*count, Reader::Join(path, "cell_count"));
+    if (cells != core::So3Grid::CellCount(level)) {
+      r.Fail(Reader::Join(path, "cell_count"),
+             "set is on a " + std::to_string(cells) + "-cell grid but the file uses " +
+                 std::to_string(core::So3Grid::CellCount(level)) + " cells");
+    }
+  }
+  static const char* const kSpecs[] = {"all",       "approach_within", "about_axis",
+                                       "rotations", "cells",           "ranges"};
+  const char* spec = nullptr;
+  for (const char* key : kSpecs) {
+    if (j.contains(key)) {
+      if (spec != nullptr) {
+        r.Fail(path, std::string("give only one of \"") + spec + "\" and \"" + key + "\"");
+      }
+      spec = key;
+    }
+  }
+  if (spec == nullptr) {
+    r.Fail(path,
+           "expected one of \"all\", \"approach_within\", \"about_axis\", \"rotations\", "
+           "\"cells\", \"ranges\"");
+  }
+  const std::string field = Reader::Join(path, spec);
+  const json& value = j.at(spec);
+  const std::string s(spec);
+  if (s == "all") {
+    return r.Boolean(value, field) ? core::OrientationSet::All(level)
+                                   : core::OrientationSet::None(level);
+  }
+  if (s == "approach_within") {
+    return core::OrientationSet::ApproachWithin(
+        r.Direction(r.Get(value, field, "direction"), Reader::Join(field, "direction")),
+        r.Tolerance(value, field), level);
+  }
+  if (s == "about_axis") {
+    const Eigen::Quaterniond q0 = r.Quaternion(r.Get(value, field, "rotation_quat_wxyz"),
+                                               Reader::Join(field, "rotation_quat_wxyz"));
+    return core::OrientationSet::AboutAxis(
+        q0.toRotationMatrix(),
+        r.Direction(r.Get(value, field, "axis"), Reader::Join(field, "axis")),
+        r.Tolerance(value, field), level);
+  }
+  if (s == "rotations") {
+    const std::string list_path = Reader::Join(field, "quats_wxyz");
+    const json& list = r.Array(r.Get(value, field, "quats_wxyz"), list_path);
+    std::vector<Eigen::Quaterniond> rotations;
+    for (size_t i = 0; i < list.size(); ++i) {
+      rotations.push_back(r.Quaternion(list[i], Reader::Index(list_path, i)));
+    }
+    return core::OrientationSet::FromRotations(rotations, r.Tolerance(value, field), level);
+  }
+  core::OrientationSet set(level);
+  const int n = set.cell_count();
+  auto cell = [&](const json& c, const std::string& cell_path) {
+    const int index = r.Integer(c, cell_path);
+    if (index < 0 || index >= n) {
+      r.Fail(cell_path,
+             "cell " + std::to_string(index) + " out of range [0, " + std::to_string(n) + ")");
+    }
+    return index;
+  };
+  const json& list = r.Array(value, field);
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string item = Reader::Index(field, i);
+    if (s == "cells") {
+      set.Insert(cell(list[i], item));
+      continue;
+    }
+    if (!list[i].is_array() || list[i].size() != 2) {
+      r.Fail(item, "expected a [first, last] pair, got " + Describe(list[i]));
+    }
+    const int first = cell(list[i][0], Reader::Index(item, 0));
+    const int last = cell(list[i][1], Reader::Index(item, 1));
+    if (last < first) r.Fail(item, "last cell is before the first");
+    for (int c = first; c <= last; ++c) set.Insert(c);
+  }
+  return set;
+}
+
+ordered_json OrientationsJson(const core::OrientationSet& set) {
+  ordered_json ranges = ordered_json::array();
+  const std::vector<int> cells = set.Cells();
+  for (size_t i = 0; i < cells.size();) {
+    size_t k = i;
+    while (k + 1 < cells.size() && cells[k + 1] == cells[k] + 1) ++k;
+    ranges.push_back({cells[i], cells[k]});
+    i = k + 1;
+  }
+  ordered_json j;
+  j["cell_count"] = set.cell_count();
+  j["count"] = cells.size();
+  j["ranges"] = std::move(ranges);
+  return j;
+}
+
+core::Wrench WrenchFromJson(const Reader& r, const json& j, const std::string& path) {
+  core::Wrench w;
+  w.force_N = r.Vector<3>(r.Get(j, path, "force_N"), Reader::Join(path, "force_N"));
+  w.torque_Nm = r.Vector<3>(r.Get(j, path, "torque_Nm"), Reader::Join(path, "torque_Nm"));
+  return w;
+}
+
+ordered_json WrenchJson(const core::Wrench& w) {
+  ordered_json j;
+  j["force_N"] = Vector3Json(w.force_N);
+  j["torque_Nm"] = Vector3Json(w.torque_Nm);
+  return j;
+}
+
+core::ContactModes ModesFromJson(const Reader& r, const json& j, const std::string& path) {
+  r.Array(j, path);
+  core::ContactModes modes;
+  for (size_t i = 0; i < j.size(); ++i) {
+    const std::string item = Reader::Index(path, i);
+    const std::string name = r.String(j[i], item);
+    try {
+      modes = modes.Or(core::ContactModes{core::ContactModeFromString(name)});
+    } catch (const std::invalid_argument& e) {
+      r.Fail(item, e.what());
+    }
+  }
+  if (modes.Empty()) r.Fail(path, "expected at least one of away, caged, grasped");
+  return modes;
+}
+
+ordered_json ModesJson(core::ContactModes modes) {
+  ordered_json j = ordered_json::array();
+  for (core::ContactMode m : modes.Modes()) j.push_back(std::string(core::ToString(m)));
+  return j;
+}
+
+ece::EceKind KindFromJson(const Reader& r, const json& j, const std::string& path) {
+  try {
+    return ece::EceKindFromString(r.String(j, path));
+  } catch (const std::invalid_argument& e) {
+    r.Fail(path, e.what());
+  }
+}
+
+ece::Ece EceFromJson(const Reader& r, const json& j, const std::string& path, int level) {
+  ece::Ece e;
+  e.id = r.Integer(r.Get(j, path, "id"), Reader::Join(path, "id"));
+  e.kind = KindFromJson(r, r.Get(j, path, "kind"), Reader::Join(path, "kind"));
+  e.obb = ObbFromJson(r, r.Get(j, path, "obb"), Reader::Join(path, "obb"));
+  e.orientations = OrientationsFromJson(r, r.Get(j, path, "orientations"),
+                                        Reader::Join(path, "orientations"), level);
+  e.wrench = WrenchFromJson(r, r.Get(j, path, "wrench"), Reader::Join(path, "wrench"));
+  e.modes = ModesFromJson(r, r.Get(j, path, "modes"), Reader::Join(path, "modes"));
+  return e;
+}
+
+ordered_json EceJson(const ece::Ece& e) {
+  ordered_json j;
+  j["id"] = e.id;
+  j["kind"] = std::string(ece::ToString(e.kind));
+  j["obb"] = ObbJson(e.obb);
+  j["orientations"] = OrientationsJson(e.orientations);
+  j["wrench"] = WrenchJson(e.wrench);
+  j["modes"] = ModesJson(e.modes);
+  return j;
+}
+
+int KnownId(const Reader& r, const std::set<int>& ids, const json& j, const std::string& path) {
+  const int id = r.Integer(j, path);
+  if (ids.count(id) == 0) r.Fail(path, "no ECE has id " + std::to_string(id));
+  return id;
+}
+
+}  // namespace
+
+PlanFile ParsePlanFile(const std::string& json_text, const std::string& source_name) {
+  const Reader r(source_name);
+  json root;
+  try {
+    root = json::parse(json_text);
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error(source_name + ": not valid JSON: " + e.what());
+  }
+  r.ExpectObject(root, "");
+  PlanFile file;
+  if (const json* format = r.Find(root, "", "format")) {
+    if (r.String(*format, "format") != kFormat) {
+      r.Fail("format", std::string("expected \"") + kFormat + "\", got " + Describe(*format));
+    }
+  }
+  if (const json* version = r.Find(root, "", "version")) {
+    if (r.Integer(*version, "version") != kVersion) {
+      r.Fail("version", "this ecgrasp reads version " + std::to_string(kVersion));
+    }
+  }
+  if (const json* frame = r.Find(root, "", "frame")) {
+    file.frame = r.String(*frame, "frame");
+    if (file.frame != "world" && file.frame != "camera") {
+      r.Fail("frame", "expected \"world\" or \"camera\", got \"" + file.frame + "\"");
+    }
+  }
+  if (const json* cells = r.Find(root, "", "so3_cells")) {
+    try {
+      file.so3_level = core::So3Grid::LevelForCellCount(r.Integer(*cells, "so3_cells"));
+    } catch (const std::invalid_argument& e) {
+      r.Fail("so3_cells", e.what());
+    }
+  }
+  if (const json* pose = r.Find(root, "", "hand_pose")) {
+    file.hand_pose = PoseFromJson(r, *pose, "hand_pose");
+  }
+
+  const json& eces = r.Array(r.Get(root, "", "eces"), "eces");
+  std::set<int> ids;
+  for (size_t i = 0; i < eces.size(); ++i) {
+    const std::string path = Reader::Index("eces", i);
+    file.eces.push_back(EceFromJson(r, eces[i], path, file.so3_level));
+    if (!ids.insert(file.eces.back().id).second) {
+      r.Fail(path + ".id", "duplicate ECE id " + std::to_string(file.eces.back().id));
+    }
+  }
+
+  if (const json* graph = r.Find(root, "", "graph")) {
+    file.has_graph = true;
+    const json& edges = r.Array(r.Get(*graph, "graph", "edges"), "graph.edges");
+    for (size_t i = 0; i < edges.size(); ++i) {
+      const std::string path = Reader::Index("graph.edges", i);
+      if (!edges[i].is_array() || edges[i].size() != 2) {
+        r.Fail(path, "expected a [from_id, to_id] pair, got " + Describe(edges[i]));
+      }
+      const int from = KnownId(r, ids, edges[i][0], Reader::Index(path, 0));
+      const int to = KnownId(r, ids, edges[i][1], Reader::Index(path, 1));
+      file.edges.emplace_back(from, to);
+    }
+    const json& start = r.Get(*graph, "graph", "start");
+    if (!start.is_null()) file.start_id = KnownId(r, ids, start, "graph.start");
+    const json& goals = r.Array(r.Get(*graph, "graph", "goals"), "graph.goals");
+    for (size_t i = 0; i < goals.size(); ++i) {
+      file.goal_ids.push_back(KnownId(r, ids, goals[i], Reader::Index("graph.goals", i)));
+    }
+  }
+
+  if (const json* plans = r.Find(root, "", "plans")) {
+    file.has_plans = true;
+    r.Array(*plans, "plans");
+    for (size_t i = 0; i < plans->size(); ++i) {
+      const std::string path = Reader::Index("plans", i);
+      const json& p = (*plans)[i];
+      planning::Plan plan;
+      const std::string ids_path = path + ".ece_ids";
+      const json& list = r.Array(r.Get(p, path, "ece_ids"), ids_path);
+      if (list.empty()) r.Fail(ids_path, "a plan needs at least one ECE");
+      for (size_t k = 0; k < list.size(); ++k) {
+        plan.ece_ids.push_back(KnownId(r, ids, list[k], Reader::Index(ids_path, k)));
+      }
+      plan.grasp_kind = KindFromJson(r, r.Get(p, path, "grasp_kind"), path + ".grasp_kind");
+      file.plans.push_back(std::move(plan));
+    }
+  }
+  if (const json* search = r.Find(root, "", "search")) {
+    if (const json* v = r.Find(*search, "search", "length_limit_hit")) {
+      file.length_limit_hit = r.Boolean(*v, "search.length_limit_hit");
+    }
+    if (const json* v = r.Find(*search, "search", "count_limit_hit")) {
+      file.count_limit_hit = r.Boolean(*v, "search.count_limit_hit");
+    }
+    if (const json* v = r.Find(*search, "search", "no_plan_reason")) {
+      file.no_plan_reason = r.String(*v, "search.no_plan_reason");
+    }
+  }
+  if (const json* timings = r.Find(root, "", "timings_s")) {
+    r.ExpectObject(*timings, "timings_s");
+    for (const auto& [stage, seconds] : timings->items()) {
+      file.timings_s[stage] = r.Number(seconds, "timings_s." + stage);
+    }
+  }
+  return file;
+}
+
+std::string FormatPlanFile(const PlanFile& file) {
+  ordered_json root;
+  root["format"] = kFormat;
+  root["version"] = kVersion;
+  root["frame"] = file.frame;
+  root["so3_cells"] = core::So3Grid::CellCount(file.so3_level);
+  if (file.hand_pose) root["hand_pose"] = PoseJson(*file.hand_pose);
+  root["eces"] = ordered_json::array();
+  for (const ece::Ece& e : file.eces) root["eces"].push_back(EceJson(e));
+  if (file.has_graph) {
+    ordered_json graph;
+    graph["edges"] = ordered_json::array();
+    for (const auto& [from, to] : file.edges) graph["edges"].push_back({from, to});
+    graph["start"] = file.start_id ? ordered_json(*file.start_id) : ordered_json(nullptr);
+    graph["goals"] = file.goal_ids;
+    root["graph"] = std::move(graph);
+  }
+  if (file.has_plans) {
+    root["plans"] = ordered_json::array();
+    for (const planning::Plan& plan : file.plans) {
+      ordered_json p;
+      p["ece_ids"] = plan.ece_ids;
+      p["grasp_kind"] = std::string(ece::ToString(plan.grasp_kind));
+      root["plans"].push_back(std::move(p));
+    }
+    ordered_json search;
+    search["length_limit_hit"] = file.length_limit_hit;
+    search["count_limit_hit"] = file.count_limit_hit;
+    search["no_plan_reason"] = file.no_plan_reason;
+    root["search"] = std::move(search);
+  }
+  if (!file.timings_s.empty()) {
+    ordered_json timings = ordered_json::object();
+    for (const auto& [stage, seconds] : file.timings_s) timings[stage] = seconds;
+    root["timings_s"] = std::move(timings);
+  }
+  return root.dump(2) + "\n";
+}
+
+std::string ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open file for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(path + ": read error");
+  return text.str();
+}
+
+PlanFile ReadPlanFile(const std::string& path) { return ParsePlanFile(ReadTextFile(path), path); }
+
+void WritePlanFile(const PlanFile& file, const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error(path + ": cannot open file for writing");
+  out << FormatPlanFile(file);
+  out.close();
+  if (!out) throw std::runtime_error(path + ": write error");
+}
+
+void SetGraph(const planning::EceGraph& graph, std::optional<int> start_vertex, PlanFile* file) {
+  file->has_graph = true;
+  file->edges.clear();
+  for (int v = 0; v < graph.num_vertices(); ++v) {
+    for (int w : graph.successors(v)) file->edges.emplace_back(graph.ece(v).id, graph.ece(w).id);
+  }
+  file->start_id.reset();
+  if (start_vertex) file->start_id = graph.ece(*start_vertex).id;
+  file->goal_ids.clear();
+  for (int v : graph.Goals()) file->goal_ids.push_back(graph.ece(v).id);
+}
+
+void SetPlans(const planning::PlanSearchResult& search, PlanFile* file) {
+  file->has_plans = true;
+  file->plans = search.plans;
+  file->length_limit_hit = search.length_limit_hit;
+  file->count_limit_hit = search.count_limit_hit;
+  file->no_plan_reason = search.reason;
+}
+
+Eigen::Isometry3d ParsePose(const std::string& json_text, const std::string& source_name) {
+  const Reader r(source_name);
+  json root;
+  try {
+    root = json::parse(json_text);
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error(source_name + ": not valid JSON: " + e.what());
+  }
+  r.ExpectObject(root, "");
+  return PoseFromJson(r, root, "");
+}
+
+Eigen::Isometry3d ReadPoseFile(const std::string& path) {
+  return ParsePose(ReadTextFile(path), path);
+}
+
+}  // namespace ecgrasp::io

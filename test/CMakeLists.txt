@@ -1,0 +1,48 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest program per header under test; tests find data through ECGRASP_DATA_DIR.
+function(ecgrasp_add_test name source)
+  add_executable(${name} ${source})
+  ecgrasp_set_warnings(${name})
+  target_link_libraries(${name} PRIVATE ecgrasp::ecgrasp GTest::gtest GTest::gtest_main ${ARGN})
+  target_compile_definitions(${name} PRIVATE
+    ECGRASP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    ECGRASP_APPS_DIR="$<TARGET_FILE_DIR:ecgrasp-graph>")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+endfunction()
+
+ecgrasp_add_test(obb_test core/obb_test.cc)
+ecgrasp_add_test(so3_grid_test core/so3_grid_test.cc)
+ecgrasp_add_test(orientation_set_test core/orientation_set_test.cc)
+ecgrasp_add_test(contact_modes_test core/contact_modes_test.cc)
+ecgrasp_add_test(wrench_test core/wrench_test.cc)
+ecgrasp_add_test(ece_test ece/ece_test.cc)
+ecgrasp_add_test(transition_rule_test planning/transition_rule_test.cc)
+ecgrasp_add_test(ece_graph_test planning/ece_graph_test.cc)
+ecgrasp_add_test(find_plans_test planning/find_plans_test.cc)
+ecgrasp_add_test(plan_file_test io/plan_file_test.cc)
+find_package(Boost 1.74 REQUIRED COMPONENTS graph)  # read_graphviz, to parse our DOT back
+ecgrasp_add_test(graphviz_test io/graphviz_test.cc Boost::graph)
+ecgrasp_add_test(ecgrasp_graph_app_test apps/ecgrasp_graph_app_test.cc)
+add_dependencies(ecgrasp_graph_app_test ecgrasp-graph)
+
+# A consumer project built against the *installed* package (OMPL's habit).
+add_test(NAME cmake_export_consumer
+  COMMAND "${CMAKE_COMMAND}"
+    -DECGRASP_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake_export
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cmake_export
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX_FLAGS=${CMAKE_CXX_FLAGS}
+    -DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/run_consumer.cmake")
+set_tests_properties(cmake_export_consumer PROPERTIES TIMEOUT 300)
+
+# The tree is formatted (clang-format, .clang-format at the top).
+find_program(ECGRASP_CLANG_FORMAT clang-format)
+if(ECGRASP_CLANG_FORMAT)
+  add_test(NAME clang_format
+    COMMAND "${CMAKE_COMMAND}" -DCLANG_FORMAT=${ECGRASP_CLANG_FORMAT}
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P "${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake")
+endif()

@@ -1,0 +1,163 @@
+#include "ecgrasp/planning/find_plans.h"
+
+#include <algorithm>
+#include <functional>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "ece_fixtures.h"
+
+namespace ecgrasp::planning {
+namespace {
+
+using Paths = std::vector<std::vector<int>>;
+
+// Independent reference: recursive enumeration of simple paths to goals, stopping at goals.
+Paths BruteForcePaths(const Paths& successors, const std::vector<char>& goal, int start) {
+  Paths paths;
+  std::vector<int> path{start};
+  std::function<void(int)> visit = [&](int v) {
+    if (goal[v]) {
+      paths.push_back(path);
+      return;
+    }
+    for (int w : successors[v]) {
+      if (std::find(path.begin(), path.end(), w) != path.end()) continue;
+      path.push_back(w);
+      visit(w);
+      path.pop_back();
+    }
+  };
+  visit(start);
+  return paths;
+}
+
+TEST(FindGoalPathsTest, Diamond) {
+  // 0 → {1, 2} → 3 (goal).
+  const Paths successors = {{1, 2}, {3}, {3}, {}};
+  const std::vector<char> goal = {0, 0, 0, 1};
+  const PathSearchResult result = FindGoalPaths(successors, goal, 0);
+  EXPECT_EQ(result.paths, (Paths{{0, 1, 3}, {0, 2, 3}}));
+  EXPECT_FALSE(result.length_limit_hit);
+  EXPECT_FALSE(result.count_limit_hit);
+}
+
+TEST(FindGoalPathsTest, CyclesAreNotRevisited) {
+  // 0 ⇄ 1 ⇄ 2, 1 → 3 (goal), 2 → 0.
+  const Paths successors = {{1}, {0, 2, 3}, {1, 0, 3}, {}};
+  const std::vector<char> goal = {0, 0, 0, 1};
+  const PathSearchResult result = FindGoalPaths(successors, goal, 0);
+  EXPECT_EQ(result.paths, (Paths{{0, 1, 2, 3}, {0, 1, 3}}));
+}
+
+TEST(FindGoalPathsTest, UnreachableGoalGivesNoPath) {
+  const Paths successors = {{1}, {0}, {3}, {}};
+  const std::vector<char> goal = {0, 0, 0, 1};
+  EXPECT_TRUE(FindGoalPaths(successors, goal, 0).paths.empty());
+}
+
+TEST(FindGoalPathsTest, StopsAtTheFirstGoalUnlessAsked) {
+  // 0 → 1 (goal) → 2 (goal).
+  const Paths successors = {{1}, {2}, {}};
+  const std::vector<char> goal = {0, 1, 1};
+  EXPECT_EQ(FindGoalPaths(successors, goal, 0).paths, (Paths{{0, 1}}));
+  PlanSearchOptions through;
+  through.stop_at_first_goal = false;
+  EXPECT_EQ(FindGoalPaths(successors, goal, 0, through).paths, (Paths{{0, 1}, {0, 1, 2}}));
+  // A start that is a goal is a one-vertex plan.
+  EXPECT_EQ(FindGoalPaths(successors, goal, 1).paths, (Paths{{1}}));
+}
+
+TEST(FindGoalPathsTest, LimitsAreReportedWhenHit) {
+  // A chain 0 → 1 → … → 9 (goal) and a shortcut 0 → 9.
+  Paths successors(10);
+  for (int v = 0; v < 9; ++v) successors[v] = {v + 1};
+  successors[0].push_back(9);
+  std::vector<char> goal(10, 0);
+  goal[9] = 1;
+  PlanSearchOptions options;
+  options.max_plan_length = 5;
+  PathSearchResult result = FindGoalPaths(successors, goal, 0, options);
+  EXPECT_EQ(result.paths, (Paths{{0, 9}}));
+  EXPECT_TRUE(result.length_limit_hit);
+  options.max_plan_length = 10;
+  result = FindGoalPaths(successors, goal, 0, options);
+  EXPECT_EQ(result.paths.size(), 2u);
+  EXPECT_FALSE(result.length_limit_hit);
+
+  // Complete DAG on 8 vertices into goal 7: 2^6 = 64 paths; keep 10.
+  Paths dag(8);
+  for (int v = 0; v < 8; ++v) {
+    for (int w = v + 1; w < 8; ++w) dag[v].push_back(w);
+  }
+  std::vector<char> last(8, 0);
+  last[7] = 1;
+  options = PlanSearchOptions();
+  EXPECT_EQ(FindGoalPaths(dag, last, 0, options).paths.size(), 64u);
+  options.max_plans = 10;
+  result = FindGoalPaths(dag, last, 0, options);
+  EXPECT_EQ(result.paths.size(), 10u);
+  EXPECT_TRUE(result.count_limit_hit);
+  options.max_plans = 64;
+  EXPECT_FALSE(FindGoalPaths(dag, last, 0, options).count_limit_hit);
+}
+
+TEST(FindGoalPathsTest, MatchesBruteForceOnRandomGraphs) {
+  std::mt19937_64 rng(4);
+  std::bernoulli_distribution edge(0.25);
+  std::bernoulli_distribution is_goal(0.2);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 3 + trial % 8;
+    Paths successors(n);
+    std::vector<char> goal(n);
+    for (int v = 0; v < n; ++v) {
+      goal[v] = is_goal(rng);
+      for (int w = 0; w < n; ++w) {
+        if (w != v && edge(rng)) successors[v].push_back(w);
+      }
+    }
+    Paths expected = BruteForcePaths(successors, goal, 0);
+    Paths got = FindGoalPaths(successors, goal, 0).paths;
+    EXPECT_EQ(got, expected) << "trial " << trial;  // same DFS order, too
+    EXPECT_EQ(std::set<std::vector<int>>(got.begin(), got.end()).size(), got.size());
+  }
+}
+
+TEST(FindGoalPathsTest, RejectsBadArguments) {
+  const Paths successors = {{1}, {}};
+  EXPECT_THROW(FindGoalPaths(successors, {0}, 0), std::invalid_argument);
+  EXPECT_THROW(FindGoalPaths(successors, {0, 1}, 2), std::invalid_argument);
+  EXPECT_THROW(FindGoalPaths({{5}, {}}, {0, 1}, 0), std::invalid_argument);
+  PlanSearchOptions options;
+  options.max_plan_length = 0;
+  EXPECT_THROW(FindGoalPaths(successors, {0, 1}, 0, options), std::invalid_argument);
+}
+
+TEST(FindPlansTest, PlansCarryIdsAndTheGraspKind) {
+  using core::ContactMode;
+  const core::OrientationSet all = core::OrientationSet::All();
+  const Eigen::Vector3d half(0.2, 0.2, 0.2);
+  const std::vector<ece::Ece> eces = {
+      test::MakeEce(10, ece::EceKind::kSliding, {0, 0, 0.2}, half, all,
+                    core::Wrench::Force({0, 0, 5}), {ContactMode::kAway}),
+      test::MakeEce(20, ece::EceKind::kCaging, {0, 0, 0.1}, half, all, core::Wrench::Zero(),
+                    {ContactMode::kAway, ContactMode::kCaged}),
+      test::MakeEce(30, ece::EceKind::kWallGrasp, {0, 0.1, 0.1}, half, all,
+                    core::Wrench::Force({0, -5, 0}), {ContactMode::kCaged, ContactMode::kGrasped}),
+  };
+  const EceGraph graph(eces);
+  const PlanSearchResult result = FindPlans(graph, 0);
+  // sliding {away} ↦ wall grasp {caged, grasped} shares no mode: the plan goes through caging.
+  ASSERT_EQ(result.plans.size(), 1u);
+  EXPECT_EQ(result.plans[0].ece_ids, (std::vector<int>{10, 20, 30}));
+  EXPECT_EQ(result.plans[0].grasp_kind, ece::EceKind::kWallGrasp);
+  EXPECT_TRUE(result.reason.empty());
+  const PlanSearchResult none = FindPlans(EceGraph({eces[0], eces[1]}), 0);
+  EXPECT_TRUE(none.plans.empty());
+  EXPECT_NE(none.reason.find("no goal"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ecgrasp::planning
