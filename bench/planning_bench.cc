@@ -36,8 +36,9 @@ Ece Make(int id, EceKind kind, const Obb& obb, const OrientationSet& r, const Wr
 
 // A cluttered-scene-like set of 300 ECEs in a 2 m × 2 m × 1.5 m workspace, in the proportions
 // a cluttered desk gives (Sec. V-A: edge grasps dominate): 1 positioning, 1 caging, 1 surface
-// grasp, 70 planar segments × {away, caged} sliding, 100 edge grasps, 57 wall grasps. Surface
-// normals are axis directions; orientation sets are approach cones of 0.5–0.8 rad.
+// grasp, 70 planar segments (the table among them) × {away, caged} sliding, 100 edge grasps, 57
+// wall grasps. Surface normals are axis directions; orientation sets are approach cones of 0.5–0.8
+// rad.
 std::vector<Ece> ClutterScene(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<int> pick_normal(0, 4);
@@ -47,7 +48,7 @@ std::vector<Ece> ClutterScene(std::uint64_t seed) {
   std::vector<Ece> eces;
   int id = 0;
   eces.push_back(Make(id++, EceKind::kPositioning,
-                      Obb::AxisAligned({1.0, 0.0, 1.2}, {0.5, 0.6, 0.3}), OrientationSet::All(),
+                      Obb::AxisAligned({1.0, 0.0, 1.15}, {0.5, 0.6, 0.35}), OrientationSet::All(),
                       Wrench::Zero(), {ContactMode::kAway}));
   const OrientationSet down = OrientationSet::ApproachWithin({0, 0, -1}, 0.5);
   eces.push_back(Make(id++, EceKind::kCaging,
@@ -56,7 +57,15 @@ std::vector<Ece> ClutterScene(std::uint64_t seed) {
   eces.push_back(Make(id++, EceKind::kSurfaceGrasp, Obb::AxisAligned(object, {0.1, 0.02, 0.02}),
                       down, Wrench::Force({0, 0, 5}),
                       {ContactMode::kCaged, ContactMode::kGrasped}));
-  for (int plane = 0; plane < 70; ++plane) {
+  // The table the object stands on, then 69 other planar segments.
+  const Obb table = Obb::AxisAligned({1.0, 0.0, 0.80}, {0.5, 0.6, 0.06});
+  eces.push_back(Make(id++, EceKind::kSliding, table,
+                      OrientationSet::ApproachWithin({0, 0, -1}, 0.8), Wrench::Force({0, 0, 5}),
+                      {ContactMode::kAway}));
+  eces.push_back(Make(id++, EceKind::kSliding, table,
+                      OrientationSet::ApproachWithin({0, 0, -1}, 0.8), Wrench::Force({0, 0, 5}),
+                      {ContactMode::kCaged}));
+  for (int plane = 1; plane < 70; ++plane) {
     const Eigen::Vector3d n = normals[pick_normal(rng)];
     Eigen::Vector3d half = Uniform(rng, {0.05, 0.05, 0.05}, {0.3, 0.3, 0.3});
     half[n.cwiseAbs().maxCoeff() == std::abs(n.z()) ? 2 : (std::abs(n.x()) > 0 ? 0 : 1)] = 0.03;
@@ -113,6 +122,31 @@ void BM_GraphBuildOnly300(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GraphBuildOnly300)->Unit(benchmark::kMillisecond);
+
+// Worst case for the build: 300 random ECEs packed in a 0.6 m cube, so that most pairs get
+// past the bounding-sphere test to the orientation AND and the separating-axis test.
+void BM_GraphBuildDense300(benchmark::State& state) {
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> pick_modes(1, 7);
+  std::vector<Ece> eces;
+  for (int id = 0; id < 300; ++id) {
+    const Obb box(
+        Uniform(rng, {-0.3, -0.3, -0.3}, {0.3, 0.3, 0.3}),
+        Eigen::AngleAxisd(0.1 * id, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(),
+        Uniform(rng, {0.02, 0.02, 0.02}, {0.15, 0.15, 0.15}));
+    const OrientationSet r =
+        OrientationSet::ApproachWithin(Uniform(rng, {-1, -1, -1}, {1, 1, 1}), 0.8);
+    eces.push_back(Make(id, EceKind::kSliding, box, r, Wrench::Force({0, 0, 0.1 * (id % 7)}),
+                        ContactModes::FromBits(static_cast<std::uint8_t>(pick_modes(rng)))));
+  }
+  int edges = 0;
+  for (auto _ : state) {
+    ecgrasp::planning::EceGraph graph(eces);
+    edges = graph.num_edges();
+  }
+  state.counters["edges"] = edges;
+}
+BENCHMARK(BM_GraphBuildDense300)->Unit(benchmark::kMillisecond);
 
 void BM_OrientationSetAnd4608(benchmark::State& state) {
   const OrientationSet a = OrientationSet::ApproachWithin({0, 0, -1}, 0.8);
