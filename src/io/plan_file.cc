@@ -6,158 +6,22 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
+#include "json_reader.h"
 
 namespace ecgrasp::io {
 namespace {
 
-using nlohmann::json;
-using nlohmann::ordered_json;
+using internal::Describe;
+using internal::json;
+using internal::ordered_json;
+using internal::PoseFromJson;
+using internal::PoseJson;
+using internal::QuaternionJson;
+using internal::Reader;
+using internal::Vector3Json;
 
 constexpr const char* kFormat = "ecgrasp.plans";
 constexpr int kVersion = 1;
-
-std::string Describe(const json& j) {
-  std::string text = j.dump();
-  if (text.size() > 40) text = text.substr(0, 37) + "...";
-  return std::string(j.type_name()) + " " + text;
-}
-
-// Reads JSON values and reports every problem as "<source>: <path>: <problem>".
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void Fail(const std::string& path, const std::string& problem) const {
-    throw std::runtime_error(source_ + ": " + (path.empty() ? "top level" : path) + ": " + problem);
-  }
-
-  void ExpectObject(const json& j, const std::string& path) const {
-    if (!j.is_object()) Fail(path, "expected an object, got " + Describe(j));
-  }
-
-  const json* Find(const json& object, const std::string& path, const char* key) const {
-    ExpectObject(object, path);
-    const auto it = object.find(key);
-    return it == object.end() ? nullptr : &*it;
-  }
-
-  const json& Get(const json& object, const std::string& path, const char* key) const {
-    const json* value = Find(object, path, key);
-    if (value == nullptr) Fail(Join(path, key), "missing");
-    return *value;
-  }
-
-  static std::string Join(const std::string& path, const char* key) {
-    return path.empty() ? std::string(key) : path + "." + key;
-  }
-  static std::string Index(const std::string& path, size_t i) {
-    return path + "[" + std::to_string(i) + "]";
-  }
-
-  const json& Array(const json& j, const std::string& path) const {
-    if (!j.is_array()) Fail(path, "expected an array, got " + Describe(j));
-    return j;
-  }
-
-  double Number(const json& j, const std::string& path) const {
-    if (!j.is_number()) Fail(path, "expected a number, got " + Describe(j));
-    const double value = j.get<double>();
-    if (!std::isfinite(value)) Fail(path, "expected a finite number");
-    return value;
-  }
-
-  int Integer(const json& j, const std::string& path) const {
-    if (!j.is_number_integer()) Fail(path, "expected an integer, got " + Describe(j));
-    const auto value = j.get<long long>();
-    if (value < -(1LL << 31) || value >= (1LL << 31)) Fail(path, "integer out of range");
-    return static_cast<int>(value);
-  }
-
-  bool Boolean(const json& j, const std::string& path) const {
-    if (!j.is_boolean()) Fail(path, "expected true or false, got " + Describe(j));
-    return j.get<bool>();
-  }
-
-  std::string String(const json& j, const std::string& path) const {
-    if (!j.is_string()) Fail(path, "expected a string, got " + Describe(j));
-    return j.get<std::string>();
-  }
-
-  template <int N>
-  Eigen::Matrix<double, N, 1> Vector(const json& j, const std::string& path) const {
-    if (!j.is_array() || j.size() != N) {
-      Fail(path, "expected an array of " + std::to_string(N) + " numbers, got " + Describe(j));
-    }
-    Eigen::Matrix<double, N, 1> v;
-    for (int i = 0; i < N; ++i) v[i] = Number(j[static_cast<size_t>(i)], Index(path, i));
-    return v;
-  }
-
-  Eigen::Vector3d NonNegativeVector3(const json& j, const std::string& path) const {
-    const Eigen::Vector3d v = Vector<3>(j, path);
-    for (int i = 0; i < 3; ++i) {
-      if (v[i] < 0.0) {
-        Fail(Index(path, static_cast<size_t>(i)),
-             "expected a number >= 0, got " + std::to_string(v[i]));
-      }
-    }
-    return v;
-  }
-
-  Eigen::Vector3d Direction(const json& j, const std::string& path) const {
-    const Eigen::Vector3d v = Vector<3>(j, path);
-    if (v.norm() < 1e-9) Fail(path, "expected a non-zero direction");
-    return v.normalized();
-  }
-
-  // Unit quaternion w, x, y, z; |q| must be within 1e-3 of 1 (it is then normalized).
-  Eigen::Quaterniond Quaternion(const json& j, const std::string& path) const {
-    const Eigen::Vector4d v = Vector<4>(j, path);
-    if (std::abs(v.norm() - 1.0) > 1e-3) {
-      std::ostringstream problem;
-      problem << "expected a unit quaternion [w, x, y, z], got norm " << v.norm();
-      Fail(path, problem.str());
-    }
-    return Eigen::Quaterniond(v[0], v[1], v[2], v[3]).normalized();
-  }
-
-  double Tolerance(const json& object, const std::string& path) const {
-    const std::string field = Join(path, "tolerance_rad");
-    const double t = Number(Get(object, path, "tolerance_rad"), field);
-    if (t < 0.0 || t > M_PI) Fail(field, "expected an angle in [0, pi] rad");
-    return t;
-  }
-
- private:
-  std::string source_;
-};
-
-Eigen::Isometry3d PoseFromJson(const Reader& r, const json& j, const std::string& path) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = r.Vector<3>(r.Get(j, path, "translation"), Reader::Join(path, "translation"));
-  X.linear() =
-      r.Quaternion(r.Get(j, path, "rotation_quat_wxyz"), Reader::Join(path, "rotation_quat_wxyz"))
-          .toRotationMatrix();
-  return X;
-}
-
-ordered_json Vector3Json(const Eigen::Vector3d& v) {
-  return ordered_json::array({v[0], v[1], v[2]});
-}
-
-ordered_json QuaternionJson(const Eigen::Matrix3d& R) {
-  Eigen::Quaterniond q(R);
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // One sign for the same rotation.
-  return ordered_json::array({q.w(), q.x(), q.y(), q.z()});
-}
-
-ordered_json PoseJson(const Eigen::Isometry3d& X) {
-  ordered_json j;
-  j["translation"] = Vector3Json(X.translation());
-  j["rotation_quat_wxyz"] = QuaternionJson(X.linear());
-  return j;
-}
 
 core::Obb ObbFromJson(const Reader& r, const json& j, const std::string& path) {
   const Eigen::Vector3d center =
@@ -356,13 +220,7 @@ int KnownId(const Reader& r, const std::set<int>& ids, const json& j, const std:
 
 PlanFile ParsePlanFile(const std::string& json_text, const std::string& source_name) {
   const Reader r(source_name);
-  json root;
-  try {
-    root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error(source_name + ": not valid JSON: " + e.what());
-  }
-  r.ExpectObject(root, "");
+  const json root = internal::ParseObject(r, json_text, source_name);
   PlanFile file;
   if (const json* format = r.Find(root, "", "format")) {
     if (r.String(*format, "format") != kFormat) {
@@ -538,14 +396,7 @@ void SetPlans(const planning::PlanSearchResult& search, PlanFile* file) {
 
 Eigen::Isometry3d ParsePose(const std::string& json_text, const std::string& source_name) {
   const Reader r(source_name);
-  json root;
-  try {
-    root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error(source_name + ": not valid JSON: " + e.what());
-  }
-  r.ExpectObject(root, "");
-  return PoseFromJson(r, root, "");
+  return PoseFromJson(r, internal::ParseObject(r, json_text, source_name), "");
 }
 
 Eigen::Isometry3d ReadPoseFile(const std::string& path) {
