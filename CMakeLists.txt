@@ -29,6 +29,7 @@ include(cmake/EcgraspWarnings.cmake)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc)
 
 add_subdirectory(src)
 add_subdirectory(apps)

@@ -1,11 +1,18 @@
 add_library(ecgrasp
+  core/camera.cc
   core/contact_modes.cc
   core/obb.cc
   core/orientation_set.cc
   core/so3_grid.cc
   ece/ece.cc
+  scene/ground_truth.cc
+  scene/render_outputs.cc
+  scene/renderer.cc
+  scene/scene.cc
+  io/camera_file.cc
   io/graphviz.cc
   io/plan_file.cc
+  io/png_image.cc
   planning/ece_graph.cc
   planning/find_plans.cc
   planning/planner.cc
@@ -24,4 +31,4 @@ target_include_directories(ecgrasp PUBLIC
 # Public headers use Eigen and Boost.Graph (header-only); the rest stays private.
 target_link_libraries(ecgrasp
   PUBLIC Eigen3::Eigen Boost::headers
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS})

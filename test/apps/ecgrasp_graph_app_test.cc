@@ -9,26 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include "app_runner.h"
 #include "ecgrasp/io/plan_file.h"
 
 namespace {
 
-struct AppRun {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-AppRun RunApp(const std::string& arguments) {
-  const std::string command =
-      std::string(ECGRASP_APPS_DIR) + "/ecgrasp-graph " + arguments + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  std::string output;
-  std::array<char, 4096> buffer;
-  size_t n = 0;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe.get())) > 0)
-    output.append(buffer.data(), n);
-  const int status = pclose(pipe.release());
-  return {WEXITSTATUS(status), output};
+ecgrasp::test::AppRun RunApp(const std::string& arguments) {
+  return ecgrasp::test::RunApp("ecgrasp-graph", arguments);
 }
 
 const std::string kBanana = std::string(ECGRASP_DATA_DIR) + "/eces/banana.json";
@@ -36,7 +23,8 @@ const std::string kBanana = std::string(ECGRASP_DATA_DIR) + "/eces/banana.json";
 TEST(EcgraspGraphAppTest, PlansTheBananaSetAndWritesItsFiles) {
   const std::string out = ::testing::TempDir() + "/banana_plans.json";
   const std::string dot = ::testing::TempDir() + "/banana_graph.dot";
-  const AppRun run = RunApp(kBanana + " --out " + out + " --graph " + dot + " --why 0,4");
+  const ecgrasp::test::AppRun run =
+      RunApp(kBanana + " --out " + out + " --graph " + dot + " --why 0,4");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("ECEs: 10"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("start: ECE 0 (positioning)"), std::string::npos) << run.output;
@@ -67,7 +55,7 @@ TEST(EcgraspGraphAppTest, PlansTheBananaSetAndWritesItsFiles) {
 }
 
 TEST(EcgraspGraphAppTest, HelpAndBadInput) {
-  AppRun run = RunApp("--help");
+  ecgrasp::test::AppRun run = RunApp("--help");
   EXPECT_EQ(run.exit_code, 0);
   EXPECT_NE(run.output.find("Usage: ecgrasp-graph ECE_FILE"), std::string::npos);
   EXPECT_NE(run.output.find("--explain"), std::string::npos);
@@ -97,7 +85,7 @@ TEST(EcgraspGraphAppTest, HelpAndBadInput) {
 TEST(EcgraspGraphAppTest, HandPoseOutsideEveryEceGivesNoPlanAndSaysWhy) {
   const std::string pose = ::testing::TempDir() + "/far_pose.json";
   std::ofstream(pose) << R"({"translation": [5, 5, 5], "rotation_quat_wxyz": [1, 0, 0, 0]})";
-  const AppRun run = RunApp(kBanana + " --hand-pose " + pose);
+  const ecgrasp::test::AppRun run = RunApp(kBanana + " --hand-pose " + pose);
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("start: none (no ECE contains the hand pose)"), std::string::npos)
       << run.output;

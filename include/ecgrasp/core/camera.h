@@ -1,0 +1,38 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace ecgrasp::core {
+
+/// Pinhole intrinsics of a depth camera. Camera frame C: x right, y down, z forward (optical
+/// axis); pixel (u, v) has its center at integer coordinates, u along x, v along y.
+struct CameraIntrinsics {
+  int width = 0;    ///< [px]
+  int height = 0;   ///< [px]
+  double fx = 0.0;  ///< [px]
+  double fy = 0.0;  ///< [px]
+  double cx = 0.0;  ///< [px]
+  double cy = 0.0;  ///< [px]
+  /// Metres per unit of a 16-bit depth image (0.001: millimetres).
+  double depth_scale = 0.001;
+
+  /// True iff sizes are positive, focal lengths positive and finite, the principal point finite
+  /// and depth_scale positive; otherwise *error (if given) says which field is wrong.
+  bool IsValid(std::string* error = nullptr) const;
+
+  /// Unit-less ray direction (x, y, 1) of pixel (u, v) in C.
+  Eigen::Vector3d Ray(double u, double v) const {
+    return Eigen::Vector3d((u - cx) / fx, (v - cy) / fy, 1.0);
+  }
+  /// The pixel (u, v) where p_C projects; nullopt when p_C is not in front of the camera.
+  std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_C) const {
+    if (!(p_C.z() > 1e-9)) return std::nullopt;
+    return Eigen::Vector2d(fx * p_C.x() / p_C.z() + cx, fy * p_C.y() / p_C.z() + cy);
+  }
+};
+
+}  // namespace ecgrasp::core

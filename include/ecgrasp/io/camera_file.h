@@ -1,0 +1,38 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "ecgrasp/core/camera.h"
+
+namespace ecgrasp::io {
+
+/// camera.json: {"width","height","fx","fy","cx","cy","depth_scale",
+/// "pose_world_camera"?: {"translation","rotation_quat_wxyz"}}.
+struct CameraFile {
+  core::CameraIntrinsics intrinsics;
+  std::optional<Eigen::Isometry3d> X_WC;
+};
+
+std::string FormatCameraFile(const CameraFile& camera);
+/// @throws std::runtime_error naming the source and the field.
+CameraFile ParseCameraFile(const std::string& json_text, const std::string& source);
+
+/// object.json: {"frame": "camera"|"world", "center", "rotation_quat_wxyz", "extents_m"}
+/// (full sizes).
+struct ObjectFile {
+  std::string frame = "world";
+  Eigen::Isometry3d X_FO = Eigen::Isometry3d::Identity();  ///< box pose in `frame`
+  Eigen::Vector3d extents_m = Eigen::Vector3d::Zero();
+};
+
+std::string FormatObjectFile(const ObjectFile& object);
+/// @throws std::runtime_error naming the source and the field.
+ObjectFile ParseObjectFile(const std::string& json_text, const std::string& source);
+
+/// Writes text to a file. @throws std::runtime_error naming the path.
+void WriteTextFile(const std::string& path, const std::string& text);
+
+}  // namespace ecgrasp::io
