@@ -2,3 +2,8 @@ find_package(benchmark REQUIRED)
 add_executable(planning_bench planning_bench.cc)
 ecgrasp_set_warnings(planning_bench)
 target_link_libraries(planning_bench PRIVATE ecgrasp::ecgrasp benchmark::benchmark)
+
+add_executable(render_bench render_bench.cc)
+ecgrasp_set_warnings(render_bench)
+target_link_libraries(render_bench PRIVATE ecgrasp::ecgrasp benchmark::benchmark)
+target_compile_definitions(render_bench PRIVATE ECGRASP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

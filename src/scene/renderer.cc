@@ -49,8 +49,13 @@ std::vector<Shape> MakeShapes(const Scene& scene) {
 
 // First entry of the ray o + t d (t in (t_min, t_max)) into the shape; o and d in the shape
 // frame S.
-bool IntersectLocal(const Shape& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                    double t_min, double t_max, Hit* hit) {
+// Inlined into the per-pixel loops: the call dominated the frame time otherwise.
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline bool
+IntersectLocal(const Shape& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+               double t_max, Hit* hit) {
   if (s.type == PrimitiveType::kBox) {
     double t_enter = -kInfinity;
     double t_exit = kInfinity;
@@ -73,7 +78,8 @@ bool IntersectLocal(const Shape& s, const Eigen::Vector3d& o, const Eigen::Vecto
         enter_face = face;
       }
       t_exit = std::min(t_exit, t2);
-      if (t_enter > t_exit) return false;
+      // t_enter only grows: stop as soon as the box is behind what was already hit.
+      if (t_enter > t_exit || t_enter >= t_max) return false;
     }
     if (!(t_enter > t_min && t_enter < t_max) || enter_face < 0) return false;
     hit->t = t_enter;
@@ -343,7 +349,7 @@ RenderedFrame Render(const Scene& scene) {
 
   // The sensor model, pixel by pixel (Nguyen et al. 2012 noise, Kinect disparity steps).
   const bool ideal = sensor.ideal;
-  const double max_incidence = sensor.max_incidence_deg * M_PI / 180.0;
+  const double cos_max_incidence = std::cos(sensor.max_incidence_deg * M_PI / 180.0);
   const double disparity_scale = sensor.native_focal_px * std::abs(sensor.baseline_m);
   for (size_t i = 0; i < n; ++i) {
     if (!std::isfinite(t_best[i])) continue;
@@ -353,17 +359,18 @@ RenderedFrame Render(const Scene& scene) {
     if (!ideal) {
       const int u = static_cast<int>(i % k.width);
       const int v = static_cast<int>(i / k.width);
-      const Eigen::Vector3d ray = (R_WC * k.Ray(u, v)).normalized();
-      const double cos_incidence = std::min(1.0, std::abs(normal_W[i].cast<double>().dot(ray)));
-      const double theta = std::acos(cos_incidence);
+      const Eigen::Vector3d ray_C = k.Ray(u, v);
+      const Eigen::Vector3d normal_C = R_WC.transpose() * normal_W[i].cast<double>();
+      const double cos_incidence = std::min(1.0, std::abs(normal_C.dot(ray_C)) / ray_C.norm());
       if (sensor.projector_shadows && shadow[i]) continue;
       if (sensor.range_limits && (z < sensor.min_range_m || z > sensor.max_range_m)) continue;
-      if (sensor.grazing_invalid && theta > max_incidence) continue;
+      if (sensor.grazing_invalid && cos_incidence < cos_max_incidence) continue;
       if (sensor.dropout_probability > 0.0 &&
           Uniform01(scene.seed, i, 2) < sensor.dropout_probability) {
         continue;
       }
       if (sensor.axial_noise) {
+        const double theta = std::acos(cos_incidence);
         const double angular =
             theta < 1.5 ? theta * theta / ((M_PI_2 - theta) * (M_PI_2 - theta)) : 1e3;
         const double sigma =
