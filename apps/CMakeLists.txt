@@ -13,3 +13,4 @@ endfunction()
 
 ecgrasp_add_app(ecgrasp-graph)
 ecgrasp_add_app(ecgrasp-render)
+ecgrasp_add_app(ecgrasp-gen-scenes)

@@ -9,6 +9,7 @@ add_library(ecgrasp
   scene/render_outputs.cc
   scene/renderer.cc
   scene/scene.cc
+  scene/scene_generator.cc
   io/camera_file.cc
   io/graphviz.cc
   io/plan_file.cc

@@ -27,10 +27,13 @@ ecgrasp_add_test(graphviz_test io/graphviz_test.cc Boost::graph)
 ecgrasp_add_test(scene_test scene/scene_test.cc)
 ecgrasp_add_test(renderer_test scene/renderer_test.cc)
 ecgrasp_add_test(ground_truth_test scene/ground_truth_test.cc)
+ecgrasp_add_test(scene_generator_test scene/scene_generator_test.cc)
 ecgrasp_add_test(ecgrasp_graph_app_test apps/ecgrasp_graph_app_test.cc)
 add_dependencies(ecgrasp_graph_app_test ecgrasp-graph)
 ecgrasp_add_test(ecgrasp_render_app_test apps/ecgrasp_render_app_test.cc)
 add_dependencies(ecgrasp_render_app_test ecgrasp-render)
+ecgrasp_add_test(ecgrasp_gen_scenes_app_test apps/ecgrasp_gen_scenes_app_test.cc)
+add_dependencies(ecgrasp_gen_scenes_app_test ecgrasp-gen-scenes)
 
 # A consumer project built against the *installed* package (OMPL's habit).
 add_test(NAME cmake_export_consumer
