@@ -14,6 +14,8 @@ add_library(ecgrasp
   io/graphviz.cc
   io/plan_file.cc
   io/png_image.cc
+  perception/depth_image.cc
+  perception/extract_features.cc
   planning/ece_graph.cc
   planning/find_plans.cc
   planning/planner.cc
@@ -32,4 +34,5 @@ target_include_directories(ecgrasp PUBLIC
 # Public headers use Eigen and Boost.Graph (header-only); the rest stays private.
 target_link_libraries(ecgrasp
   PUBLIC Eigen3::Eigen Boost::headers
-  PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${PCL_LIBRARIES})
+target_include_directories(ecgrasp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -1,0 +1,23 @@
+#pragma once
+
+#include "ecgrasp/perception/depth_image.h"
+#include "ecgrasp/perception/perception_params.h"
+#include "ecgrasp/perception/scene_features.h"
+
+namespace ecgrasp::perception {
+
+/// Depth image → planar segments, creases (convex/concave, shadow edges rejected), pixel edge
+/// classes (Section IV of the paper, with PCL):
+/// 1. small invalid holes filled (scattered dropouts otherwise shred integral-image normals);
+/// 2. pcl::IntegralImageNormalEstimation, covariance method (its default method leaves the
+///    curvature NaN), mirrored borders, smoothing window scaled with resolution;
+/// 3. pcl::RegionGrowing over the organized 8-neighbourhood (no k-d tree), finite normals only;
+///    a plane fit per segment;
+/// 4. pcl::OrganizedEdgeBase: NaN boundaries, occluding and occluded pixels;
+/// 5. creases between segments from the label image, classified convex or concave across the
+///    crease; candidates along missing data or the occluded side of a depth jump are rejected.
+/// @throws std::invalid_argument on inconsistent image sizes or invalid intrinsics.
+SceneFeatures ExtractFeatures(const DepthImage& depth,
+                              const PerceptionParams& params = PerceptionParams());
+
+}  // namespace ecgrasp::perception

@@ -1,0 +1,34 @@
+#pragma once
+
+namespace ecgrasp::perception {
+
+/// Parameters of the perception pipeline. Pixel sizes are given for a 640-pixel-wide image
+/// and scaled with the image width (a QVGA frame uses half of each).
+struct PerceptionParams {
+  /// Invalid runs at most this long (in a row or a column) between two valid pixels of
+  /// similar depth are filled by linear interpolation before normals [px at VGA].
+  int hole_fill_max_px_vga = 4;
+  /// Integral-image normal smoothing window [px at VGA].
+  double normal_smoothing_px_vga = 20.0;
+  /// Depth change between neighbours that counts as a discontinuity, relative to depth
+  /// (normals, region growing and PCL's organized edges all use it).
+  double depth_discontinuity_factor = 0.02;
+  /// Region growing: largest angle between a pixel's normal and its segment seed's normal
+  /// [deg], and largest surface curvature λ0/(λ0+λ1+λ2) of a pixel that may seed or extend a
+  /// segment.
+  double smoothness_deg = 12.0;
+  double curvature_threshold = 0.15;
+  /// Smallest planar segment [px at VGA] and the largest RMS distance of its pixels from its
+  /// fitted plane [m] at 1 m depth (scaled with depth squared, as sensor noise is).
+  int min_segment_px_vga = 600;
+  double max_plane_rms_at_1m_m = 0.012;
+  /// Creases between two segments: pixels of both within this image distance of each other
+  /// [px at VGA], each within crease_plane_distance of the other's plane [m], and at least
+  /// min_crease_px such pairs along at least min_edge_length.
+  int crease_band_px_vga = 32;
+  double crease_plane_distance_m = 0.02;
+  int min_crease_px_vga = 40;
+  double min_edge_length_m = 0.05;
+};
+
+}  // namespace ecgrasp::perception

@@ -1,0 +1,391 @@
+#include "ecgrasp/perception/extract_features.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <string>
+
+#include <pcl/features/integral_image_normal.h>
+#include <pcl/features/organized_edge_detection.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/search.h>
+#include <pcl/segmentation/region_growing.h>
+#include <Eigen/Eigenvalues>
+
+#include "ecgrasp/core/check.h"
+
+namespace ecgrasp::perception {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Normals = pcl::PointCloud<pcl::Normal>;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+int Scaled(int vga_px, int width) {
+  return std::max(1, static_cast<int>(std::lround(vga_px * width / 640.0)));
+}
+
+// Fills invalid runs of at most max_run pixels along rows, then columns, by linear
+// interpolation between two valid ends whose depths differ by less than factor · z.
+void FillHoles(std::vector<float>* depth, int width, int height, int max_run, double factor) {
+  auto fill_line = [&](int count, auto at) {
+    int last_valid = -1;
+    for (int k = 0; k < count; ++k) {
+      const float z = at(k);
+      if (std::isnan(z)) continue;
+      const int gap = k - last_valid - 1;
+      if (last_valid >= 0 && gap > 0 && gap <= max_run) {
+        const float z0 = at(last_valid);
+        if (std::abs(z - z0) < factor * std::min(z, z0)) {
+          for (int m = last_valid + 1; m < k; ++m) {
+            at(m) =
+                z0 + (z - z0) * static_cast<float>(m - last_valid) / static_cast<float>(gap + 1);
+          }
+        }
+      }
+      last_valid = k;
+    }
+  };
+  std::vector<float>& d = *depth;
+  for (int v = 0; v < height; ++v) {
+    fill_line(width, [&](int u) -> float& { return d[static_cast<size_t>(v) * width + u]; });
+  }
+  for (int u = 0; u < width; ++u) {
+    fill_line(height, [&](int v) -> float& { return d[static_cast<size_t>(v) * width + u]; });
+  }
+}
+
+// A search object that is never asked anything: OrganizedRegionGrowing reads the organized
+// grid directly, but pcl::RegionGrowing insists on having a search method.
+class NoSearch : public pcl::search::Search<pcl::PointXYZ> {
+ public:
+  NoSearch() : pcl::search::Search<pcl::PointXYZ>("NoSearch", false) {}
+  int nearestKSearch(const pcl::PointXYZ&, int, pcl::Indices&, std::vector<float>&) const override {
+    throw std::logic_error("NoSearch::nearestKSearch");
+  }
+  int radiusSearch(const pcl::PointXYZ&, double, pcl::Indices&, std::vector<float>&,
+                   unsigned int) const override {
+    throw std::logic_error("NoSearch::radiusSearch");
+  }
+};
+
+// pcl::RegionGrowing fed the organized 8-neighbourhood: the neighbours of a pixel are the
+// usable pixels around it whose depth does not jump, found in O(1) without any search.
+class OrganizedRegionGrowing : public pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> {
+ public:
+  OrganizedRegionGrowing(int width, int height, const std::vector<char>& usable, double jump_factor)
+      : width_(width), height_(height), usable_(usable), jump_factor_(jump_factor) {}
+
+ protected:
+  void findPointNeighbours() override {
+    point_neighbours_.assign(input_->size(), pcl::Indices());
+    for (const pcl::index_t i : *indices_) {
+      const int u = static_cast<int>(i % width_);
+      const int v = static_cast<int>(i / width_);
+      const float z = (*input_)[i].z;
+      pcl::Indices& neighbours = point_neighbours_[static_cast<size_t>(i)];
+      neighbours.reserve(8);
+      for (int dv = -1; dv <= 1; ++dv) {
+        for (int du = -1; du <= 1; ++du) {
+          if ((du == 0 && dv == 0) || u + du < 0 || v + dv < 0 || u + du >= width_ ||
+              v + dv >= height_) {
+            continue;
+          }
+          const int j = (v + dv) * width_ + u + du;
+          if (!usable_[static_cast<size_t>(j)]) continue;
+          if (std::abs((*input_)[j].z - z) > jump_factor_ * z) continue;
+          neighbours.push_back(j);
+        }
+      }
+    }
+  }
+
+ private:
+  int width_;
+  int height_;
+  const std::vector<char>& usable_;
+  double jump_factor_;
+};
+
+struct PlaneFit {
+  Eigen::Vector3d normal;
+  double offset;
+  Eigen::Vector3d centroid;
+  double rms;
+};
+
+PlaneFit FitPlane(const Cloud& cloud, const pcl::Indices& indices) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (pcl::index_t i : indices) mean += cloud[i].getVector3fMap().cast<double>();
+  mean /= static_cast<double>(indices.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (pcl::index_t i : indices) {
+    const Eigen::Vector3d d = cloud[i].getVector3fMap().cast<double>() - mean;
+    covariance += d * d.transpose();
+  }
+  covariance /= static_cast<double>(indices.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  Eigen::Vector3d n = solver.eigenvectors().col(0);
+  if (n.dot(mean) > 0.0) n = -n;  // toward the camera at the origin of C
+  return {n, -n.dot(mean), mean, std::sqrt(std::max(0.0, solver.eigenvalues()[0]))};
+}
+
+}  // namespace
+
+SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& params) {
+  const core::CameraIntrinsics& k = depth.intrinsics;
+  std::string error;
+  ECGRASP_THROW_UNLESS(k.IsValid(&error), "ExtractFeatures: " << error);
+  ECGRASP_THROW_UNLESS(depth.depth_m.size() == static_cast<size_t>(k.width) * k.height,
+                       "ExtractFeatures: depth has " << depth.depth_m.size() << " pixels for "
+                                                     << k.width << "x" << k.height);
+  const int width = k.width;
+  const int height = k.height;
+  const size_t n = depth.depth_m.size();
+  const double jump = params.depth_discontinuity_factor;
+
+  SceneFeatures features;
+  features.intrinsics = k;
+
+  // 1. Small holes.
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<float> z = depth.depth_m;
+  for (float& value : z) {
+    if (!(value > 0.0f) || !std::isfinite(value)) value = kNaN;
+  }
+  FillHoles(&z, width, height, Scaled(params.hole_fill_max_px_vga, width), jump);
+  auto cloud = std::make_shared<Cloud>(static_cast<std::uint32_t>(width),
+                                       static_cast<std::uint32_t>(height));
+  cloud->is_dense = false;
+  features.points_C.resize(n);
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const size_t i = static_cast<size_t>(v) * width + u;
+      pcl::PointXYZ& p = (*cloud)[i];
+      if (std::isnan(z[i])) {
+        p.x = p.y = p.z = kNaN;
+      } else {
+        p.x = static_cast<float>((u - k.cx) / k.fx) * z[i];
+        p.y = static_cast<float>((v - k.cy) / k.fy) * z[i];
+        p.z = z[i];
+      }
+      features.points_C[i] = p.getVector3fMap();
+    }
+  }
+  features.hole_fill_s = Seconds(t0);
+
+  // 2. Normals.
+  t0 = std::chrono::steady_clock::now();
+  auto normals = std::make_shared<Normals>();
+  pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
+  estimator.setNormalEstimationMethod(estimator.COVARIANCE_MATRIX);
+  estimator.setBorderPolicy(estimator.BORDER_POLICY_MIRROR);
+  estimator.setMaxDepthChangeFactor(static_cast<float>(jump));
+  estimator.setNormalSmoothingSize(
+      static_cast<float>(params.normal_smoothing_px_vga * width / 640.0));
+  estimator.setInputCloud(cloud);
+  estimator.compute(*normals);
+  features.normals_s = Seconds(t0);
+
+  // 3. Region growing on pixels with finite normals and curvature.
+  t0 = std::chrono::steady_clock::now();
+  std::vector<char> usable(n, 0);
+  auto indices = std::make_shared<pcl::Indices>();
+  indices->reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const pcl::Normal& nm = (*normals)[i];
+    if (std::isfinite(nm.normal_x) && std::isfinite(nm.curvature) && std::isfinite((*cloud)[i].z)) {
+      usable[i] = 1;
+      indices->push_back(static_cast<pcl::index_t>(i));
+    }
+  }
+  const int min_segment = std::max(
+      10, static_cast<int>(params.min_segment_px_vga * (static_cast<double>(n) / (640.0 * 480.0))));
+  std::vector<pcl::PointIndices> clusters;
+  if (!indices->empty()) {
+    OrganizedRegionGrowing growing(width, height, usable, jump);
+    growing.setInputCloud(cloud);
+    growing.setInputNormals(normals);
+    growing.setIndices(indices);
+    growing.setSearchMethod(std::make_shared<NoSearch>());
+    growing.setNumberOfNeighbours(8);
+    growing.setMinClusterSize(min_segment);
+    growing.setMaxClusterSize(std::numeric_limits<int>::max());
+    // Every pixel of a segment within smoothness_deg of its seed's normal: in PCL's smooth
+    // mode (neighbour to neighbour) segments leak across the blurred normals of a 120° crease.
+    growing.setSmoothModeFlag(false);
+    growing.setSmoothnessThreshold(static_cast<float>(params.smoothness_deg * M_PI / 180.0));
+    growing.setCurvatureTestFlag(true);
+    growing.setCurvatureThreshold(static_cast<float>(params.curvature_threshold));
+    growing.setResidualTestFlag(false);
+    growing.extract(clusters);
+  }
+  features.segment_of_pixel.assign(n, -1);
+  for (const pcl::PointIndices& cluster : clusters) {
+    const PlaneFit fit = FitPlane(*cloud, cluster.indices);
+    const double depth_scale2 = std::max(1.0, fit.centroid.z() * fit.centroid.z());
+    if (getenv("ECG_DEBUG"))
+      fprintf(stderr, "cluster %zu rms %.4f z %.2f limit %.4f\n", cluster.indices.size(), fit.rms,
+              fit.centroid.z(), params.max_plane_rms_at_1m_m * depth_scale2);
+    if (fit.rms > params.max_plane_rms_at_1m_m * depth_scale2) continue;
+    PlanarSegment segment;
+    segment.id = static_cast<int>(features.segments.size());
+    segment.normal_C = fit.normal;
+    segment.offset_m = fit.offset;
+    segment.centroid_C = fit.centroid;
+    segment.pixel_count = static_cast<int>(cluster.indices.size());
+    segment.rms_m = fit.rms;
+    for (pcl::index_t i : cluster.indices)
+      features.segment_of_pixel[static_cast<size_t>(i)] = segment.id;
+    features.segments.push_back(segment);
+  }
+  features.segmentation_s = Seconds(t0);
+
+  // 4. PCL's organized edges: NaN boundaries, occluding and occluded pixels.
+  t0 = std::chrono::steady_clock::now();
+  features.pixel_edges.assign(n, static_cast<std::uint8_t>(PixelEdge::kNone));
+  {
+    pcl::OrganizedEdgeBase<pcl::PointXYZ, pcl::Label> edges;
+    edges.setInputCloud(cloud);
+    edges.setDepthDisconThreshold(static_cast<float>(jump));
+    edges.setMaxSearchNeighbors(Scaled(50, width));
+    edges.setEdgeType(edges.EDGELABEL_NAN_BOUNDARY | edges.EDGELABEL_OCCLUDING |
+                      edges.EDGELABEL_OCCLUDED);
+    pcl::PointCloud<pcl::Label> labels;
+    std::vector<pcl::PointIndices> label_indices;
+    edges.compute(labels, label_indices);
+    const PixelEdge kinds[] = {PixelEdge::kNanBoundary, PixelEdge::kOccluding,
+                               PixelEdge::kOccluded};
+    for (size_t kind = 0; kind < 3 && kind < label_indices.size(); ++kind) {
+      for (pcl::index_t i : label_indices[kind].indices) {
+        features.pixel_edges[static_cast<size_t>(i)] = static_cast<std::uint8_t>(kinds[kind]);
+      }
+    }
+  }
+
+  // 5. Creases from the label image. Pixel pairs of two segments at most `band` apart along a
+  // row or a column vote for an edge when each point lies near the other's plane and nothing
+  // between them is missing data or the far side of a depth jump.
+  const int band = Scaled(params.crease_band_px_vga, width);
+  const int min_votes =
+      std::max(4, static_cast<int>(params.min_crease_px_vga * static_cast<double>(width) / 640.0));
+  struct Votes {
+    int count = 0;
+    int shadow = 0;
+    int jump = 0;
+    Eigen::Vector3d sum_a = Eigen::Vector3d::Zero();
+    Eigen::Vector3d sum_b = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Vector3d> midpoints;
+  };
+  std::map<std::pair<int, int>, Votes> votes;
+  auto blocked = [&](size_t from, size_t step, int count) {
+    for (int m = 1; m < count; ++m) {
+      const size_t j = from + step * static_cast<size_t>(m);
+      const auto e = static_cast<PixelEdge>(features.pixel_edges[j]);
+      if (std::isnan(z[j]) || e == PixelEdge::kOccluded || e == PixelEdge::kNanBoundary) {
+        return true;
+      }
+    }
+    return false;
+  };
+  auto vote = [&](size_t i, size_t step, int max_steps) {
+    const int a = features.segment_of_pixel[i];
+    if (a < 0) return;
+    for (int m = 1; m <= max_steps; ++m) {
+      const size_t j = i + step * static_cast<size_t>(m);
+      const int b = features.segment_of_pixel[j];
+      if (b == a) return;  // still inside a: the boundary is further on
+      if (b < 0) continue;
+      const PlanarSegment& A = features.segments[static_cast<size_t>(a)];
+      const PlanarSegment& B = features.segments[static_cast<size_t>(b)];
+      const Eigen::Vector3d p = features.points_C[i].cast<double>();
+      const Eigen::Vector3d q = features.points_C[j].cast<double>();
+      const auto key = std::minmax(a, b);
+      Votes& v = votes[{key.first, key.second}];
+      if (blocked(i, step, m)) {
+        ++v.shadow;
+        return;
+      }
+      const double tolerance = params.crease_plane_distance_m * std::max(1.0, p.z());
+      if (std::abs(B.normal_C.dot(p) + B.offset_m) > tolerance ||
+          std::abs(A.normal_C.dot(q) + A.offset_m) > tolerance) {
+        ++v.jump;
+        return;
+      }
+      ++v.count;
+      (a == key.first ? v.sum_a : v.sum_b) += p;
+      (a == key.first ? v.sum_b : v.sum_a) += q;
+      v.midpoints.push_back(0.5 * (p + q));
+      return;
+    }
+  };
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const size_t i = static_cast<size_t>(v) * width + u;
+      vote(i, 1, std::min(band, width - 1 - u));
+      vote(i, static_cast<size_t>(width), std::min(band, height - 1 - v));
+    }
+  }
+  for (auto& [key, v] : votes) {
+    const PlanarSegment& A = features.segments[static_cast<size_t>(key.first)];
+    const PlanarSegment& B = features.segments[static_cast<size_t>(key.second)];
+    const Eigen::Vector3d cross = A.normal_C.cross(B.normal_C);
+    if (v.count < min_votes || cross.norm() < std::sin(5.0 * M_PI / 180.0)) {
+      if (v.shadow >= min_votes && v.shadow > v.count) {
+        RejectedEdge r;
+        r.segment = key.first;
+        r.reason = RejectedEdgeReason::kShadow;
+        r.pixel_count = v.shadow;
+        features.rejected_edges.push_back(r);
+      } else if (v.jump >= min_votes && v.jump > v.count) {
+        RejectedEdge r;
+        r.segment = key.first;
+        r.reason = RejectedEdgeReason::kDepthDiscontinuity;
+        r.pixel_count = v.jump;
+        features.rejected_edges.push_back(r);
+      }
+      continue;
+    }
+    // The planes' intersection line, clipped to the voting midpoints (2 % trimmed).
+    const Eigen::Vector3d d = cross.normalized();
+    Eigen::Matrix3d N;
+    N.row(0) = A.normal_C;
+    N.row(1) = B.normal_C;
+    N.row(2) = d;
+    const Eigen::Vector3d origin =
+        N.partialPivLu().solve(Eigen::Vector3d(-A.offset_m, -B.offset_m, d.dot(A.centroid_C)));
+    std::vector<double> s;
+    s.reserve(v.midpoints.size());
+    for (const Eigen::Vector3d& m : v.midpoints) s.push_back((m - origin).dot(d));
+    std::sort(s.begin(), s.end());
+    const size_t trim = s.size() / 50;
+    const double s0 = s[trim];
+    const double s1 = s[s.size() - 1 - trim];
+    if (s1 - s0 < params.min_edge_length_m) continue;
+    SceneEdge edge;
+    edge.segment_a = key.first;
+    edge.segment_b = key.second;
+    const Eigen::Vector3d c_a = v.sum_a / v.count;
+    const Eigen::Vector3d c_b = v.sum_b / v.count;
+    // Across the crease: convex iff b's side lies behind a's surface.
+    edge.kind = (c_b - c_a).dot(A.normal_C) < 0.0 ? EdgeKind::kConvex : EdgeKind::kConcave;
+    edge.dihedral_rad = M_PI - std::acos(std::clamp(A.normal_C.dot(B.normal_C), -1.0, 1.0));
+    edge.p0_C = origin + s0 * d;
+    edge.p1_C = origin + s1 * d;
+    edge.support_pixels = v.count;
+    features.edges.push_back(edge);
+  }
+  features.edges_s = Seconds(t0);
+  return features;
+}
+
+}  // namespace ecgrasp::perception
