@@ -16,6 +16,7 @@ add_library(ecgrasp
   io/png_image.cc
   perception/depth_image.cc
   perception/extract_features.cc
+  perception/organized.cc
   planning/ece_graph.cc
   planning/find_plans.cc
   planning/planner.cc

@@ -18,6 +18,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "ecgrasp/core/check.h"
+#include "organized.h"
 
 namespace ecgrasp::perception {
 namespace {
@@ -121,6 +122,7 @@ struct PlaneFit {
   double offset;
   Eigen::Vector3d centroid;
   double rms;
+  double thinnest_m;  // standard deviation along the thinner in-plane axis
 };
 
 PlaneFit FitPlane(const Cloud& cloud, const pcl::Indices& indices) {
@@ -136,7 +138,8 @@ PlaneFit FitPlane(const Cloud& cloud, const pcl::Indices& indices) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
   Eigen::Vector3d n = solver.eigenvectors().col(0);
   if (n.dot(mean) > 0.0) n = -n;  // toward the camera at the origin of C
-  return {n, -n.dot(mean), mean, std::sqrt(std::max(0.0, solver.eigenvalues()[0]))};
+  return {n, -n.dot(mean), mean, std::sqrt(std::max(0.0, solver.eigenvalues()[0])),
+          std::sqrt(std::max(0.0, solver.eigenvalues()[1]))};
 }
 
 }  // namespace
@@ -183,69 +186,86 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   }
   features.hole_fill_s = Seconds(t0);
 
-  // 2. Normals.
-  t0 = std::chrono::steady_clock::now();
-  auto normals = std::make_shared<Normals>();
-  pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
-  estimator.setNormalEstimationMethod(estimator.COVARIANCE_MATRIX);
-  estimator.setBorderPolicy(estimator.BORDER_POLICY_MIRROR);
-  estimator.setMaxDepthChangeFactor(static_cast<float>(jump));
-  estimator.setNormalSmoothingSize(
-      static_cast<float>(params.normal_smoothing_px_vga * width / 640.0));
-  estimator.setInputCloud(cloud);
-  estimator.compute(*normals);
-  features.normals_s = Seconds(t0);
-
-  // 3. Region growing on pixels with finite normals and curvature.
-  t0 = std::chrono::steady_clock::now();
-  std::vector<char> usable(n, 0);
-  auto indices = std::make_shared<pcl::Indices>();
-  indices->reserve(n);
-  for (size_t i = 0; i < n; ++i) {
-    const pcl::Normal& nm = (*normals)[i];
-    if (std::isfinite(nm.normal_x) && std::isfinite(nm.curvature) && std::isfinite((*cloud)[i].z)) {
-      usable[i] = 1;
-      indices->push_back(static_cast<pcl::index_t>(i));
-    }
-  }
+  // 2.–3. Normals and region growing over pixels with finite normals and curvature.
+  const double smoothing_px = params.normal_smoothing_px_vga * width / 640.0;
   const int min_segment = std::max(
       10, static_cast<int>(params.min_segment_px_vga * (static_cast<double>(n) / (640.0 * 480.0))));
-  std::vector<pcl::PointIndices> clusters;
-  if (!indices->empty()) {
-    OrganizedRegionGrowing growing(width, height, usable, jump);
-    growing.setInputCloud(cloud);
-    growing.setInputNormals(normals);
-    growing.setIndices(indices);
-    growing.setSearchMethod(std::make_shared<NoSearch>());
-    growing.setNumberOfNeighbours(8);
-    growing.setMinClusterSize(min_segment);
-    growing.setMaxClusterSize(std::numeric_limits<int>::max());
-    // Every pixel of a segment within smoothness_deg of its seed's normal: in PCL's smooth
-    // mode (neighbour to neighbour) segments leak across the blurred normals of a 120° crease.
-    growing.setSmoothModeFlag(false);
-    growing.setSmoothnessThreshold(static_cast<float>(params.smoothness_deg * M_PI / 180.0));
-    growing.setCurvatureTestFlag(true);
-    growing.setCurvatureThreshold(static_cast<float>(params.curvature_threshold));
-    growing.setResidualTestFlag(false);
-    growing.extract(clusters);
+  std::vector<pcl::Indices> clusters;
+  if (params.backend == PerceptionParams::Backend::kOrganized) {
+    t0 = std::chrono::steady_clock::now();
+    const internal::OrganizedNormals normals = internal::ComputeOrganizedNormals(
+        features.points_C, width, height,
+        std::max(1, static_cast<int>(std::lround(smoothing_px / 2))), jump);
+    features.normals_s = Seconds(t0);
+    t0 = std::chrono::steady_clock::now();
+    int count = 0;
+    const std::vector<std::int32_t> labels = internal::GrowOrganizedRegions(
+        features.points_C, normals, width, height, jump, params.smoothness_deg * M_PI / 180.0,
+        params.curvature_threshold, params.max_seed_plane_distance_at_1m_m, min_segment, &count);
+    clusters.resize(static_cast<size_t>(count));
+    for (size_t i = 0; i < n; ++i) {
+      if (labels[i] >= 0)
+        clusters[static_cast<size_t>(labels[i])].push_back(static_cast<pcl::index_t>(i));
+    }
+  } else {
+    t0 = std::chrono::steady_clock::now();
+    auto normals = std::make_shared<Normals>();
+    pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
+    estimator.setNormalEstimationMethod(estimator.COVARIANCE_MATRIX);
+    estimator.setBorderPolicy(estimator.BORDER_POLICY_MIRROR);
+    estimator.setMaxDepthChangeFactor(static_cast<float>(jump));
+    estimator.setNormalSmoothingSize(static_cast<float>(smoothing_px));
+    estimator.setInputCloud(cloud);
+    estimator.compute(*normals);
+    features.normals_s = Seconds(t0);
+    t0 = std::chrono::steady_clock::now();
+    std::vector<char> usable(n, 0);
+    auto indices = std::make_shared<pcl::Indices>();
+    indices->reserve(n);
+    for (size_t i = 0; i < n; ++i) {
+      const pcl::Normal& nm = (*normals)[i];
+      if (std::isfinite(nm.normal_x) && std::isfinite(nm.curvature) &&
+          std::isfinite((*cloud)[i].z)) {
+        usable[i] = 1;
+        indices->push_back(static_cast<pcl::index_t>(i));
+      }
+    }
+    if (!indices->empty()) {
+      OrganizedRegionGrowing growing(width, height, usable, jump);
+      growing.setInputCloud(cloud);
+      growing.setInputNormals(normals);
+      growing.setIndices(indices);
+      growing.setSearchMethod(std::make_shared<NoSearch>());
+      growing.setNumberOfNeighbours(8);
+      growing.setMinClusterSize(min_segment);
+      growing.setMaxClusterSize(std::numeric_limits<int>::max());
+      // Every pixel of a segment within smoothness_deg of its seed's normal: in PCL's smooth
+      // mode (neighbour to neighbour) segments leak across the blurred normals of a 120° crease.
+      growing.setSmoothModeFlag(false);
+      growing.setSmoothnessThreshold(static_cast<float>(params.smoothness_deg * M_PI / 180.0));
+      growing.setCurvatureTestFlag(true);
+      growing.setCurvatureThreshold(static_cast<float>(params.curvature_threshold));
+      growing.setResidualTestFlag(false);
+      std::vector<pcl::PointIndices> pcl_clusters;
+      growing.extract(pcl_clusters);
+      for (pcl::PointIndices& c : pcl_clusters) clusters.push_back(std::move(c.indices));
+    }
   }
   features.segment_of_pixel.assign(n, -1);
-  for (const pcl::PointIndices& cluster : clusters) {
-    const PlaneFit fit = FitPlane(*cloud, cluster.indices);
+  const double min_width_px = params.min_segment_width_px_vga * width / 640.0;
+  for (const pcl::Indices& cluster : clusters) {
+    const PlaneFit fit = FitPlane(*cloud, cluster);
     const double depth_scale2 = std::max(1.0, fit.centroid.z() * fit.centroid.z());
-    if (getenv("ECG_DEBUG"))
-      fprintf(stderr, "cluster %zu rms %.4f z %.2f limit %.4f\n", cluster.indices.size(), fit.rms,
-              fit.centroid.z(), params.max_plane_rms_at_1m_m * depth_scale2);
     if (fit.rms > params.max_plane_rms_at_1m_m * depth_scale2) continue;
+    if (2.0 * fit.thinnest_m * k.fx / fit.centroid.z() < min_width_px) continue;
     PlanarSegment segment;
     segment.id = static_cast<int>(features.segments.size());
     segment.normal_C = fit.normal;
     segment.offset_m = fit.offset;
     segment.centroid_C = fit.centroid;
-    segment.pixel_count = static_cast<int>(cluster.indices.size());
+    segment.pixel_count = static_cast<int>(cluster.size());
     segment.rms_m = fit.rms;
-    for (pcl::index_t i : cluster.indices)
-      features.segment_of_pixel[static_cast<size_t>(i)] = segment.id;
+    for (pcl::index_t i : cluster) features.segment_of_pixel[static_cast<size_t>(i)] = segment.id;
     features.segments.push_back(segment);
   }
   features.segmentation_s = Seconds(t0);

@@ -5,6 +5,12 @@ namespace ecgrasp::perception {
 /// Parameters of the perception pipeline. Pixel sizes are given for a 640-pixel-wide image
 /// and scaled with the image width (a QVGA frame uses half of each).
 struct PerceptionParams {
+  /// kOrganized: ecgrasp's own integral-image normals and region growing on the organized
+  /// grid (the default: the same quantities as PCL's, several times faster). kPcl:
+  /// pcl::IntegralImageNormalEstimation (covariance) and pcl::RegionGrowing, kept as the
+  /// reference the organized backend is tested against.
+  enum class Backend { kOrganized, kPcl };
+  Backend backend = Backend::kOrganized;
   /// Invalid runs at most this long (in a row or a column) between two valid pixels of
   /// similar depth are filled by linear interpolation before normals [px at VGA].
   int hole_fill_max_px_vga = 4;
@@ -21,6 +27,12 @@ struct PerceptionParams {
   /// Smallest planar segment [px at VGA] and the largest RMS distance of its pixels from its
   /// fitted plane [m] at 1 m depth (scaled with depth squared, as sensor noise is).
   int min_segment_px_vga = 600;
+  /// Segments narrower than this in their thinnest in-plane direction (2σ of their pixels,
+  /// expressed in pixels at their depth) are the blurred band of a crease, not a surface.
+  double min_segment_width_px_vga = 12.0;
+  /// Region growing (organized backend): largest distance of a pixel from its seed's tangent
+  /// plane [m] at 1 m depth, scaled with depth squared.
+  double max_seed_plane_distance_at_1m_m = 0.03;
   double max_plane_rms_at_1m_m = 0.012;
   /// Creases between two segments: pixels of both within this image distance of each other
   /// [px at VGA], each within crease_plane_distance of the other's plane [m], and at least

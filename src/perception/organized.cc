@@ -1,0 +1,218 @@
+#include "organized.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ecgrasp::perception::internal {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+bool Valid(const Eigen::Vector3f& p) { return std::isfinite(p.z()); }
+
+}  // namespace
+
+OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& points, int width,
+                                         int height, int radius_px, double jump_factor) {
+  const size_t n = points.size();
+  OrganizedNormals out;
+  out.normal.assign(n, Eigen::Vector3f::Constant(kNaN));
+  out.curvature.assign(n, kNaN);
+
+  // Chessboard distance (px) to the nearest discontinuity or invalid pixel, two passes.
+  const int big = std::numeric_limits<int>::max() / 4;
+  std::vector<int> distance(n, big);
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const size_t i = static_cast<size_t>(v) * width + u;
+      if (!Valid(points[i])) {
+        distance[i] = 0;
+        continue;
+      }
+      const float z = points[i].z();
+      const float limit = static_cast<float>(jump_factor) * z;
+      auto jumps = [&](int du, int dv) {
+        const int uu = u + du;
+        const int vv = v + dv;
+        if (uu < 0 || vv < 0 || uu >= width || vv >= height) return false;
+        const Eigen::Vector3f& q = points[static_cast<size_t>(vv) * width + uu];
+        return !Valid(q) || std::abs(q.z() - z) > limit;
+      };
+      if (jumps(1, 0) || jumps(-1, 0) || jumps(0, 1) || jumps(0, -1)) distance[i] = 1;
+    }
+  }
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const size_t i = static_cast<size_t>(v) * width + u;
+      if (u > 0) distance[i] = std::min(distance[i], distance[i - 1] + 1);
+      if (v > 0) distance[i] = std::min(distance[i], distance[i - width] + 1);
+      if (u > 0 && v > 0) distance[i] = std::min(distance[i], distance[i - width - 1] + 1);
+      if (u + 1 < width && v > 0) distance[i] = std::min(distance[i], distance[i - width + 1] + 1);
+    }
+  }
+  for (int v = height - 1; v >= 0; --v) {
+    for (int u = width - 1; u >= 0; --u) {
+      const size_t i = static_cast<size_t>(v) * width + u;
+      if (u + 1 < width) distance[i] = std::min(distance[i], distance[i + 1] + 1);
+      if (v + 1 < height) distance[i] = std::min(distance[i], distance[i + width] + 1);
+      if (u + 1 < width && v + 1 < height) {
+        distance[i] = std::min(distance[i], distance[i + width + 1] + 1);
+      }
+      if (u > 0 && v + 1 < height) distance[i] = std::min(distance[i], distance[i + width - 1] + 1);
+    }
+  }
+
+  // Integral images (width+1)×(height+1) of 1, x, y, z, xx, xy, xz, yy, yz, zz over valid pixels.
+  constexpr int kChannels = 10;
+  const size_t iw = static_cast<size_t>(width) + 1;
+  std::vector<double> integral(iw * (static_cast<size_t>(height) + 1) * kChannels, 0.0);
+  auto cell = [&](size_t row, size_t col) { return &integral[(row * iw + col) * kChannels]; };
+  for (int v = 0; v < height; ++v) {
+    double row_sum[kChannels] = {0};
+    for (int u = 0; u < width; ++u) {
+      const Eigen::Vector3f& p = points[static_cast<size_t>(v) * width + u];
+      if (Valid(p)) {
+        const double x = p.x(), y = p.y(), z = p.z();
+        const double values[kChannels] = {1, x, y, z, x * x, x * y, x * z, y * y, y * z, z * z};
+        for (int c = 0; c < kChannels; ++c) row_sum[c] += values[c];
+      }
+      const double* above = cell(static_cast<size_t>(v), static_cast<size_t>(u) + 1);
+      double* here = cell(static_cast<size_t>(v) + 1, static_cast<size_t>(u) + 1);
+      for (int c = 0; c < kChannels; ++c) here[c] = above[c] + row_sum[c];
+    }
+  }
+
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const size_t i = static_cast<size_t>(v) * width + u;
+      const int r = std::min(radius_px, distance[i] - 1);
+      if (r < 1) continue;
+      const size_t u0 = static_cast<size_t>(std::max(0, u - r));
+      const size_t v0 = static_cast<size_t>(std::max(0, v - r));
+      const size_t u1 = static_cast<size_t>(std::min(width - 1, u + r)) + 1;
+      const size_t v1 = static_cast<size_t>(std::min(height - 1, v + r)) + 1;
+      const double* a = cell(v0, u0);
+      const double* b = cell(v0, u1);
+      const double* c = cell(v1, u0);
+      const double* d = cell(v1, u1);
+      double s[kChannels];
+      for (int k = 0; k < kChannels; ++k) s[k] = d[k] - b[k] - c[k] + a[k];
+      const double count = s[0];
+      if (count < 5) continue;
+      const Eigen::Vector3d mean(s[1] / count, s[2] / count, s[3] / count);
+      Eigen::Matrix3d C;
+      C(0, 0) = s[4] / count - mean.x() * mean.x();
+      C(0, 1) = C(1, 0) = s[5] / count - mean.x() * mean.y();
+      C(0, 2) = C(2, 0) = s[6] / count - mean.x() * mean.z();
+      C(1, 1) = s[7] / count - mean.y() * mean.y();
+      C(1, 2) = C(2, 1) = s[8] / count - mean.y() * mean.z();
+      C(2, 2) = s[9] / count - mean.z() * mean.z();
+      const Eigen::Vector3d c01 = C.row(0).cross(C.row(1));
+      const Eigen::Vector3d c02 = C.row(0).cross(C.row(2));
+      const Eigen::Vector3d c12 = C.row(1).cross(C.row(2));
+      const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
+      Eigen::Vector3d normal = n01 >= n02 && n01 >= n12 ? c01 : (n02 >= n12 ? c02 : c12);
+      const double length = normal.norm();
+      const double trace = C.trace();
+      if (!(length > 0.0) || !(trace > 0.0)) continue;
+      normal /= length;
+      if (normal.dot(points[i].cast<double>()) > 0.0) normal = -normal;  // toward the camera
+      out.normal[i] = normal.cast<float>();
+      out.curvature[i] = static_cast<float>(std::max(0.0, normal.dot(C * normal)) / trace);
+    }
+  }
+  return out;
+}
+
+std::vector<std::int32_t> GrowOrganizedRegions(const std::vector<Eigen::Vector3f>& points,
+                                               const OrganizedNormals& normals, int width,
+                                               int height, double jump_factor, double max_angle_rad,
+                                               double max_curvature,
+                                               double max_plane_distance_at_1m_m, int min_size,
+                                               int* segment_count) {
+  const size_t n = points.size();
+  std::vector<std::int32_t> label(n, -1);
+  // Seeds in increasing curvature, by a counting sort on quantised curvature.
+  constexpr int kBins = 1024;
+  std::vector<int> bin_start(kBins + 1, 0);
+  auto bin_of = [&](float curvature) {
+    return std::min(kBins - 1, static_cast<int>(curvature / max_curvature * (kBins - 1)));
+  };
+  for (size_t i = 0; i < n; ++i) {
+    if (std::isfinite(normals.curvature[i]) && normals.curvature[i] <= max_curvature) {
+      ++bin_start[static_cast<size_t>(bin_of(normals.curvature[i])) + 1];
+    }
+  }
+  for (int b = 0; b < kBins; ++b) bin_start[b + 1] += bin_start[b];
+  std::vector<int> seeds(static_cast<size_t>(bin_start[kBins]));
+  std::vector<int> fill(bin_start.begin(), bin_start.end() - 1);
+  for (size_t i = 0; i < n; ++i) {
+    if (std::isfinite(normals.curvature[i]) && normals.curvature[i] <= max_curvature) {
+      seeds[static_cast<size_t>(fill[static_cast<size_t>(bin_of(normals.curvature[i]))]++)] =
+          static_cast<int>(i);
+    }
+  }
+
+  const float cos_max = static_cast<float>(std::cos(max_angle_rad));
+  std::vector<int> queue;
+  std::vector<int> members;
+  int next_id = 0;
+  const int du[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  const int dv[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  for (int seed : seeds) {
+    if (label[static_cast<size_t>(seed)] != -1) continue;
+    const Eigen::Vector3f seed_normal = normals.normal[static_cast<size_t>(seed)];
+    const Eigen::Vector3f seed_point = points[static_cast<size_t>(seed)];
+    const int id = next_id++;
+    members.clear();
+    queue.clear();
+    queue.push_back(seed);
+    label[static_cast<size_t>(seed)] = id;
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const int i = queue[head];
+      members.push_back(i);
+      const Eigen::Vector3f& p = points[static_cast<size_t>(i)];
+      const int u = i % width;
+      const int v = i / width;
+      for (int k = 0; k < 8; ++k) {
+        const int uu = u + du[k];
+        const int vv = v + dv[k];
+        if (uu < 0 || vv < 0 || uu >= width || vv >= height) continue;
+        const int j = vv * width + uu;
+        if (label[static_cast<size_t>(j)] != -1) continue;
+        const Eigen::Vector3f& nj = normals.normal[static_cast<size_t>(j)];
+        const Eigen::Vector3f& q = points[static_cast<size_t>(j)];
+        if (!std::isfinite(nj.x()) || std::abs(q.z() - p.z()) > jump_factor * p.z()) continue;
+        if (nj.dot(seed_normal) < cos_max) continue;
+        const double allowed = max_plane_distance_at_1m_m * std::max(1.0f, q.z() * q.z());
+        if (std::abs(seed_normal.dot(q - seed_point)) > allowed) continue;
+        label[static_cast<size_t>(j)] = id;
+        if (normals.curvature[static_cast<size_t>(j)] <= max_curvature) {
+          queue.push_back(j);
+        } else {
+          members.push_back(j);  // joins, but does not grow the region
+        }
+      }
+    }
+    if (static_cast<int>(members.size()) < min_size) {
+      for (int i : members) label[static_cast<size_t>(i)] = -2;  // too small: never again
+    }
+  }
+  // Compact ids of the kept segments.
+  std::vector<std::int32_t> remap(static_cast<size_t>(next_id), -1);
+  int kept = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (label[i] < 0) {
+      label[i] = -1;
+      continue;
+    }
+    std::int32_t& id = remap[static_cast<size_t>(label[i])];
+    if (id == -1) id = kept++;
+    label[i] = id;
+  }
+  *segment_count = kept;
+  return label;
+}
+
+}  // namespace ecgrasp::perception::internal

@@ -1,0 +1,42 @@
+#pragma once
+
+// Internal: normals and region growing that read the organized grid directly (no search
+// structure, no per-point allocation). Same quantities as PCL's covariance-method
+// IntegralImageNormalEstimation and RegionGrowing (non-smooth mode), at a fraction of the cost.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace ecgrasp::perception::internal {
+
+/// Per pixel: unit normal toward the camera (NaN if none) and curvature λ0/(λ0+λ1+λ2).
+struct OrganizedNormals {
+  std::vector<Eigen::Vector3f> normal;
+  std::vector<float> curvature;
+};
+
+/// Covariance of the valid points in a (2r+1)² window around each pixel, from integral
+/// images; the window shrinks so that it never crosses a depth discontinuity
+/// (|Δz| > jump_factor·z between 4-neighbours) or an invalid pixel, and pixels closer than one
+/// pixel to one get no normal. The normal is the covariance's null direction, taken as the
+/// longest cross product of two of its rows (its adjugate), and the curvature its Rayleigh
+/// quotient over the trace.
+OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& points, int width,
+                                         int height, int radius_px, double jump_factor);
+
+/// Region growing over the 8-neighbourhood: seeds in increasing curvature; a neighbour joins
+/// when its depth does not jump, its normal is within max_angle of the seed's and it is within
+/// max_plane_distance of the seed's tangent plane; it grows the region further only if its
+/// curvature is at most max_curvature. Returns a segment id per pixel (−1 none) for segments of
+/// at least min_size pixels, ids 0, 1, … in row-major order of their first pixel.
+std::vector<std::int32_t> GrowOrganizedRegions(const std::vector<Eigen::Vector3f>& points,
+                                               const OrganizedNormals& normals, int width,
+                                               int height, double jump_factor, double max_angle_rad,
+                                               double max_curvature,
+                                               double max_plane_distance_at_1m_m, int min_size,
+                                               int* segment_count);
+
+}  // namespace ecgrasp::perception::internal
