@@ -56,18 +56,30 @@ bool Matches(const SceneEdge& e, const Eigen::Isometry3d& X_WC, const scene::Gro
   return s1 > 0.0 && s0 < (g.p1_W - g.p0_W).norm();
 }
 
-// The creases perception is expected to find: both faces seen, each by at least three times
-// the smallest segment (PerceptionParams::min_segment_px_vga, scaled to the image), and at
-// least 10 cm of the crease visible. Thinner faces (a 5 cm table top seen edge-on from 1.5 m
-// is ~9 px tall at QVGA) are below what a 10 px normal window can segment.
-std::vector<scene::GroundTruthEdge> Detectable(const scene::GroundTruth& truth, int pixels) {
-  const int min_face_px = 3 * PerceptionParams().min_segment_px_vga * pixels / (640 * 480);
+// The creases perception is expected to find: both faces seen, at least 10 cm of the crease
+// visible, and each face at least two normal windows (PerceptionParams::normal_smoothing_px,
+// scaled to the image) wide across the crease in the image, estimated as its visible pixels
+// over the crease's projected length. Narrower faces (the 2 cm front of a shelf board is ~5 px
+// tall at QVGA from 1.2 m) are below what the normal window can resolve.
+std::vector<scene::GroundTruthEdge> Detectable(const scene::GroundTruth& truth,
+                                               const scene::RenderedFrame& frame) {
+  const double min_width_px =
+      2.0 * PerceptionParams().normal_smoothing_px_vga * frame.width() / 640.0;
   std::map<int, int> face_pixels;
   for (const scene::GroundTruthFace& f : truth.faces) face_pixels[f.face] = f.visible_pixels;
+  const Eigen::Isometry3d X_CW = frame.X_WC.inverse();
   std::vector<scene::GroundTruthEdge> edges;
   for (const scene::GroundTruthEdge& g : truth.edges) {
-    if (g.both_faces_front_facing && g.visible_length_m >= 0.10 &&
-        face_pixels[g.face_a] >= min_face_px && face_pixels[g.face_b] >= min_face_px) {
+    if (!g.both_faces_front_facing || g.visible_length_m < 0.10) continue;
+    double length_px = 0.0;
+    for (const auto& [a, b] : g.visible_segments_W) {
+      const auto pa = frame.intrinsics.Project(X_CW * a);
+      const auto pb = frame.intrinsics.Project(X_CW * b);
+      if (pa && pb) length_px += (*pa - *pb).norm();
+    }
+    if (length_px <= 0.0) continue;
+    if (face_pixels[g.face_a] / length_px >= min_width_px &&
+        face_pixels[g.face_b] / length_px >= min_width_px) {
       edges.push_back(g);
     }
   }
@@ -77,7 +89,7 @@ std::vector<scene::GroundTruthEdge> Detectable(const scene::GroundTruth& truth, 
 TEST(ExtractFeaturesTest, TableWallFindsTheConcaveEdgeWithin2cmAnd5Degrees) {
   const Case c = RenderAndPerceive("table_wall");
   std::vector<scene::GroundTruthEdge> truth;
-  for (const scene::GroundTruthEdge& g : Detectable(c.truth, c.frame.width() * c.frame.height())) {
+  for (const scene::GroundTruthEdge& g : Detectable(c.truth, c.frame)) {
     if (g.type == EdgeType::kConcave && !g.involves_object &&
         std::abs(g.dihedral_rad - M_PI / 2) < 0.01 && g.visible_length_m > 0.5) {
       truth.push_back(g);
@@ -111,8 +123,7 @@ TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
   for (const char* name :
        {"banana", "table_open", "table_wall", "wall_120", "table_edge", "shelf"}) {
     const Case c = RenderAndPerceive(name);
-    const std::vector<scene::GroundTruthEdge> truth =
-        Detectable(c.truth, c.frame.width() * c.frame.height());
+    const std::vector<scene::GroundTruthEdge> truth = Detectable(c.truth, c.frame);
     for (const SceneEdge& e : c.features.edges) {
       ++detections;
       bool matched = false;
@@ -125,7 +136,8 @@ TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
                     e.kind == EdgeKind::kConvex ? "convex" : "concave", e.dihedral_rad * 180 / M_PI,
                     e.support_pixels);
       }
-      // Shadow edges: the edge's points must not project onto occluded/shadow pixels.
+      // Shadow edges: no point of the edge may lie on the far (occluded) side of a depth jump,
+      // i.e. project onto an occluded pixel and lie on the surface seen there.
       for (int s = 0; s <= 10; ++s) {
         const Eigen::Vector3d p = e.p0_C + (e.p1_C - e.p0_C) * (s / 10.0);
         const auto uv = c.frame.intrinsics.Project(p);
@@ -133,9 +145,12 @@ TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
         const int u = static_cast<int>(std::lround((*uv)[0]));
         const int v = static_cast<int>(std::lround((*uv)[1]));
         if (u < 0 || v < 0 || u >= c.frame.width() || v >= c.frame.height()) continue;
-        const auto b = static_cast<scene::PixelBoundary>(
-            c.frame.boundaries[static_cast<size_t>(v) * c.frame.width() + u]);
-        EXPECT_NE(b, scene::PixelBoundary::kOccluded) << name;
+        const size_t i = static_cast<size_t>(v) * c.frame.width() + u;
+        const auto b = static_cast<scene::PixelBoundary>(c.frame.boundaries[i]);
+        const bool on_far_surface = std::abs(c.frame.true_depth_m[i] - p.z()) < 0.03 * p.z();
+        EXPECT_FALSE(b == scene::PixelBoundary::kOccluded && on_far_surface)
+            << name << ": an edge on the occluded side of a depth jump, segment_b " << e.segment_b
+            << " kind " << static_cast<int>(e.kind) << " sample " << s;
       }
     }
     for (const scene::GroundTruthEdge& g : truth) {

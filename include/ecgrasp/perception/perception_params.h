@@ -41,6 +41,15 @@ struct PerceptionParams {
   double crease_plane_distance_m = 0.02;
   int min_crease_px_vga = 40;
   double min_edge_length_m = 0.05;
+  /// An edge whose votes leave a gap longer than this [px at VGA, at the edge's depth] is
+  /// split there (an edge seen on both sides of an occluder is two edges).
+  double max_edge_gap_px_vga = 20.0;
+  /// One-segment boundary edges: a boundary pixel votes convex when, within the crease band
+  /// beyond it, the surface continues more than this far behind the segment's plane [m at 1 m,
+  /// scaled with depth], or the depth jumps farther. Straight runs are found by RANSAC with
+  /// this inlier distance [m at 1 m, scaled with depth] and need min_crease_px votes.
+  double boundary_behind_plane_at_1m_m = 0.01;
+  double boundary_line_tolerance_at_1m_m = 0.008;
 };
 
 }  // namespace ecgrasp::perception

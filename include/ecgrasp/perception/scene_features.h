@@ -22,17 +22,23 @@ struct PlanarSegment {
 
 enum class EdgeKind { kConvex, kConcave };
 
-/// A crease between two planar segments, in the camera frame C.
+/// A convex or concave edge of the environment, in the camera frame C: a crease between two
+/// planar segments, or (segment_b = −1) a straight boundary of one segment where its surface
+/// visibly ends: it bends away behind its plane, or it is the near side of a depth jump.
 struct SceneEdge {
   int segment_a = 0;
-  int segment_b = 0;
+  int segment_b = -1;
   EdgeKind kind = EdgeKind::kConvex;
   /// π − angle between the two normals: the angle through free space for a concave edge, and
   /// through the material for a convex one (90° for a wall on a table and for a table edge).
+  /// For a one-segment boundary edge, the angle of the continuing surface when it is seen, and
+  /// π/2 at a depth jump (the other face is not seen).
   double dihedral_rad = 0.0;
   Eigen::Vector3d p0_C = Eigen::Vector3d::Zero();  ///< on the planes' intersection line
   Eigen::Vector3d p1_C = Eigen::Vector3d::Zero();
-  int support_pixels = 0;  ///< pixel pairs that voted for it
+  int support_pixels = 0;  ///< pixel pairs (or boundary pixels) that voted for it
+  /// Whether this edge was found on one segment's boundary (segment_b == −1).
+  bool boundary_edge() const { return segment_b < 0; }
 };
 
 /// Why a candidate edge was not kept.
