@@ -13,4 +13,5 @@ endfunction()
 
 ecgrasp_add_app(ecgrasp-graph)
 ecgrasp_add_app(ecgrasp-render)
+ecgrasp_add_app(ecgrasp-plan)
 ecgrasp_add_app(ecgrasp-gen-scenes)

@@ -4,7 +4,16 @@ add_library(ecgrasp
   core/obb.cc
   core/orientation_set.cc
   core/so3_grid.cc
+  ece/caging.cc
   ece/ece.cc
+  ece/ece_params.cc
+  ece/edge_grasp.cc
+  ece/environment.cc
+  ece/extract_eces.cc
+  ece/positioning.cc
+  ece/sliding.cc
+  ece/surface_grasp.cc
+  ece/wall_grasp.cc
   scene/ground_truth.cc
   scene/render_outputs.cc
   scene/renderer.cc
@@ -17,6 +26,8 @@ add_library(ecgrasp
   perception/depth_image.cc
   perception/extract_features.cc
   perception/organized.cc
+  pipeline/overlay.cc
+  pipeline/plan_from_depth.cc
   planning/ece_graph.cc
   planning/find_plans.cc
   planning/planner.cc

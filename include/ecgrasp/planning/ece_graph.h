@@ -44,6 +44,8 @@ class EceGraph {
   /// that order. The result equals evaluating TransitionRule::Holds on every pair.
   /// @throws std::invalid_argument on duplicate ECE ids or ECEs on different SO(3) levels.
   explicit EceGraph(std::vector<ece::Ece> eces, const TransitionRule& rule = TransitionRule());
+  /// An empty graph.
+  EceGraph() : EceGraph(std::vector<ece::Ece>{}) {}
 
   const EceGraphType& graph() const { return graph_; }
   const TransitionRule& rule() const { return rule_; }

@@ -1,0 +1,198 @@
+// ecgrasp-plan: one depth image + camera + object box → every grasp plan that exploits the
+// environment (Eppner & Brock 2015): plans.json, a Graphviz graph, an overlay image.
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "cli.h"
+#include "ecgrasp/io/graphviz.h"
+#include "ecgrasp/io/plan_file.h"
+#include "ecgrasp/pipeline/overlay.h"
+#include "ecgrasp/pipeline/plan_from_depth.h"
+
+namespace {
+
+using ecgrasp::ece::EceKind;
+
+std::string CountByKind(const std::map<EceKind, int>& counts) {
+  std::string text;
+  for (EceKind kind : ecgrasp::ece::kAllEceKinds) {
+    const auto it = counts.find(kind);
+    if (it == counts.end()) continue;
+    text += (text.empty() ? "" : ", ") + std::string(ecgrasp::ece::ToString(kind)) + " " +
+            std::to_string(it->second);
+  }
+  return text.empty() ? "none" : text;
+}
+
+int Run(int argc, const char* const* argv) {
+  ecgrasp::cli::ArgParser args(
+      "ecgrasp-plan (SCENE_DIR | --depth D.png --camera C.json --object O.json) [options]",
+      "Plans grasps that exploit environmental constraints from one depth image: planar\n"
+      "segments and convex/concave edges (shadow edges rejected), the six EC exploitations\n"
+      "(positioning, caging, sliding, surface, wall and edge grasps), their transition graph\n"
+      "and every plan from the current hand pose to a grasp. SCENE_DIR holds depth.png,\n"
+      "camera.json and object.json (as ecgrasp-render writes them).",
+      "Frames: with pose_world_camera in camera.json everything is in that world frame;\n"
+      "otherwise gravity is taken from the support plane under the object (the summary says\n"
+      "which). Exit status: 0 on success (also with no plan: the summary says why), 2 on bad\n"
+      "arguments or input.\n\n"
+      "Example:\n"
+      "  ecgrasp-render --scene data/scenes/banana/scene.json --out build/banana\n"
+      "  ecgrasp-plan build/banana --out plans.json --overlay overlay.png --graph graph.dot");
+  args.AddOption("--depth", "FILE",
+                 "depth image: 16-bit PNG (units of depth_scale) or 32-bit float (m)");
+  args.AddOption("--camera", "FILE", "camera.json or a ROS camera_info YAML");
+  args.AddOption("--object", "FILE", "object.json: the box to grasp, camera or world frame");
+  args.AddOption("--depth-scale", "M", "metres per depth unit (default: camera.json, else 0.001)");
+  args.AddOption(
+      "--hand-pose", "FILE",
+      "current hand pose in the world frame (default: 0.3 m above the object, palm down)");
+  args.AddOption("--out", "FILE", "write plans.json");
+  args.AddOption("--overlay", "FILE", "write an overlay PNG (segments, edges, ECE boxes, plans)");
+  args.AddOption("--graph", "FILE", "write the ECE graph as Graphviz DOT");
+  args.AddOption("--params", "FILE", "parameters JSON (see --print-params)");
+  args.AddFlag("--print-params", "print the parameters in use as JSON and exit");
+  args.AddFlag("--explain",
+               "list every pair of ECEs that is not connected, with the failing terms");
+
+  std::string error;
+  if (!args.Parse(argc, argv, &error)) {
+    std::cerr << "ecgrasp-plan: " << error << "\n";
+    return 2;
+  }
+  if (args.help_requested()) {
+    std::cout << args.Help();
+    return 0;
+  }
+  ecgrasp::pipeline::PipelineParams params;
+  if (args.Has("--params")) {
+    params = ecgrasp::pipeline::ParsePipelineParams(ecgrasp::io::ReadTextFile(args.Get("--params")),
+                                                    args.Get("--params"));
+  }
+  if (args.Has("--print-params")) {
+    std::cout << ecgrasp::pipeline::FormatPipelineParams(params);
+    return 0;
+  }
+  std::string depth = args.Get("--depth");
+  std::string camera = args.Get("--camera");
+  std::string object = args.Get("--object");
+  if (args.positionals().size() == 1) {
+    const std::string dir = args.positionals()[0];
+    if (depth.empty()) depth = dir + "/depth.png";
+    if (camera.empty()) camera = dir + "/camera.json";
+    if (object.empty()) object = dir + "/object.json";
+  } else if (!args.positionals().empty() || depth.empty() || camera.empty() || object.empty()) {
+    std::cerr << "ecgrasp-plan: give SCENE_DIR, or --depth, --camera and --object (see --help)\n";
+    return 2;
+  }
+  std::optional<double> depth_scale;
+  if (args.Has("--depth-scale")) {
+    try {
+      depth_scale = std::stod(args.Get("--depth-scale"));
+    } catch (const std::exception&) {
+      std::cerr << "ecgrasp-plan: --depth-scale: expected a number, got \""
+                << args.Get("--depth-scale") << "\"\n";
+      return 2;
+    }
+  }
+  std::optional<std::string> hand_pose;
+  if (args.Has("--hand-pose")) hand_pose = args.Get("--hand-pose");
+
+  const ecgrasp::pipeline::PlanInputs inputs =
+      ecgrasp::pipeline::LoadPlanInputs(depth, camera, object, depth_scale, hand_pose);
+  const ecgrasp::pipeline::PlanResult result = ecgrasp::pipeline::PlanFromDepth(inputs, params);
+  const auto& graph = result.planner.graph;
+  const auto& f = *result.features;
+
+  int concave = 0, convex = 0;
+  for (const auto& e : f.edges)
+    (e.kind == ecgrasp::perception::EdgeKind::kConcave ? concave : convex)++;
+  std::printf(
+      "perception: %zu planar segments, %d concave + %d convex edges, %zu rejected (shadow / depth "
+      "jump)\n",
+      f.segments.size(), concave, convex, f.rejected_edges.size());
+  std::printf("frame: world from %s\n", result.environment.gravity_source.c_str());
+  std::map<EceKind, int> ece_counts;
+  for (const auto& e : result.eces) ++ece_counts[e.kind];
+  std::printf("ECEs: %zu (%s)\n", result.eces.size(), CountByKind(ece_counts).c_str());
+  std::printf("graph: %d vertices, %d edges, %zu goals, start: ", graph.num_vertices(),
+              graph.num_edges(), graph.Goals().size());
+  if (result.planner.start_vertex) {
+    const auto& s = graph.ece(*result.planner.start_vertex);
+    std::printf("ECE %d (%s)\n", s.id, std::string(ecgrasp::ece::ToString(s.kind)).c_str());
+  } else {
+    std::printf("none (%s)\n", result.planner.start_reason.c_str());
+  }
+  std::map<EceKind, int> plan_counts;
+  for (const auto& p : result.planner.search.plans) ++plan_counts[p.grasp_kind];
+  std::printf("plans: %zu (%s)%s%s\n", result.planner.search.plans.size(),
+              CountByKind(plan_counts).c_str(), result.planner.search.reason.empty() ? "" : " — ",
+              result.planner.search.reason.c_str());
+  for (size_t i = 0; i < result.planner.search.plans.size(); ++i) {
+    const auto& plan = result.planner.search.plans[i];
+    std::printf("  %zu:", i + 1);
+    for (size_t k = 0; k < plan.ece_ids.size(); ++k) {
+      const auto& e = graph.ece(*graph.VertexOfId(plan.ece_ids[k]));
+      std::printf("%s%d %s", k == 0 ? " " : " -> ", e.id,
+                  std::string(ecgrasp::ece::ToString(e.kind)).c_str());
+    }
+    std::printf("\n");
+  }
+  std::printf("time [ms]:");
+  for (const auto& [stage, seconds] : result.timings_s)
+    std::printf(" %s %.1f", stage.c_str(), 1e3 * seconds);
+  std::printf("\n");
+
+  if (args.Has("--explain")) {
+    std::printf("not connected:\n");
+    for (int i = 0; i < graph.num_vertices(); ++i) {
+      for (int j = 0; j < graph.num_vertices(); ++j) {
+        if (i == j || graph.HasEdge(i, j)) continue;
+        const auto terms = graph.rule().Explain(graph.ece(i), graph.ece(j));
+        std::printf("  %d %s -> %d %s: %s\n", graph.ece(i).id,
+                    std::string(ecgrasp::ece::ToString(graph.ece(i).kind)).c_str(), graph.ece(j).id,
+                    std::string(ecgrasp::ece::ToString(graph.ece(j).kind)).c_str(),
+                    terms.DescribeFailures().c_str());
+      }
+    }
+  }
+  if (args.Has("--out")) {
+    ecgrasp::io::PlanFile file;
+    file.frame = inputs.X_WC ? "world" : "world (gravity-aligned camera frame)";
+    file.frame = "world";
+    file.so3_level = params.eces.so3_level;
+    file.hand_pose = result.X_WH;
+    file.eces = result.eces;
+    ecgrasp::io::SetGraph(graph, result.planner.start_vertex, &file);
+    ecgrasp::io::SetPlans(result.planner.search, &file);
+    file.timings_s = result.timings_s;
+    ecgrasp::io::WritePlanFile(file, args.Get("--out"));
+    std::printf("wrote %s\n", args.Get("--out").c_str());
+  }
+  if (args.Has("--graph")) {
+    std::ofstream dot(args.Get("--graph"));
+    if (!dot) throw std::runtime_error(args.Get("--graph") + ": cannot open file for writing");
+    ecgrasp::io::WriteGraphviz(dot, graph, result.planner.start_vertex,
+                               result.planner.search.plans);
+    std::printf("wrote %s\n", args.Get("--graph").c_str());
+  }
+  if (args.Has("--overlay")) {
+    ecgrasp::pipeline::WriteOverlay(inputs, result, args.Get("--overlay"));
+    std::printf("wrote %s\n", args.Get("--overlay").c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "ecgrasp-plan: " << e.what() << "\n";
+    return 2;
+  }
+}

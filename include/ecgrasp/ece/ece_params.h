@@ -1,0 +1,56 @@
+#pragma once
+
+#include <string>
+
+#include "ecgrasp/core/so3_grid.h"
+
+namespace ecgrasp::ece {
+
+/// Parameters of the six extractors (Section IV of the paper). Hand sizes are the BarrettHand
+/// BH-262's (../shared/robot-facts.md: palm plate 76 × 46 mm, finger A1 + A2 + A3 = 50 + 70 +
+/// 50 mm); forces are the nominal contact wrenches the controllers will regulate.
+struct EceParams {
+  int so3_level = core::So3Grid::kDefaultLevel;
+  /// Half the palm's size [m] and the reach of an open finger from the palm [m].
+  double palm_half_size_m = 0.04;
+  double finger_reach_m = 0.17;
+  /// Nominal contact force between hand and environment [N] and the edge-grasp torque [N·m]
+  /// from fingers still on the surface while the palm has passed the edge.
+  double contact_force_N = 5.0;
+  double edge_torque_Nm = 0.5;
+  /// Orientation sets: while sliding, the palm faces the surface within this angle, any yaw
+  /// (the surface constrains the hand, not its pitch) [rad]; grasp and caging orientation sets
+  /// around their nominal approach [rad]. Both exceed the 4608-cell grid's covering radius.
+  double sliding_tolerance_rad = 0.8;
+  double grasp_tolerance_rad = 0.6;
+  /// Approach of wall and edge grasps: tilted from the support's −normal toward the wall /
+  /// toward the open side of the edge by this angle [rad].
+  double wall_approach_tilt_rad = 0.785;
+  double edge_approach_tilt_rad = 0.52;
+  /// A support is a segment whose normal is within this angle of "up" [rad].
+  double support_max_tilt_rad = 0.35;
+  /// Sliding: segments smaller than this are not slid on [m²]; slab half thickness [m] (palm
+  /// positions from touching the surface, or the object, to a palm above it);
+  /// inscribed-rectangle grid cell [m].
+  double sliding_min_area_m2 = 0.01;
+  double slab_half_thickness_m = 0.04;
+  double rectangle_cell_m = 0.01;
+  /// Wall grasps on concave edges whose free-space angle is in this range [rad] (the paper
+  /// found ~90°–~140° to work).
+  double wall_min_dihedral_rad = 1.40;  // 80°
+  double wall_max_dihedral_rad = 2.53;  // 145°
+  /// Edge grasps on convex edges whose material angle is in this range [rad].
+  double edge_min_dihedral_rad = 1.05;  // 60°
+  double edge_max_dihedral_rad = 2.10;  // 120°
+  /// Visible free space: growth step, largest half extent, clearance to measurements [m], and
+  /// the default hand pose's height above the object's top [m].
+  double free_space_step_m = 0.02;
+  double free_space_max_half_extent_m = 0.6;
+  double free_space_margin_m = 0.01;
+  double default_hand_height_m = 0.3;
+
+  /// Every field in range; otherwise *error names the field.
+  bool IsValid(std::string* error = nullptr) const;
+};
+
+}  // namespace ecgrasp::ece

@@ -1,0 +1,67 @@
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "ecgrasp/core/obb.h"
+#include "ecgrasp/ece/ece.h"
+#include "ecgrasp/ece/ece_params.h"
+#include "ecgrasp/ece/environment.h"
+#include "ecgrasp/perception/depth_image.h"
+#include "ecgrasp/perception/perception_params.h"
+#include "ecgrasp/planning/planner.h"
+
+namespace ecgrasp::pipeline {
+
+/// Everything ecgrasp-plan reads, loaded and validated.
+struct PlanInputs {
+  perception::DepthImage depth;
+  /// X_WC when camera.json gives pose_world_camera.
+  std::optional<Eigen::Isometry3d> X_WC;
+  /// The object box, in the camera frame when object_in_camera_frame, else in W.
+  core::Obb object;
+  bool object_in_camera_frame = false;
+  /// The current hand pose X_WH (in W); default: above the object, palm down.
+  std::optional<Eigen::Isometry3d> X_WH;
+};
+
+/// Loads depth (16-bit PNG, or a 32-bit float image in metres), camera.json (or a ROS
+/// camera_info YAML) and object.json. `depth_scale` overrides camera.json's when given.
+/// @throws std::runtime_error with one line naming the file and the problem: missing file,
+/// 8-bit or colour PNG, size mismatch with the intrinsics, non-finite or negative intrinsics,
+/// an object box behind the camera or outside the image, an empty or all-invalid depth image.
+PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& camera_path,
+                          const std::string& object_path, std::optional<double> depth_scale,
+                          const std::optional<std::string>& hand_pose_path);
+
+struct PipelineParams {
+  perception::PerceptionParams perception;
+  ece::EceParams eces;
+  planning::PlanSearchOptions search;
+};
+
+/// JSON of the parameters ({"perception": {...}, "eces": {...}, "search": {...}}), and its
+/// reader (fields not given keep their defaults; unknown fields are errors naming them).
+std::string FormatPipelineParams(const PipelineParams& params);
+PipelineParams ParsePipelineParams(const std::string& json_text, const std::string& source);
+
+struct PlanResult {
+  std::shared_ptr<const perception::SceneFeatures> features;
+  ece::Environment environment;  ///< points into *features
+  std::vector<ece::Ece> eces;
+  planning::PlannerResult planner;
+  Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< the hand pose used
+  std::map<std::string, double> timings_s;
+};
+
+/// Depth → features → ECEs → graph → plans (the paper's Sections III–IV).
+/// @throws std::runtime_error when gravity cannot be found (no camera pose, no support under
+/// the object); std::invalid_argument on invalid parameters.
+PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params = PipelineParams());
+
+}  // namespace ecgrasp::pipeline

@@ -1,0 +1,48 @@
+// Object-constrained caging (Sec. IV): the box pre-grasp of the known object box: the palm just
+// above the object's top, fingers open around it; w = 0, C = {away, caged}.
+#include <cmath>
+
+#include "ecgrasp/ece/extractors.h"
+#include "extract_common.h"
+
+namespace ecgrasp::ece {
+
+std::vector<Ece> ExtractCaging(const Environment& env, const EceParams& params) {
+  const core::Obb& box = env.object_W;
+  const Eigen::Vector3d up = env.object_support
+                                 ? env.surfaces[static_cast<size_t>(*env.object_support)].normal_W
+                                 : Eigen::Vector3d::UnitZ();
+  // The object's axis closest to up, and its two horizontal axes (longer first).
+  int vertical = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs(box.rotation().col(k).dot(up)) > std::abs(box.rotation().col(vertical).dot(up))) {
+      vertical = k;
+    }
+  }
+  int a = (vertical + 1) % 3;
+  int b = (vertical + 2) % 3;
+  if (box.half_extents()[a] < box.half_extents()[b]) std::swap(a, b);
+  // Palm positions from just above the top to half a finger's reach above it: the open fingers
+  // then surround the object.
+  // It reaches 1 cm into the box so that it overlaps the surface grasp's obb (the box itself).
+  const double height = 0.25 * params.finger_reach_m + 0.005;
+  const Eigen::Vector3d center = box.center() + (box.half_extents()[vertical] + height - 0.01) * up;
+  const Eigen::Matrix3d R = internal::Frame(box.rotation().col(a), up);
+  const core::Obb obb(center, R,
+                      Eigen::Vector3d(box.half_extents()[a], box.half_extents()[b], height));
+  // Palm down (hand z = −up), closing (hand y) across the shorter side; both yaws.
+  std::vector<Eigen::Quaterniond> rotations;
+  for (double yaw : {0.0, M_PI}) {
+    Eigen::Matrix3d R_WH;
+    const Eigen::Vector3d z = -up.normalized();
+    const Eigen::Vector3d y = (Eigen::AngleAxisd(yaw, z) * R.col(1)).normalized();
+    R_WH << y.cross(z), y, z;
+    rotations.emplace_back(R_WH);
+  }
+  return {internal::MakeEce(
+      EceKind::kCaging, obb,
+      core::OrientationSet::FromRotations(rotations, params.grasp_tolerance_rad, params.so3_level),
+      core::Wrench::Zero(), {core::ContactMode::kAway, core::ContactMode::kCaged})};
+}
+
+}  // namespace ecgrasp::ece

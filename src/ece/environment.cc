@@ -1,0 +1,284 @@
+#include "ecgrasp/ece/environment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+
+namespace ecgrasp::ece {
+namespace {
+
+// The object's lowest point along "up" and its distance from a plane n·p + d = 0.
+double BottomDistance(const core::Obb& box, const Eigen::Vector3d& n, double offset) {
+  const double half_along_n = (box.rotation().transpose() * n).cwiseAbs().dot(box.half_extents());
+  return n.dot(box.center()) + offset - half_along_n;
+}
+
+// Largest axis-aligned rectangle of true cells (histogram + stack, O(cells)).
+struct Rect {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // inclusive cells
+  int area() const { return (x1 - x0 + 1) * (y1 - y0 + 1); }
+};
+
+Rect MaximalRectangle(const std::vector<char>& grid, int nx, int ny) {
+  Rect best;
+  int best_area = 0;
+  std::vector<int> height(static_cast<size_t>(nx), 0);
+  std::vector<int> stack;
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      height[static_cast<size_t>(x)] =
+          grid[static_cast<size_t>(y) * nx + x] ? height[static_cast<size_t>(x)] + 1 : 0;
+    }
+    stack.clear();
+    for (int x = 0; x <= nx; ++x) {
+      const int h = x < nx ? height[static_cast<size_t>(x)] : 0;
+      while (!stack.empty() && height[static_cast<size_t>(stack.back())] >= h) {
+        const int top = stack.back();
+        stack.pop_back();
+        const int left = stack.empty() ? 0 : stack.back() + 1;
+        const int hh = height[static_cast<size_t>(top)];
+        const int area = hh * (x - left);
+        if (area > best_area) {
+          best_area = area;
+          best = {left, y - hh + 1, x - 1, y};
+        }
+      }
+      stack.push_back(x);
+    }
+  }
+  return best;
+}
+
+// Largest axis-aligned rectangle of true cells that contains cell (cx, cy): for every top row
+// y0 <= cy, the columns that stay true from y0 down to each bottom row y1 >= cy form one run
+// around cx. O(rows² · columns).
+Rect MaximalRectangleContaining(const std::vector<char>& grid, int nx, int ny, int cx, int cy) {
+  Rect best;
+  if (cx < 0 || cy < 0 || cx >= nx || cy >= ny || !grid[static_cast<size_t>(cy) * nx + cx]) {
+    return best;
+  }
+  int best_area = 0;
+  std::vector<char> top(static_cast<size_t>(nx), 1);
+  for (int y0 = cy; y0 >= 0; --y0) {
+    for (int x = 0; x < nx; ++x)
+      top[static_cast<size_t>(x)] &= grid[static_cast<size_t>(y0) * nx + x];
+    if (!top[static_cast<size_t>(cx)]) break;
+    std::vector<char> column = top;
+    for (int y1 = cy; y1 < ny; ++y1) {
+      if (y1 > cy) {
+        for (int x = 0; x < nx; ++x)
+          column[static_cast<size_t>(x)] &= grid[static_cast<size_t>(y1) * nx + x];
+      }
+      if (!column[static_cast<size_t>(cx)]) break;
+      int x0 = cx, x1 = cx;
+      while (x0 > 0 && column[static_cast<size_t>(x0 - 1)]) --x0;
+      while (x1 + 1 < nx && column[static_cast<size_t>(x1 + 1)]) ++x1;
+      const int area = (x1 - x0 + 1) * (y1 - y0 + 1);
+      if (area > best_area) {
+        best_area = area;
+        best = {x0, y0, x1, y1};
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+Environment MakeEnvironment(const perception::SceneFeatures& features,
+                            const std::optional<Eigen::Isometry3d>& X_WC, const core::Obb& object,
+                            bool object_in_camera_frame, double support_max_tilt_rad,
+                            double rectangle_cell_m) {
+  Environment env;
+  env.features = &features;
+  const double cos_tilt = std::cos(support_max_tilt_rad);
+
+  if (X_WC) {
+    env.X_WC = *X_WC;
+    env.gravity_source = "camera pose";
+  } else {
+    // Gravity from the plane the object stands on (camera frame).
+    const core::Obb& box_C = object;  // the object is in the camera frame then
+    double best = 0.03;
+    std::optional<Eigen::Vector3d> up_C;
+    for (const perception::PlanarSegment& s : features.segments) {
+      const Eigen::Vector3d local = box_C.rotation().transpose() * s.normal_C;
+      if (local.cwiseAbs().maxCoeff() < std::cos(M_PI / 6)) continue;
+      if (s.normal_C.dot(box_C.center()) + s.offset_m <= 0.0) continue;  // object behind it
+      const double gap = std::abs(BottomDistance(box_C, s.normal_C, s.offset_m));
+      if (gap < best) {
+        best = gap;
+        up_C = s.normal_C;
+      }
+    }
+    if (!up_C) {
+      throw std::runtime_error(
+          "no camera pose given and no planar segment supports the object box (within 3 cm): "
+          "cannot tell which way is up");
+    }
+    env.X_WC = Eigen::Isometry3d::Identity();
+    env.X_WC.linear() =
+        Eigen::Quaterniond::FromTwoVectors(*up_C, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    env.gravity_source = "support plane under the object";
+  }
+  const Eigen::Matrix3d& R_WC = env.X_WC.linear();
+  env.object_W = object_in_camera_frame ? core::Obb(env.X_WC * object.center(),
+                                                    R_WC * object.rotation(), object.half_extents())
+                                        : object;
+
+  // Surfaces with their inscribed rectangles.
+  std::vector<std::vector<Eigen::Vector3d>> points(features.segments.size());
+  for (size_t i = 0; i < features.segment_of_pixel.size(); ++i) {
+    const int s = features.segment_of_pixel[i];
+    if (s >= 0)
+      points[static_cast<size_t>(s)].push_back(env.X_WC * features.points_C[i].cast<double>());
+  }
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  // The support under the object: an upward plane through the box's lowest point.
+  double best_gap = 0.03;
+  for (size_t s = 0; s < features.segments.size(); ++s) {
+    const Eigen::Vector3d n = R_WC * features.segments[s].normal_C;
+    if (n.dot(up) < cos_tilt) continue;
+    const Eigen::Vector3d c = env.X_WC * features.segments[s].centroid_C;
+    const double gap = std::abs(BottomDistance(env.object_W, n, -n.dot(c)));
+    if (gap < best_gap) {
+      best_gap = gap;
+      env.object_support = static_cast<int>(s);
+    }
+  }
+  const core::Obb object_inflated(env.object_W.center(), env.object_W.rotation(),
+                                  env.object_W.half_extents() + Eigen::Vector3d::Constant(0.01));
+  for (size_t s = 0; s < features.segments.size(); ++s) {
+    const perception::PlanarSegment& seg = features.segments[s];
+    Surface surface;
+    surface.segment = static_cast<int>(s);
+    surface.normal_W = R_WC * seg.normal_C;
+    surface.centroid_W = env.X_WC * seg.centroid_C;
+    const Eigen::Vector3d& n = surface.normal_W;
+    // In-plane axes: principal directions of the segment's points.
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    Eigen::Vector3d e1 = n.unitOrthogonal();
+    Eigen::Vector3d e2 = n.cross(e1);
+    for (const Eigen::Vector3d& p : points[s]) {
+      const Eigen::Vector2d q((p - surface.centroid_W).dot(e1), (p - surface.centroid_W).dot(e2));
+      cov += q * q.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(cov);
+    const Eigen::Vector2d major = solver.eigenvectors().col(1);
+    const Eigen::Vector3d a1 = (major.x() * e1 + major.y() * e2).normalized();
+    const Eigen::Vector3d a2 = n.cross(a1);
+    double lo1 = 1e9, hi1 = -1e9, lo2 = 1e9, hi2 = -1e9;
+    for (const Eigen::Vector3d& p : points[s]) {
+      const double x = (p - surface.centroid_W).dot(a1);
+      const double y = (p - surface.centroid_W).dot(a2);
+      lo1 = std::min(lo1, x);
+      hi1 = std::max(hi1, x);
+      lo2 = std::min(lo2, y);
+      hi2 = std::max(hi2, y);
+    }
+    const double c = rectangle_cell_m;
+    const int nx = std::clamp(static_cast<int>((hi1 - lo1) / c) + 1, 1, 2000);
+    const int ny = std::clamp(static_cast<int>((hi2 - lo2) / c) + 1, 1, 2000);
+    std::vector<char> grid(static_cast<size_t>(nx) * ny, 0);
+    int inside_object = 0;
+    for (const Eigen::Vector3d& p : points[s]) {
+      const int x =
+          std::clamp(static_cast<int>(((p - surface.centroid_W).dot(a1) - lo1) / c), 0, nx - 1);
+      const int y =
+          std::clamp(static_cast<int>(((p - surface.centroid_W).dot(a2) - lo2) / c), 0, ny - 1);
+      grid[static_cast<size_t>(y) * nx + x] = 1;
+      inside_object += object_inflated.Contains(p, 0.0);
+    }
+    surface.on_object = 2 * inside_object > static_cast<int>(points[s].size());
+    if (env.object_support && static_cast<int>(s) == *env.object_support) {
+      // The object stands on this surface: its footprint (and the shadow it casts in the
+      // image) is surface too.
+      const Eigen::Vector3d h = env.object_W.half_extents() + Eigen::Vector3d::Constant(0.02);
+      for (int y = 0; y < ny; ++y) {
+        for (int x = 0; x < nx; ++x) {
+          const Eigen::Vector3d q =
+              surface.centroid_W + (lo1 + (x + 0.5) * c) * a1 + (lo2 + (y + 0.5) * c) * a2;
+          const Eigen::Vector3d local =
+              env.object_W.rotation().transpose() * (q - env.object_W.center());
+          if ((local.cwiseAbs() - h).maxCoeff() <= 0.0) grid[static_cast<size_t>(y) * nx + x] = 1;
+        }
+      }
+    }
+    // Close one-cell gaps between the (perspective-sparse) samples: dilate, then erode.
+    std::vector<char> dilated(grid.size(), 0);
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        bool any = false;
+        for (int dy = -1; dy <= 1 && !any; ++dy) {
+          for (int dx = -1; dx <= 1 && !any; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            any =
+                xx >= 0 && yy >= 0 && xx < nx && yy < ny && grid[static_cast<size_t>(yy) * nx + xx];
+          }
+        }
+        dilated[static_cast<size_t>(y) * nx + x] = any;
+      }
+    }
+    int occupied = 0;
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        bool all = true;
+        for (int dy = -1; dy <= 1 && all; ++dy) {
+          for (int dx = -1; dx <= 1 && all; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            all = xx >= 0 && yy >= 0 && xx < nx && yy < ny &&
+                  dilated[static_cast<size_t>(yy) * nx + xx];
+          }
+        }
+        grid[static_cast<size_t>(y) * nx + x] = all || grid[static_cast<size_t>(y) * nx + x];
+        occupied += grid[static_cast<size_t>(y) * nx + x];
+      }
+    }
+    surface.area_m2 = occupied * c * c;
+    // On the object's support, the largest rectangle that holds the object: the one it can be
+    // slid on.
+    Rect r;
+    if (env.object_support && static_cast<int>(s) == *env.object_support) {
+      const Eigen::Vector3d d = env.object_W.center() - surface.centroid_W;
+      r = MaximalRectangleContaining(grid, nx, ny, static_cast<int>((d.dot(a1) - lo1) / c),
+                                     static_cast<int>((d.dot(a2) - lo2) / c));
+    } else {
+      r = MaximalRectangle(grid, nx, ny);
+    }
+    if (r.area() > 0) {
+      const double cx = lo1 + 0.5 * (r.x0 + r.x1 + 1) * c;
+      const double cy = lo2 + 0.5 * (r.y0 + r.y1 + 1) * c;
+      Eigen::Matrix3d R;
+      R << a1, a2, n;
+      surface.inscribed_rectangle_W =
+          core::Obb(surface.centroid_W + cx * a1 + cy * a2, R,
+                    Eigen::Vector3d(0.5 * (r.x1 - r.x0 + 1) * c, 0.5 * (r.y1 - r.y0 + 1) * c, 0.0));
+    }
+    env.surfaces.push_back(std::move(surface));
+  }
+
+  // Edges with a support face.
+  for (const perception::SceneEdge& e : features.edges) {
+    EnvironmentEdge edge;
+    edge.kind = e.kind;
+    edge.dihedral_rad = e.dihedral_rad;
+    edge.p0_W = env.X_WC * e.p0_C;
+    edge.p1_W = env.X_WC * e.p1_C;
+    const double up_a = env.surfaces[static_cast<size_t>(e.segment_a)].normal_W.dot(up);
+    const double up_b =
+        e.segment_b >= 0 ? env.surfaces[static_cast<size_t>(e.segment_b)].normal_W.dot(up) : -2.0;
+    if (std::max(up_a, up_b) < cos_tilt) continue;
+    if (env.surfaces[static_cast<size_t>(e.segment_a)].on_object ||
+        (e.segment_b >= 0 && env.surfaces[static_cast<size_t>(e.segment_b)].on_object)) {
+      continue;  // the object's own edges are not environment
+    }
+    edge.support = up_a >= up_b ? e.segment_a : e.segment_b;
+    edge.wall = up_a >= up_b ? e.segment_b : e.segment_a;
+    env.edges.push_back(edge);
+  }
+  return env;
+}
+
+}  // namespace ecgrasp::ece

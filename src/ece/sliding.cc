@@ -1,0 +1,39 @@
+// Surface-constrained sliding (Sec. IV): "each planar segment is turned into the maximum
+// inscribing rectangle and off-setted by object size"; R = all rotations about the normal
+// (palm facing the surface); w = the surface pushing into the palm; C = {caged} with the object
+// between palm and surface, {away} for the palm alone.
+#include <algorithm>
+
+#include "ecgrasp/ece/extractors.h"
+#include "extract_common.h"
+
+namespace ecgrasp::ece {
+
+std::vector<Ece> ExtractSliding(const Environment& env, const EceParams& params) {
+  std::vector<Ece> eces;
+  const core::Obb& object = env.object_W;
+  for (const Surface& s : env.surfaces) {
+    if (s.area_m2 < params.sliding_min_area_m2 || !s.inscribed_rectangle_W) continue;
+    const core::Obb& rect = *s.inscribed_rectangle_W;
+    const Eigen::Vector3d& n = s.normal_W;
+    const core::OrientationSet palm_on_surface =
+        core::OrientationSet::ApproachWithin(-n, params.sliding_tolerance_rad, params.so3_level);
+    const core::Wrench push = core::Wrench::Force(params.contact_force_N * n);
+    // "Off-setted by object size" (Sec. IV): the palm slab lies on the surface for {away} and
+    // on top of the object for {caged}. The rectangle is not shrunk: perception's segments
+    // already stop a normal window short of the real boundary.
+    const double object_height =
+        2.0 * (object.rotation().transpose() * n).cwiseAbs().dot(object.half_extents());
+    for (const auto& [mode, lift] :
+         {std::pair{core::ContactMode::kAway, params.slab_half_thickness_m},
+          std::pair{core::ContactMode::kCaged, object_height + params.slab_half_thickness_m}}) {
+      const core::Obb slab(rect.center() + lift * n, rect.rotation(),
+                           Eigen::Vector3d(rect.half_extents().x(), rect.half_extents().y(),
+                                           params.slab_half_thickness_m));
+      eces.push_back(internal::MakeEce(EceKind::kSliding, slab, palm_on_surface, push, {mode}));
+    }
+  }
+  return eces;
+}
+
+}  // namespace ecgrasp::ece

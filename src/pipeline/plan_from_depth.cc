@@ -1,0 +1,358 @@
+#include "ecgrasp/pipeline/plan_from_depth.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "../io/json_reader.h"
+#include "ecgrasp/ece/extractors.h"
+#include "ecgrasp/io/camera_file.h"
+#include "ecgrasp/io/plan_file.h"
+#include "ecgrasp/perception/extract_features.h"
+
+namespace ecgrasp::pipeline {
+namespace {
+
+using io::internal::json;
+using io::internal::ordered_json;
+using io::internal::Reader;
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A ROS sensor_msgs/CameraInfo YAML (camera_calibration's format or a rostopic echo): width,
+// height and the 3×3 K as "K: [...]", "k: [...]" or "camera_matrix: data: [...]".
+io::CameraFile ParseCameraInfoYaml(const std::string& text, const std::string& source) {
+  auto fail = [&](const std::string& what) -> void {
+    throw std::runtime_error(source + ": " + what);
+  };
+  io::CameraFile camera;
+  std::smatch m;
+  const std::regex width(R"((^|\n)\s*(image_)?width:\s*(\d+))");
+  const std::regex height(R"((^|\n)\s*(image_)?height:\s*(\d+))");
+  if (!std::regex_search(text, m, width)) fail("width: missing");
+  camera.intrinsics.width = std::stoi(m[3]);
+  if (!std::regex_search(text, m, height)) fail("height: missing");
+  camera.intrinsics.height = std::stoi(m[3]);
+  const std::regex k(R"((K|k):\s*\[([^\]]*)\])");
+  const std::regex matrix(R"(camera_matrix:[\s\S]*?data:\s*\[([^\]]*)\])");
+  std::string numbers;
+  if (std::regex_search(text, m, k)) {
+    numbers = m[2];
+  } else if (std::regex_search(text, m, matrix)) {
+    numbers = m[1];
+  } else {
+    fail("K (or camera_matrix.data): missing");
+  }
+  std::vector<double> values;
+  std::stringstream in(numbers);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      values.push_back(std::stod(item));
+    } catch (const std::exception&) {
+      fail("K: not a number: \"" + item + "\"");
+    }
+  }
+  if (values.size() != 9) fail("K: expected 9 numbers, got " + std::to_string(values.size()));
+  camera.intrinsics.fx = values[0];
+  camera.intrinsics.cx = values[2];
+  camera.intrinsics.fy = values[4];
+  camera.intrinsics.cy = values[5];
+  std::string error;
+  if (!camera.intrinsics.IsValid(&error)) fail(error);
+  return camera;
+}
+
+}  // namespace
+
+PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& camera_path,
+                          const std::string& object_path, std::optional<double> depth_scale,
+                          const std::optional<std::string>& hand_pose_path) {
+  const std::string camera_text = io::ReadTextFile(camera_path);
+  io::CameraFile camera = EndsWith(camera_path, ".yaml") || EndsWith(camera_path, ".yml")
+                              ? ParseCameraInfoYaml(camera_text, camera_path)
+                              : io::ParseCameraFile(camera_text, camera_path);
+  if (depth_scale) {
+    if (!(std::isfinite(*depth_scale) && *depth_scale > 0.0)) {
+      throw std::runtime_error("--depth-scale: must be a positive number of metres per unit");
+    }
+    camera.intrinsics.depth_scale = *depth_scale;
+  }
+  const core::CameraIntrinsics& k = camera.intrinsics;
+
+  cv::Mat image;
+  try {
+    image = cv::imread(depth_path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(depth_path + ": cannot read image: " + e.what());
+  }
+  if (image.empty()) throw std::runtime_error(depth_path + ": missing file or not an image");
+  if (image.channels() != 1) {
+    throw std::runtime_error(depth_path + ": a depth image has one channel, this one has " +
+                             std::to_string(image.channels()) + " (a colour image?)");
+  }
+  if (image.depth() != CV_16U && image.depth() != CV_32F) {
+    throw std::runtime_error(depth_path +
+                             ": expected 16-bit unsigned (units of depth_scale) or 32-bit float "
+                             "(metres) depth, got another bit depth (an 8-bit PNG?)");
+  }
+  if (image.cols != k.width || image.rows != k.height) {
+    throw std::runtime_error(depth_path + ": image is " + std::to_string(image.cols) + "x" +
+                             std::to_string(image.rows) + " but " + camera_path + " says " +
+                             std::to_string(k.width) + "x" + std::to_string(k.height));
+  }
+  PlanInputs inputs;
+  inputs.X_WC = camera.X_WC;
+  inputs.depth.intrinsics = k;
+  inputs.depth.depth_m.resize(static_cast<size_t>(k.width) * k.height);
+  int valid = 0;
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      float z = image.depth() == CV_16U
+                    ? static_cast<float>(image.at<std::uint16_t>(v, u) * k.depth_scale)
+                    : image.at<float>(v, u);
+      if (!(std::isfinite(z) && z > 0.0f)) z = std::numeric_limits<float>::quiet_NaN();
+      valid += std::isfinite(z);
+      inputs.depth.depth_m[static_cast<size_t>(v) * k.width + u] = z;
+    }
+  }
+  if (valid == 0) throw std::runtime_error(depth_path + ": every pixel is invalid (0 or NaN)");
+
+  const io::ObjectFile object = io::ParseObjectFile(io::ReadTextFile(object_path), object_path);
+  inputs.object =
+      core::Obb(object.X_FO.translation(), object.X_FO.linear(), 0.5 * object.extents_m);
+  inputs.object_in_camera_frame = object.frame == "camera";
+  if (!inputs.object_in_camera_frame && !inputs.X_WC) {
+    throw std::runtime_error(object_path + ": frame: \"world\" needs pose_world_camera in " +
+                             camera_path + " (or give the box in the camera frame)");
+  }
+  const Eigen::Vector3d center_C = inputs.object_in_camera_frame
+                                       ? object.X_FO.translation()
+                                       : inputs.X_WC->inverse() * object.X_FO.translation();
+  const auto uv = k.Project(center_C);
+  if (!uv) throw std::runtime_error(object_path + ": center: the object box is behind the camera");
+  if ((*uv)[0] < 0 || (*uv)[1] < 0 || (*uv)[0] > k.width - 1 || (*uv)[1] > k.height - 1) {
+    throw std::runtime_error(object_path + ": center: the object box projects outside the image");
+  }
+  if (hand_pose_path) inputs.X_WH = io::ReadPoseFile(*hand_pose_path);
+  return inputs;
+}
+
+std::string FormatPipelineParams(const PipelineParams& p) {
+  ordered_json j;
+  const perception::PerceptionParams& q = p.perception;
+  j["perception"] = {
+      {"backend", q.backend == perception::PerceptionParams::Backend::kPcl ? "pcl" : "organized"},
+      {"hole_fill_max_px_vga", q.hole_fill_max_px_vga},
+      {"normal_smoothing_px_vga", q.normal_smoothing_px_vga},
+      {"depth_discontinuity_factor", q.depth_discontinuity_factor},
+      {"smoothness_deg", q.smoothness_deg},
+      {"curvature_threshold", q.curvature_threshold},
+      {"min_segment_px_vga", q.min_segment_px_vga},
+      {"min_segment_width_px_vga", q.min_segment_width_px_vga},
+      {"max_seed_plane_distance_at_1m_m", q.max_seed_plane_distance_at_1m_m},
+      {"max_plane_rms_at_1m_m", q.max_plane_rms_at_1m_m},
+      {"crease_band_px_vga", q.crease_band_px_vga},
+      {"crease_plane_distance_m", q.crease_plane_distance_m},
+      {"min_crease_px_vga", q.min_crease_px_vga},
+      {"min_edge_length_m", q.min_edge_length_m},
+      {"max_edge_gap_px_vga", q.max_edge_gap_px_vga},
+      {"boundary_behind_plane_at_1m_m", q.boundary_behind_plane_at_1m_m},
+      {"boundary_line_tolerance_at_1m_m", q.boundary_line_tolerance_at_1m_m}};
+  const ece::EceParams& e = p.eces;
+  j["eces"] = {{"so3_level", e.so3_level},
+               {"palm_half_size_m", e.palm_half_size_m},
+               {"finger_reach_m", e.finger_reach_m},
+               {"contact_force_N", e.contact_force_N},
+               {"edge_torque_Nm", e.edge_torque_Nm},
+               {"sliding_tolerance_rad", e.sliding_tolerance_rad},
+               {"grasp_tolerance_rad", e.grasp_tolerance_rad},
+               {"wall_approach_tilt_rad", e.wall_approach_tilt_rad},
+               {"edge_approach_tilt_rad", e.edge_approach_tilt_rad},
+               {"support_max_tilt_rad", e.support_max_tilt_rad},
+               {"sliding_min_area_m2", e.sliding_min_area_m2},
+               {"slab_half_thickness_m", e.slab_half_thickness_m},
+               {"rectangle_cell_m", e.rectangle_cell_m},
+               {"wall_min_dihedral_rad", e.wall_min_dihedral_rad},
+               {"wall_max_dihedral_rad", e.wall_max_dihedral_rad},
+               {"edge_min_dihedral_rad", e.edge_min_dihedral_rad},
+               {"edge_max_dihedral_rad", e.edge_max_dihedral_rad},
+               {"free_space_step_m", e.free_space_step_m},
+               {"free_space_max_half_extent_m", e.free_space_max_half_extent_m},
+               {"free_space_margin_m", e.free_space_margin_m},
+               {"default_hand_height_m", e.default_hand_height_m}};
+  j["search"] = {{"max_plan_length", p.search.max_plan_length},
+                 {"max_plans", p.search.max_plans},
+                 {"stop_at_first_goal", p.search.stop_at_first_goal}};
+  return j.dump(2) + "\n";
+}
+
+PipelineParams ParsePipelineParams(const std::string& json_text, const std::string& source) {
+  const Reader r(source);
+  const json root = io::internal::ParseObject(r, json_text, source);
+  PipelineParams p;
+  // Each section: every key must be a known field.
+  auto section = [&](const char* name, auto&& read_field) {
+    const json* s = r.Find(root, "", name);
+    if (s == nullptr) return;
+    r.ExpectObject(*s, name);
+    for (const auto& [key, value] : s->items()) {
+      const std::string path = std::string(name) + "." + key;
+      if (!read_field(key, value, path)) r.Fail(path, "unknown parameter");
+    }
+  };
+  for (const auto& [key, value] : root.items()) {
+    (void)value;
+    if (key != "perception" && key != "eces" && key != "search") r.Fail(key, "unknown section");
+  }
+  section("perception", [&](const std::string& key, const json& v, const std::string& path) {
+    perception::PerceptionParams& q = p.perception;
+    if (key == "backend") {
+      const std::string b = r.String(v, path);
+      if (b != "organized" && b != "pcl") r.Fail(path, "expected \"organized\" or \"pcl\"");
+      q.backend = b == "pcl" ? perception::PerceptionParams::Backend::kPcl
+                             : perception::PerceptionParams::Backend::kOrganized;
+      return true;
+    }
+    const std::map<std::string, double*> doubles = {
+        {"normal_smoothing_px_vga", &q.normal_smoothing_px_vga},
+        {"depth_discontinuity_factor", &q.depth_discontinuity_factor},
+        {"smoothness_deg", &q.smoothness_deg},
+        {"curvature_threshold", &q.curvature_threshold},
+        {"min_segment_width_px_vga", &q.min_segment_width_px_vga},
+        {"max_seed_plane_distance_at_1m_m", &q.max_seed_plane_distance_at_1m_m},
+        {"max_plane_rms_at_1m_m", &q.max_plane_rms_at_1m_m},
+        {"crease_plane_distance_m", &q.crease_plane_distance_m},
+        {"min_edge_length_m", &q.min_edge_length_m},
+        {"max_edge_gap_px_vga", &q.max_edge_gap_px_vga},
+        {"boundary_behind_plane_at_1m_m", &q.boundary_behind_plane_at_1m_m},
+        {"boundary_line_tolerance_at_1m_m", &q.boundary_line_tolerance_at_1m_m}};
+    const std::map<std::string, int*> ints = {{"hole_fill_max_px_vga", &q.hole_fill_max_px_vga},
+                                              {"min_segment_px_vga", &q.min_segment_px_vga},
+                                              {"crease_band_px_vga", &q.crease_band_px_vga},
+                                              {"min_crease_px_vga", &q.min_crease_px_vga}};
+    if (auto it = doubles.find(key); it != doubles.end()) {
+      *it->second = r.Number(v, path);
+      if (*it->second < 0.0) r.Fail(path, "must be >= 0");
+      return true;
+    }
+    if (auto it = ints.find(key); it != ints.end()) {
+      *it->second = r.Integer(v, path);
+      if (*it->second < 0) r.Fail(path, "must be >= 0");
+      return true;
+    }
+    return false;
+  });
+  section("eces", [&](const std::string& key, const json& v, const std::string& path) {
+    ece::EceParams& e = p.eces;
+    if (key == "so3_level") {
+      e.so3_level = r.Integer(v, path);
+      return true;
+    }
+    const std::map<std::string, double*> doubles = {
+        {"palm_half_size_m", &e.palm_half_size_m},
+        {"finger_reach_m", &e.finger_reach_m},
+        {"contact_force_N", &e.contact_force_N},
+        {"edge_torque_Nm", &e.edge_torque_Nm},
+        {"sliding_tolerance_rad", &e.sliding_tolerance_rad},
+        {"grasp_tolerance_rad", &e.grasp_tolerance_rad},
+        {"wall_approach_tilt_rad", &e.wall_approach_tilt_rad},
+        {"edge_approach_tilt_rad", &e.edge_approach_tilt_rad},
+        {"support_max_tilt_rad", &e.support_max_tilt_rad},
+        {"sliding_min_area_m2", &e.sliding_min_area_m2},
+        {"slab_half_thickness_m", &e.slab_half_thickness_m},
+        {"rectangle_cell_m", &e.rectangle_cell_m},
+        {"wall_min_dihedral_rad", &e.wall_min_dihedral_rad},
+        {"wall_max_dihedral_rad", &e.wall_max_dihedral_rad},
+        {"edge_min_dihedral_rad", &e.edge_min_dihedral_rad},
+        {"edge_max_dihedral_rad", &e.edge_max_dihedral_rad},
+        {"free_space_step_m", &e.free_space_step_m},
+        {"free_space_max_half_extent_m", &e.free_space_max_half_extent_m},
+        {"free_space_margin_m", &e.free_space_margin_m},
+        {"default_hand_height_m", &e.default_hand_height_m}};
+    if (auto it = doubles.find(key); it != doubles.end()) {
+      *it->second = r.Number(v, path);
+      return true;
+    }
+    return false;
+  });
+  section("search", [&](const std::string& key, const json& v, const std::string& path) {
+    if (key == "max_plan_length") {
+      p.search.max_plan_length = r.Integer(v, path);
+      if (p.search.max_plan_length < 1) r.Fail(path, "must be >= 1");
+    } else if (key == "max_plans") {
+      p.search.max_plans = r.Integer(v, path);
+      if (p.search.max_plans < 1) r.Fail(path, "must be >= 1");
+    } else if (key == "stop_at_first_goal") {
+      p.search.stop_at_first_goal = r.Boolean(v, path);
+    } else {
+      return false;
+    }
+    return true;
+  });
+  std::string error;
+  if (!p.eces.IsValid(&error)) r.Fail("eces", error);
+  return p;
+}
+
+PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params) {
+  PlanResult result;
+  auto t0 = std::chrono::steady_clock::now();
+  auto features = std::make_shared<perception::SceneFeatures>(
+      perception::ExtractFeatures(inputs.depth, params.perception));
+  result.features = features;
+  result.timings_s["perception"] = Seconds(t0);
+  result.timings_s["perception.normals"] = features->normals_s;
+  result.timings_s["perception.segmentation"] = features->segmentation_s;
+  result.timings_s["perception.edges"] = features->edges_s;
+
+  t0 = std::chrono::steady_clock::now();
+  result.environment =
+      ece::MakeEnvironment(*features, inputs.X_WC, inputs.object, inputs.object_in_camera_frame,
+                           params.eces.support_max_tilt_rad, params.eces.rectangle_cell_m);
+  const ece::Environment& env = result.environment;
+  if (inputs.X_WH) {
+    result.X_WH = *inputs.X_WH;
+  } else {
+    // Above the object's support, palm down (hand z along −up), beside the object toward the
+    // camera by its half size and a palm: straight above the object, the free-space box could
+    // not grow down past the object to the surface the hand must touch first.
+    const Eigen::Vector3d up = env.object_support
+                                   ? env.surfaces[static_cast<size_t>(*env.object_support)].normal_W
+                                   : Eigen::Vector3d::UnitZ();
+    const double top =
+        (env.object_W.rotation().transpose() * up).cwiseAbs().dot(env.object_W.half_extents());
+    Eigen::Vector3d toward_camera = env.X_WC.translation() - env.object_W.center();
+    toward_camera -= toward_camera.dot(up) * up;
+    if (toward_camera.norm() > 1e-6) toward_camera.normalize();
+    const double aside =
+        env.object_W.half_extents().maxCoeff() + 2.0 * params.eces.palm_half_size_m;
+    result.X_WH.translation() = env.object_W.center() + aside * toward_camera +
+                                (top + params.eces.default_hand_height_m) * up;
+    result.X_WH.linear() =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -up).toRotationMatrix();
+  }
+  result.eces = ece::ExtractEces(env, result.X_WH.translation(), params.eces);
+  result.timings_s["extractors"] = Seconds(t0);
+
+  planning::PlannerOptions options;
+  options.search = params.search;
+  result.planner = planning::PlanGrasps(result.eces, result.X_WH, options);
+  result.timings_s["graph"] = result.planner.graph_time_s;
+  result.timings_s["plans"] = result.planner.search_time_s;
+  return result;
+}
+
+}  // namespace ecgrasp::pipeline
