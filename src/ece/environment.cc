@@ -51,6 +51,28 @@ Rect MaximalRectangle(const std::vector<char>& grid, int nx, int ny) {
   return best;
 }
 
+// Does the segment a → b pass through the box inflated by `margin` (slab test)?
+bool SegmentHitsBox(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, const core::Obb& box,
+                    double margin) {
+  const Eigen::Vector3d a = box.rotation().transpose() * (a_W - box.center());
+  const Eigen::Vector3d d = box.rotation().transpose() * (b_W - a_W);
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double h = box.half_extents()[k] + margin;
+    if (std::abs(d[k]) < 1e-12) {
+      if (std::abs(a[k]) > h) return false;
+      continue;
+    }
+    double u0 = (-h - a[k]) / d[k];
+    double u1 = (h - a[k]) / d[k];
+    if (u0 > u1) std::swap(u0, u1);
+    t0 = std::max(t0, u0);
+    t1 = std::min(t1, u1);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
 // Largest axis-aligned rectangle of true cells that contains cell (cx, cy): for every top row
 // y0 <= cy, the columns that stay true from y0 down to each bottom row y1 >= cy form one run
 // around cx. O(rows² · columns).
@@ -193,16 +215,20 @@ Environment MakeEnvironment(const perception::SceneFeatures& features,
     }
     surface.on_object = 2 * inside_object > static_cast<int>(points[s].size());
     if (env.object_support && static_cast<int>(s) == *env.object_support) {
-      // The object stands on this surface: its footprint (and the shadow it casts in the
-      // image) is surface too.
+      // The object stands on this surface: its footprint, and the part of the plane it hides
+      // from the camera, are surface too.
       const Eigen::Vector3d h = env.object_W.half_extents() + Eigen::Vector3d::Constant(0.02);
+      const Eigen::Vector3d camera_W = env.X_WC.translation();
       for (int y = 0; y < ny; ++y) {
         for (int x = 0; x < nx; ++x) {
           const Eigen::Vector3d q =
               surface.centroid_W + (lo1 + (x + 0.5) * c) * a1 + (lo2 + (y + 0.5) * c) * a2;
           const Eigen::Vector3d local =
               env.object_W.rotation().transpose() * (q - env.object_W.center());
-          if ((local.cwiseAbs() - h).maxCoeff() <= 0.0) grid[static_cast<size_t>(y) * nx + x] = 1;
+          if ((local.cwiseAbs() - h).maxCoeff() <= 0.0 ||
+              SegmentHitsBox(camera_W, q, env.object_W, 0.02)) {
+            grid[static_cast<size_t>(y) * nx + x] = 1;
+          }
         }
       }
     }

@@ -326,21 +326,60 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
   if (inputs.X_WH) {
     result.X_WH = *inputs.X_WH;
   } else {
-    // Above the object's support, palm down (hand z along −up), beside the object toward the
-    // camera by its half size and a palm: straight above the object, the free-space box could
-    // not grow down past the object to the surface the hand must touch first.
+    // Above the object's support, palm down (hand z along −up), beside the object by its half
+    // size and a palm: straight above it, the free-space box could not grow down past the
+    // object to the surface the hand must touch first. Of eight directions around the object
+    // (toward the camera first), the first whose foot point the camera sees on the support.
     const Eigen::Vector3d up = env.object_support
                                    ? env.surfaces[static_cast<size_t>(*env.object_support)].normal_W
                                    : Eigen::Vector3d::UnitZ();
     const double top =
         (env.object_W.rotation().transpose() * up).cwiseAbs().dot(env.object_W.half_extents());
+    const double bottom = top;  // symmetric box: as far below its centre as above
     Eigen::Vector3d toward_camera = env.X_WC.translation() - env.object_W.center();
     toward_camera -= toward_camera.dot(up) * up;
-    if (toward_camera.norm() > 1e-6) toward_camera.normalize();
+    toward_camera = toward_camera.norm() > 1e-6 ? toward_camera.normalized() : up.unitOrthogonal();
     const double aside =
         env.object_W.half_extents().maxCoeff() + 2.0 * params.eces.palm_half_size_m;
-    result.X_WH.translation() = env.object_W.center() + aside * toward_camera +
-                                (top + params.eces.default_hand_height_m) * up;
+    const Eigen::Isometry3d X_CW = env.X_WC.inverse();
+    const int width = inputs.depth.width();
+    auto seen_at = [&](const Eigen::Vector3d& p_W, int* index) {
+      const auto uv = inputs.depth.intrinsics.Project(X_CW * p_W);
+      if (!uv) return false;
+      const int u = static_cast<int>(std::lround((*uv)[0]));
+      const int v = static_cast<int>(std::lround((*uv)[1]));
+      if (u < 0 || v < 0 || u >= width || v >= inputs.depth.height()) return false;
+      *index = v * width + u;
+      return true;
+    };
+    // In front of the measured depth by 5 cm: in visible free space.
+    auto free = [&](const Eigen::Vector3d& p_W) {
+      int i = 0;
+      if (!seen_at(p_W, &i)) return false;
+      const float z = features->points_C[static_cast<size_t>(i)].z();
+      return std::isfinite(z) && (X_CW * p_W).z() < z - 0.05;
+    };
+    Eigen::Vector3d chosen = toward_camera;
+    double height = params.eces.default_hand_height_m;
+    bool found = false;
+    for (int k = 0; k < 8 && env.object_support && !found; ++k) {
+      const Eigen::Vector3d direction = Eigen::AngleAxisd(k * M_PI / 4, up) * toward_camera;
+      const Eigen::Vector3d foot = env.object_W.center() + aside * direction - bottom * up;
+      int i = 0;
+      if (!seen_at(foot, &i) ||
+          features->segment_of_pixel[static_cast<size_t>(i)] != *env.object_support) {
+        continue;
+      }
+      // The highest free point up to the default height (under a shelf board, lower).
+      for (double h = params.eces.default_hand_height_m; h >= 0.06 && !found; h -= 0.02) {
+        if (free(env.object_W.center() + aside * direction + (top + h) * up)) {
+          chosen = direction;
+          height = h;
+          found = true;
+        }
+      }
+    }
+    result.X_WH.translation() = env.object_W.center() + aside * chosen + (top + height) * up;
     result.X_WH.linear() =
         Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -up).toRotationMatrix();
   }
