@@ -29,12 +29,15 @@ ecgrasp_add_test(renderer_test scene/renderer_test.cc)
 ecgrasp_add_test(ground_truth_test scene/ground_truth_test.cc)
 ecgrasp_add_test(scene_generator_test scene/scene_generator_test.cc)
 ecgrasp_add_test(extract_features_test perception/extract_features_test.cc)
+ecgrasp_add_test(plan_from_depth_test pipeline/plan_from_depth_test.cc)
 ecgrasp_add_test(ecgrasp_graph_app_test apps/ecgrasp_graph_app_test.cc)
 add_dependencies(ecgrasp_graph_app_test ecgrasp-graph)
 ecgrasp_add_test(ecgrasp_render_app_test apps/ecgrasp_render_app_test.cc)
 add_dependencies(ecgrasp_render_app_test ecgrasp-render)
 ecgrasp_add_test(ecgrasp_gen_scenes_app_test apps/ecgrasp_gen_scenes_app_test.cc)
 add_dependencies(ecgrasp_gen_scenes_app_test ecgrasp-gen-scenes)
+ecgrasp_add_test(ecgrasp_plan_app_test apps/ecgrasp_plan_app_test.cc)
+add_dependencies(ecgrasp_plan_app_test ecgrasp-plan)
 
 # A consumer project built against the *installed* package (OMPL's habit).
 add_test(NAME cmake_export_consumer

@@ -1,5 +1,6 @@
 #include "ecgrasp/io/png_image.h"
 
+#include <filesystem>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
@@ -28,6 +29,10 @@ void Write(const std::string& path, const Image<T>& image, int cv_type) {
 
 template <typename T>
 Image<T> Read(const std::string& path, int cv_depth, const char* what) {
+  // Checked here: OpenCV would also print a warning of its own.
+  if (!std::filesystem::is_regular_file(path)) {
+    throw std::runtime_error(path + ": missing file or not an image");
+  }
   cv::Mat mat;
   try {
     mat = cv::imread(path, cv::IMREAD_UNCHANGED);

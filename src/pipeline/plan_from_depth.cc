@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -92,6 +93,10 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
   }
   const core::CameraIntrinsics& k = camera.intrinsics;
 
+  // Checked here: OpenCV would also print a warning of its own.
+  if (!std::filesystem::is_regular_file(depth_path)) {
+    throw std::runtime_error(depth_path + ": missing file or not an image");
+  }
   cv::Mat image;
   try {
     image = cv::imread(depth_path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);

@@ -1,0 +1,141 @@
+// Runs ecgrasp-plan as a user would: on a rendered scene folder, and on every kind of bad
+// input the issue lists (one-line error naming the file, exit code 2, no crash).
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "app_runner.h"
+#include "ecgrasp/io/camera_file.h"
+#include "ecgrasp/io/plan_file.h"
+#include "ecgrasp/io/png_image.h"
+#include "ecgrasp/scene/render_outputs.h"
+
+namespace {
+
+const std::string kScenes = std::string(ECGRASP_DATA_DIR) + "/scenes/";
+
+// A rendered table_wall folder, made once.
+const std::string& SceneDir() {
+  static const std::string dir = [] {
+    // One folder per process: ctest runs these tests in parallel processes.
+    const std::string d = ::testing::TempDir() + "/plan_app_table_wall_" + std::to_string(getpid());
+    ecgrasp::scene::RenderToDirectory(
+        ecgrasp::scene::ReadSceneFile(kScenes + "table_wall/scene.json"), d);
+    return d;
+  }();
+  return dir;
+}
+
+ecgrasp::test::AppRun Plan(const std::string& arguments) {
+  return ecgrasp::test::RunApp("ecgrasp-plan", arguments);
+}
+
+TEST(EcgraspPlanAppTest, PlansARenderedSceneAndWritesItsFiles) {
+  const std::string out = SceneDir() + "_out";
+  std::filesystem::create_directories(out);
+  const auto run = Plan(SceneDir() + " --out " + out + "/plans.json --overlay " + out +
+                        "/overlay.png --graph " + out + "/graph.dot");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("wall_grasp"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("frame: world from camera pose"), std::string::npos);
+  const ecgrasp::io::PlanFile file = ecgrasp::io::ReadPlanFile(out + "/plans.json");
+  EXPECT_FALSE(file.plans.empty());
+  EXPECT_TRUE(file.start_id.has_value());
+  EXPECT_GT(file.timings_s.count("perception"), 0u);
+  EXPECT_GT(std::filesystem::file_size(out + "/overlay.png"), 1000u);
+  EXPECT_EQ(ecgrasp::io::ReadTextFile(out + "/graph.dot").rfind("digraph", 0), 0u);
+}
+
+TEST(EcgraspPlanAppTest, PrintParamsAndParamsFile) {
+  auto run = Plan("--print-params");
+  ASSERT_EQ(run.exit_code, 0);
+  EXPECT_NE(run.output.find("\"smoothness_deg\""), std::string::npos);
+  const std::string params = SceneDir() + "/params.json";
+  std::ofstream(params) << R"({"eces": {"contact_force_N": 4.0}})";
+  run = Plan(SceneDir() + " --params " + params);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  std::ofstream(params) << R"({"eces": {"contact_force": 4.0}})";
+  run = Plan(SceneDir() + " --params " + params);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find(params + ": eces.contact_force: unknown parameter"), std::string::npos);
+}
+
+// Copies the scene folder with one file replaced.
+std::string Variant(const std::string& name, const std::string& file, const std::string& text) {
+  const std::string dir = SceneDir() + "_bad_" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(SceneDir(), dir);
+  if (!file.empty()) std::ofstream(dir + "/" + file) << text;
+  return dir;
+}
+
+TEST(EcgraspPlanAppTest, BadInputsGiveOneLineNamingTheFileAndExit2) {
+  struct Case {
+    std::string dir;
+    std::string expected;
+  };
+  const std::string camera = ecgrasp::io::ReadTextFile(SceneDir() + "/camera.json");
+  auto replaced = [](std::string text, const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  std::vector<Case> cases;
+  {
+    const std::string d = Variant("missing", "", "");
+    std::filesystem::remove(d + "/depth.png");
+    cases.push_back({d, d + "/depth.png: missing file or not an image"});
+  }
+  {
+    const std::string d = Variant("eight_bit", "", "");
+    ecgrasp::io::WritePng8(d + "/depth.png", {320, 240, std::vector<std::uint8_t>(320 * 240, 7)});
+    cases.push_back({d, d + "/depth.png: expected 16-bit unsigned"});
+  }
+  {
+    const std::string d = Variant("size", "", "");
+    ecgrasp::io::WritePng16(d + "/depth.png",
+                            {160, 120, std::vector<std::uint16_t>(160 * 120, 900)});
+    cases.push_back({d, d + "/depth.png: image is 160x120 but"});
+  }
+  {
+    const std::string d = Variant("all_invalid", "", "");
+    ecgrasp::io::WritePng16(d + "/depth.png", {320, 240, std::vector<std::uint16_t>(320 * 240, 0)});
+    cases.push_back({d, d + "/depth.png: every pixel is invalid"});
+  }
+  {
+    const std::string d =
+        Variant("fx", "camera.json", replaced(camera, "\"fx\": 285.2", "\"fx\": -285.2"));
+    cases.push_back({d, d + "/camera.json: top level: fx must be finite and positive"});
+  }
+  {
+    const std::string d = Variant(
+        "behind", "object.json",
+        R"({"frame": "camera", "center": [0, 0, -1], "rotation_quat_wxyz": [1, 0, 0, 0], "extents_m": [0.1, 0.1, 0.1]})");
+    cases.push_back({d, d + "/object.json: center: the object box is behind the camera"});
+  }
+  {
+    const std::string d = Variant(
+        "outside", "object.json",
+        R"({"frame": "camera", "center": [5, 0, 1], "rotation_quat_wxyz": [1, 0, 0, 0], "extents_m": [0.1, 0.1, 0.1]})");
+    cases.push_back({d, d + "/object.json: center: the object box projects outside the image"});
+  }
+  {
+    const std::string d = Variant("badjson", "object.json", "{");
+    cases.push_back({d, d + "/object.json: not valid JSON"});
+  }
+  for (const Case& c : cases) {
+    const auto run = Plan(c.dir);
+    EXPECT_EQ(run.exit_code, 2) << c.dir << "\n" << run.output;
+    EXPECT_NE(run.output.find("ecgrasp-plan: " + c.expected), std::string::npos)
+        << "expected: " << c.expected << "\ngot: " << run.output;
+    EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+  }
+  EXPECT_EQ(Plan("").exit_code, 2);
+  EXPECT_EQ(Plan(SceneDir() + " --bogus").exit_code, 2);
+  EXPECT_EQ(Plan(SceneDir() + " --depth-scale abc").exit_code, 2);
+}
+
+}  // namespace

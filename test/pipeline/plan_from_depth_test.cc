@@ -1,0 +1,199 @@
+#include "ecgrasp/pipeline/plan_from_depth.h"
+
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "ecgrasp/scene/renderer.h"
+#include "ecgrasp/scene/scene.h"
+
+namespace ecgrasp::pipeline {
+namespace {
+
+using ece::EceKind;
+
+const std::string kScenes = std::string(ECGRASP_DATA_DIR) + "/scenes/";
+
+PlanInputs InputsOf(const scene::Scene& s) {
+  const scene::RenderedFrame frame = scene::Render(s);
+  PlanInputs inputs;
+  inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
+  inputs.X_WC = s.camera.X_WC;
+  inputs.object =
+      core::Obb(s.object.X_WO.translation(), s.object.X_WO.linear(), 0.5 * s.object.extents_m);
+  inputs.object_in_camera_frame = false;
+  return inputs;
+}
+
+std::set<EceKind> PlanKinds(const PlanResult& r) {
+  std::set<EceKind> kinds;
+  for (const planning::Plan& p : r.planner.search.plans) kinds.insert(p.grasp_kind);
+  return kinds;
+}
+
+int Count(const PlanResult& r, EceKind kind) {
+  int n = 0;
+  for (const ece::Ece& e : r.eces) n += e.kind == kind;
+  return n;
+}
+
+// Every plan starts at the start ECE, follows graph edges and ends in a grasp, and the start
+// contains the hand pose.
+void ExpectWellFormed(const PlanResult& r) {
+  const planning::EceGraph& g = r.planner.graph;
+  ASSERT_TRUE(r.planner.start_vertex.has_value());
+  EXPECT_TRUE(g.ece(*r.planner.start_vertex).ContainsPose(r.X_WH));
+  for (const planning::Plan& p : r.planner.search.plans) {
+    EXPECT_EQ(*g.VertexOfId(p.ece_ids.front()), *r.planner.start_vertex);
+    for (size_t k = 0; k + 1 < p.ece_ids.size(); ++k) {
+      EXPECT_TRUE(g.HasEdge(*g.VertexOfId(p.ece_ids[k]), *g.VertexOfId(p.ece_ids[k + 1])));
+    }
+    EXPECT_TRUE(g.ece(*g.VertexOfId(p.ece_ids.back())).is_goal());
+  }
+}
+
+TEST(PlanFromDepthTest, TableOpenGivesASurfaceGraspAndNoWallOrEdgeGrasp) {
+  const PlanResult r =
+      PlanFromDepth(InputsOf(scene::ReadSceneFile(kScenes + "table_open/scene.json")));
+  ExpectWellFormed(r);
+  EXPECT_EQ(PlanKinds(r), std::set<EceKind>{EceKind::kSurfaceGrasp});
+  EXPECT_EQ(Count(r, EceKind::kWallGrasp), 0);
+  EXPECT_EQ(Count(r, EceKind::kEdgeGrasp), 0);
+  // The paper's chain: free space → palm on the table → cage the object → grasp.
+  ASSERT_FALSE(r.planner.search.plans.empty());
+  const planning::Plan& plan = r.planner.search.plans.front();
+  const auto& g = r.planner.graph;
+  std::vector<EceKind> kinds;
+  for (int id : plan.ece_ids) kinds.push_back(g.ece(*g.VertexOfId(id)).kind);
+  EXPECT_EQ(kinds, (std::vector<EceKind>{EceKind::kPositioning, EceKind::kSliding, EceKind::kCaging,
+                                         EceKind::kSurfaceGrasp}));
+}
+
+// table_wall: a wall-grasp plan; its obb lies along the true concave edge (x = the wall's
+// front face, z = the table top, from the scene file).
+TEST(PlanFromDepthTest, TableWallGivesAWallGraspAlongTheTrueEdge) {
+  const scene::Scene s = scene::ReadSceneFile(kScenes + "table_wall/scene.json");
+  const PlanResult r = PlanFromDepth(InputsOf(s));
+  ExpectWellFormed(r);
+  EXPECT_TRUE(PlanKinds(r).count(EceKind::kWallGrasp));
+  double wall_x = 0, top_z = 0;
+  for (const scene::Primitive& p : s.primitives) {
+    if (p.name == "wall") wall_x = p.X_WP.translation().x() - 0.5 * p.extents_m.x();
+    if (p.name == "table") top_z = p.X_WP.translation().z() + 0.5 * p.extents_m.z();
+  }
+  const auto& g = r.planner.graph;
+  bool along = false;
+  for (const planning::Plan& plan : r.planner.search.plans) {
+    if (plan.grasp_kind != EceKind::kWallGrasp) continue;
+    const core::Obb& obb = g.ece(*g.VertexOfId(plan.ece_ids.back())).obb;
+    // The obb's long axis is parallel to the edge (within 5°) and a point of the true edge
+    // at the obb's centre height lies within 2 cm of the obb's wall side.
+    const Eigen::Vector3d axis = obb.rotation().col(0);
+    const bool parallel = std::abs(axis.y()) > std::cos(5.0 * M_PI / 180.0);
+    const Eigen::Vector3d edge_point(wall_x, obb.center().y(), top_z);
+    const Eigen::Vector3d local = obb.rotation().transpose() * (edge_point - obb.center());
+    const bool near = std::abs(std::abs(local.y()) - obb.half_extents().y()) < 0.02 + 0.02;
+    along = along || (parallel && near);
+  }
+  EXPECT_TRUE(along);
+}
+
+TEST(PlanFromDepthTest, Wall120GivesAWallGrasp) {
+  const PlanResult r =
+      PlanFromDepth(InputsOf(scene::ReadSceneFile(kScenes + "wall_120/scene.json")));
+  ExpectWellFormed(r);
+  EXPECT_TRUE(PlanKinds(r).count(EceKind::kWallGrasp));
+}
+
+// The wall of wall_120 laid back to a 170° crease: no wall grasp.
+TEST(PlanFromDepthTest, A170DegreeCreaseGivesNoWallGrasp) {
+  scene::Scene s = scene::ReadSceneFile(kScenes + "table_wall/scene.json");
+  double top_z = 0, back_x = 0;
+  for (const scene::Primitive& p : s.primitives) {
+    if (p.name == "table") {
+      top_z = p.X_WP.translation().z() + 0.5 * p.extents_m.z();
+      back_x = p.X_WP.translation().x() + 0.5 * p.extents_m.x();
+    }
+  }
+  for (scene::Primitive& p : s.primitives) {
+    if (p.name != "wall") continue;
+    // A slab rising 10° from the table's back edge: face normal (−sin 10°, 0, cos 10°).
+    const double tilt = 10.0 * M_PI / 180.0;
+    p.extents_m = Eigen::Vector3d(0.8, 1.6, 0.04);
+    p.X_WP.linear() = Eigen::AngleAxisd(-tilt, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Vector3d n(-std::sin(tilt), 0, std::cos(tilt));
+    const Eigen::Vector3d face_center(back_x + 0.4 * std::cos(tilt), 0,
+                                      top_z + 0.4 * std::sin(tilt));
+    p.X_WP.translation() = face_center - 0.02 * n;
+  }
+  const PlanResult r = PlanFromDepth(InputsOf(s));
+  EXPECT_EQ(Count(r, EceKind::kWallGrasp), 0);
+  EXPECT_FALSE(PlanKinds(r).count(EceKind::kWallGrasp));
+}
+
+TEST(PlanFromDepthTest, TableEdgeGivesAnEdgeGraspOnTheConvexEdge) {
+  const scene::Scene s = scene::ReadSceneFile(kScenes + "table_edge/scene.json");
+  const PlanResult r = PlanFromDepth(InputsOf(s));
+  ExpectWellFormed(r);
+  EXPECT_TRUE(PlanKinds(r).count(EceKind::kEdgeGrasp));
+  double front_x = 0, top_z = 0;
+  for (const scene::Primitive& p : s.primitives) {
+    if (p.name == "table") {
+      front_x = p.X_WP.translation().x() - 0.5 * p.extents_m.x();
+      top_z = p.X_WP.translation().z() + 0.5 * p.extents_m.z();
+    }
+  }
+  const auto& g = r.planner.graph;
+  bool on_edge = false;
+  for (const planning::Plan& plan : r.planner.search.plans) {
+    if (plan.grasp_kind != EceKind::kEdgeGrasp) continue;
+    const core::Obb& obb = g.ece(*g.VertexOfId(plan.ece_ids.back())).obb;
+    // The true edge passes through the obb (it straddles the edge).
+    on_edge = on_edge || obb.Contains(Eigen::Vector3d(front_x, obb.center().y(), top_z), 0.02);
+  }
+  EXPECT_TRUE(on_edge);
+}
+
+TEST(PlanFromDepthTest, WithoutCameraPoseGravityComesFromTheSupport) {
+  const scene::Scene s = scene::ReadSceneFile(kScenes + "table_wall/scene.json");
+  PlanInputs inputs = InputsOf(s);
+  // The object in the camera frame, no camera pose.
+  const Eigen::Isometry3d X_CW = s.camera.X_WC.inverse();
+  inputs.object = core::Obb(X_CW * s.object.X_WO.translation(),
+                            X_CW.linear() * s.object.X_WO.linear(), 0.5 * s.object.extents_m);
+  inputs.object_in_camera_frame = true;
+  inputs.X_WC.reset();
+  const PlanResult r = PlanFromDepth(inputs);
+  EXPECT_EQ(r.environment.gravity_source, "support plane under the object");
+  // The estimated up is the true up, seen from the camera, within 2°.
+  const Eigen::Vector3d up_C_estimated =
+      r.environment.X_WC.linear().transpose() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up_C_true = X_CW.linear() * Eigen::Vector3d::UnitZ();
+  EXPECT_GT(up_C_estimated.dot(up_C_true), std::cos(2.0 * M_PI / 180.0));
+  EXPECT_TRUE(PlanKinds(r).count(EceKind::kWallGrasp));
+}
+
+TEST(PlanFromDepthTest, ParamsRoundTripAndRejectUnknownFields) {
+  PipelineParams p;
+  p.perception.smoothness_deg = 7.5;
+  p.eces.contact_force_N = 3.0;
+  p.search.max_plans = 7;
+  const PipelineParams back = ParsePipelineParams(FormatPipelineParams(p), "p.json");
+  EXPECT_EQ(back.perception.smoothness_deg, 7.5);
+  EXPECT_EQ(back.eces.contact_force_N, 3.0);
+  EXPECT_EQ(back.search.max_plans, 7);
+  EXPECT_EQ(FormatPipelineParams(back), FormatPipelineParams(p));
+  try {
+    ParsePipelineParams(R"({"eces": {"contact_force": 3}})", "p.json");
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "p.json: eces.contact_force: unknown parameter");
+  }
+  EXPECT_THROW(ParsePipelineParams(R"({"eces": {"so3_level": 9}})", "p.json"), std::runtime_error);
+  EXPECT_THROW(ParsePipelineParams(R"({"perception": {"backend": "gpu"}})", "p.json"),
+               std::runtime_error);
+  EXPECT_THROW(ParsePipelineParams(R"({"planner": {}})", "p.json"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace ecgrasp::pipeline
