@@ -7,3 +7,9 @@ add_executable(render_bench render_bench.cc)
 ecgrasp_set_warnings(render_bench)
 target_link_libraries(render_bench PRIVATE ecgrasp::ecgrasp benchmark::benchmark)
 target_compile_definitions(render_bench PRIVATE ECGRASP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+add_executable(perception_bench perception_bench.cc)
+target_link_libraries(perception_bench PRIVATE ecgrasp::ecgrasp benchmark::benchmark ${PCL_LIBRARIES})
+target_include_directories(perception_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(perception_bench PRIVATE
+  ECGRASP_DATA_DIR="${PROJECT_SOURCE_DIR}/data" ECGRASP_BUILD_DIR="${PROJECT_BINARY_DIR}")

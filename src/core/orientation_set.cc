@@ -45,9 +45,10 @@ OrientationSet OrientationSet::ApproachWithin(const Eigen::Vector3d& direction_W
   const Eigen::Vector3d d = UnitOrThrow(direction_W, "approach direction");
   OrientationSet set(level);
   const So3Grid& grid = set.grid();
+  // angle <= t  <=>  cos(angle) >= cos(t) for angles and t in [0, π]: no acos per cell.
+  const double cos_tolerance = std::cos(std::min(tolerance_rad, M_PI));
   for (int cell = 0; cell < grid.size(); ++cell) {
-    const double cosine = std::clamp(grid.CellApproachAxis(cell).dot(d), -1.0, 1.0);
-    if (std::acos(cosine) <= tolerance_rad) set.Insert(cell);
+    if (grid.CellApproachAxis(cell).dot(d) >= cos_tolerance) set.Insert(cell);
   }
   return set;
 }
@@ -61,13 +62,14 @@ OrientationSet OrientationSet::AboutAxis(const Eigen::Matrix3d& R_WH0,
       R_WH0.allFinite() && (R_WH0.transpose() * R_WH0 - Eigen::Matrix3d::Identity()).norm() < 1e-6,
       "AboutAxis: R_WH0 must be a rotation matrix");
   const Eigen::Quaterniond q0_inverse = Eigen::Quaterniond(R_WH0).conjugate();
+  const double cos_half_tolerance = std::cos(0.5 * std::min(tolerance_rad, 2.0 * M_PI));
   OrientationSet set(level);
   const So3Grid& grid = set.grid();
   for (int cell = 0; cell < grid.size(); ++cell) {
     const Eigen::Quaterniond p = grid.CellQuaternion(cell) * q0_inverse;
     const double along = p.vec().dot(a);
-    const double best_cosine = std::min(1.0, std::sqrt(p.w() * p.w() + along * along));
-    if (2.0 * std::acos(best_cosine) <= tolerance_rad) set.Insert(cell);
+    // 2 acos(c) <= t  <=>  c >= cos(t / 2).
+    if (std::sqrt(p.w() * p.w() + along * along) >= cos_half_tolerance) set.Insert(cell);
   }
   return set;
 }
