@@ -8,6 +8,7 @@
 
 #include "ecgrasp/scene/ground_truth.h"
 #include "ecgrasp/scene/renderer.h"
+#include "ecgrasp/scene/scene_generator.h"
 
 namespace ecgrasp::perception {
 namespace {
@@ -120,9 +121,20 @@ TEST(ExtractFeaturesTest, Wall120IsConcaveAt120Degrees) {
 // the segmentation is reworked. Run it with --gtest_also_run_disabled_tests.
 TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
   int true_positive_detections = 0, detections = 0, recalled = 0, detectable = 0;
-  for (const char* name :
-       {"banana", "table_open", "table_wall", "wall_120", "table_edge", "shelf"}) {
-    const Case c = RenderAndPerceive(name);
+  std::vector<std::string> names = {"banana",   "table_open", "table_wall",
+                                    "wall_120", "table_edge", "shelf"};
+  const std::vector<scene::Scene> generated = scene::GenerateClutterScenes(30, 1);
+  for (size_t g = 0; g < generated.size(); ++g) names.push_back("generated:" + std::to_string(g));
+  for (const std::string& name : names) {
+    Case c;
+    if (name.rfind("generated:", 0) == 0) {
+      c.scene = generated[std::stoul(name.substr(10))];
+      c.frame = scene::Render(c.scene);
+      c.truth = scene::ComputeGroundTruth(c.scene, c.frame);
+      c.features = ExtractFeatures(DepthImage::FromUnits(c.frame.intrinsics, c.frame.depth));
+    } else {
+      c = RenderAndPerceive(name);
+    }
     const std::vector<scene::GroundTruthEdge> truth = Detectable(c.truth, c.frame);
     for (const SceneEdge& e : c.features.edges) {
       ++detections;
@@ -132,7 +144,7 @@ TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
       }
       true_positive_detections += matched;
       if (!matched) {
-        std::printf("%s: unmatched %s edge, %.0f deg, %d votes\n", name,
+        std::printf("%s: unmatched %s edge, %.0f deg, %d votes\n", name.c_str(),
                     e.kind == EdgeKind::kConvex ? "convex" : "concave", e.dihedral_rad * 180 / M_PI,
                     e.support_pixels);
       }
@@ -160,7 +172,7 @@ TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
         found = found || Matches(e, c.scene.camera.X_WC, g);
       recalled += found;
       if (!found) {
-        std::printf("%s: missed %s edge %.0f deg, %.2f m visible\n", name,
+        std::printf("%s: missed %s edge %.0f deg, %.2f m visible\n", name.c_str(),
                     g.type == EdgeType::kConvex ? "convex" : "concave", g.dihedral_rad * 180 / M_PI,
                     g.visible_length_m);
       }
