@@ -121,13 +121,16 @@ Environment MakeEnvironment(const perception::SceneFeatures& features,
     env.X_WC = *X_WC;
     env.gravity_source = "camera pose";
   } else {
-    // Gravity from the plane the object stands on (camera frame).
+    // Gravity from the plane the object stands on (camera frame): a segment whose normal is
+    // within 30° of the box's z axis (object.json's convention: box z = support normal) and
+    // whose plane passes within 3 cm of the box's lowest point. When none is seen (the support
+    // hidden by the object or clutter), the box's z axis itself.
     const core::Obb& box_C = object;  // the object is in the camera frame then
     double best = 0.03;
     std::optional<Eigen::Vector3d> up_C;
+    Eigen::Vector3d box_z = box_C.rotation().col(2);
     for (const perception::PlanarSegment& s : features.segments) {
-      const Eigen::Vector3d local = box_C.rotation().transpose() * s.normal_C;
-      if (local.cwiseAbs().maxCoeff() < std::cos(M_PI / 6)) continue;
+      if (std::abs(s.normal_C.dot(box_z)) < std::cos(M_PI / 6)) continue;
       if (s.normal_C.dot(box_C.center()) + s.offset_m <= 0.0) continue;  // object behind it
       const double gap = std::abs(BottomDistance(box_C, s.normal_C, s.offset_m));
       if (gap < best) {
@@ -135,15 +138,15 @@ Environment MakeEnvironment(const perception::SceneFeatures& features,
         up_C = s.normal_C;
       }
     }
+    env.gravity_source = "support plane under the object";
     if (!up_C) {
-      throw std::runtime_error(
-          "no camera pose given and no planar segment supports the object box (within 3 cm): "
-          "cannot tell which way is up");
+      // Up is the box axis pointing toward the camera's side (the box is seen from above).
+      up_C = box_z.dot(-box_C.center()) >= 0.0 ? box_z : Eigen::Vector3d(-box_z);
+      env.gravity_source = "object box z axis (no support plane seen under the object)";
     }
     env.X_WC = Eigen::Isometry3d::Identity();
     env.X_WC.linear() =
         Eigen::Quaterniond::FromTwoVectors(*up_C, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    env.gravity_source = "support plane under the object";
   }
   const Eigen::Matrix3d& R_WC = env.X_WC.linear();
   env.object_W = object_in_camera_frame ? core::Obb(env.X_WC * object.center(),

@@ -51,10 +51,10 @@ struct Environment {
 };
 
 /// Lifts perception's camera-frame features into W. With X_WC given it is used as is;
-/// otherwise gravity is taken from the segment that supports the object box (its plane within
-/// 3 cm of the box's lowest point, normal within 30° of a box axis), and W is the camera frame
-/// rotated so that z is that normal (documented in gravity_source).
-/// @throws std::runtime_error when no pose is given and no support is found.
+/// otherwise gravity is the normal of the segment that supports the object box (normal within
+/// 30° of the box's z axis — object.json's convention is box z = support normal — and plane
+/// within 3 cm of the box's lowest point), or the box's z axis itself when no such segment is
+/// seen; W is then the camera frame rotated so that z is up (gravity_source says which).
 Environment MakeEnvironment(const perception::SceneFeatures& features,
                             const std::optional<Eigen::Isometry3d>& X_WC,
                             const core::Obb& object_C_or_W, bool object_in_camera_frame,

@@ -60,8 +60,7 @@ struct PlanResult {
 };
 
 /// Depth → features → ECEs → graph → plans (the paper's Sections III–IV).
-/// @throws std::runtime_error when gravity cannot be found (no camera pose, no support under
-/// the object); std::invalid_argument on invalid parameters.
+/// @throws std::invalid_argument on invalid parameters.
 PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params = PipelineParams());
 
 }  // namespace ecgrasp::pipeline
