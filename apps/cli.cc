@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -110,6 +111,29 @@ std::string ArgParser::Help() const {
   out << "  --help, -h            print this help and exit\n";
   if (!epilog_.empty()) out << "\n" << epilog_ << "\n";
   return out.str();
+}
+
+std::optional<int> ArgParser::ParseOrExitCode(const std::string& name, int argc,
+                                              const char* const* argv) {
+  std::string error;
+  if (!Parse(argc, argv, &error)) {
+    std::cerr << name << ": " << error << "\n";
+    return 2;
+  }
+  if (help_requested_) {
+    std::cout << Help();
+    return 0;
+  }
+  return std::nullopt;
+}
+
+int Main(const char* name, int argc, char** argv, int (*run)(int, const char* const*)) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 2;
+  }
 }
 
 }  // namespace ecgrasp::cli

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ class ArgParser {
 
   std::string Help() const;
 
+  /// Parses argv for program `name`: on a parse error prints "name: error" to stderr and
+  /// returns 2; on --help prints the help and returns 0; otherwise returns nullopt (go on).
+  std::optional<int> ParseOrExitCode(const std::string& name, int argc, const char* const* argv);
+
  private:
   struct Spec {
     std::string value_name;  // empty for flags
@@ -49,5 +54,9 @@ class ArgParser {
   std::vector<std::string> positionals_;
   bool help_requested_ = false;
 };
+
+/// Runs an app's Run(argc, argv): the one place that catches exceptions, printing
+/// "name: what" to stderr and returning 2.
+int Main(const char* name, int argc, char** argv, int (*run)(int, const char* const*));
 
 }  // namespace ecgrasp::cli

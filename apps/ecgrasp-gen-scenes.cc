@@ -48,15 +48,7 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--count", "N", "number of scenes (default 30)");
   args.AddOption("--seed", "S", "seed of every random choice, an integer >= 0 (default 0)");
 
-  std::string error;
-  if (!args.Parse(argc, argv, &error)) {
-    std::cerr << "ecgrasp-gen-scenes: " << error << "\n";
-    return 2;
-  }
-  if (args.help_requested()) {
-    std::cout << args.Help();
-    return 0;
-  }
+  if (const auto code = args.ParseOrExitCode("ecgrasp-gen-scenes", argc, argv)) return *code;
   if (!args.positionals().empty()) {
     std::cerr << "ecgrasp-gen-scenes: unexpected argument \"" << args.positionals()[0]
               << "\" (see --help)\n";
@@ -98,10 +90,5 @@ int Run(int argc, const char* const* argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "ecgrasp-gen-scenes: " << e.what() << "\n";
-    return 2;
-  }
+  return ecgrasp::cli::Main("ecgrasp-gen-scenes", argc, argv, Run);
 }

@@ -67,15 +67,7 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--max-length", "N", "longest plan, in ECEs (default 12)");
   args.AddOption("--max-plans", "N", "most plans returned (default 10000)");
 
-  std::string error;
-  if (!args.Parse(argc, argv, &error)) {
-    std::cerr << "ecgrasp-graph: " << error << "\n";
-    return 2;
-  }
-  if (args.help_requested()) {
-    std::cout << args.Help();
-    return 0;
-  }
+  if (const auto code = args.ParseOrExitCode("ecgrasp-graph", argc, argv)) return *code;
   if (args.positionals().size() != 1) {
     std::cerr << "ecgrasp-graph: expected exactly one ECE_FILE (see --help)\n";
     return 2;
@@ -187,11 +179,4 @@ int Run(int argc, const char* const* argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "ecgrasp-graph: " << e.what() << "\n";
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return ecgrasp::cli::Main("ecgrasp-graph", argc, argv, Run); }

@@ -58,15 +58,7 @@ int Run(int argc, const char* const* argv) {
   args.AddFlag("--explain",
                "list every pair of ECEs that is not connected, with the failing terms");
 
-  std::string error;
-  if (!args.Parse(argc, argv, &error)) {
-    std::cerr << "ecgrasp-plan: " << error << "\n";
-    return 2;
-  }
-  if (args.help_requested()) {
-    std::cout << args.Help();
-    return 0;
-  }
+  if (const auto code = args.ParseOrExitCode("ecgrasp-plan", argc, argv)) return *code;
   ecgrasp::pipeline::PipelineParams params;
   if (args.Has("--params")) {
     params = ecgrasp::pipeline::ParsePipelineParams(ecgrasp::io::ReadTextFile(args.Get("--params")),
@@ -188,11 +180,4 @@ int Run(int argc, const char* const* argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "ecgrasp-plan: " << e.what() << "\n";
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return ecgrasp::cli::Main("ecgrasp-plan", argc, argv, Run); }

@@ -25,15 +25,7 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--scene", "FILE", "scene.json to render (required)");
   args.AddOption("--out", "DIR", "output folder, created if needed (required)");
   args.AddFlag("--ideal", "noise-free exact depth: switch every sensor term off");
-  std::string error;
-  if (!args.Parse(argc, argv, &error)) {
-    std::cerr << "ecgrasp-render: " << error << "\n";
-    return 2;
-  }
-  if (args.help_requested()) {
-    std::cout << args.Help();
-    return 0;
-  }
+  if (const auto code = args.ParseOrExitCode("ecgrasp-render", argc, argv)) return *code;
   if (!args.positionals().empty() || !args.Has("--scene") || !args.Has("--out")) {
     std::cerr << "ecgrasp-render: expected --scene FILE and --out DIR (see --help)\n";
     return 2;
@@ -55,11 +47,4 @@ int Run(int argc, const char* const* argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "ecgrasp-render: " << e.what() << "\n";
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return ecgrasp::cli::Main("ecgrasp-render", argc, argv, Run); }
