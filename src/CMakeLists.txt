@@ -32,6 +32,7 @@ add_library(ecgrasp
   planning/find_plans.cc
   planning/planner.cc
   planning/transition_rule.cc
+  robot/robot_model.cc
 )
 add_library(ecgrasp::ecgrasp ALIAS ecgrasp)
 ecgrasp_set_warnings(ecgrasp)
@@ -48,3 +49,5 @@ target_link_libraries(ecgrasp
   PUBLIC Eigen3::Eigen Boost::headers
   PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${PCL_LIBRARIES})
 target_include_directories(ecgrasp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+# URDF parsing stays out of the public headers (robot/robot_model.h).
+target_link_libraries(ecgrasp PRIVATE urdfdom::urdfdom_model)

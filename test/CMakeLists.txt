@@ -59,3 +59,13 @@ if(ECGRASP_CLANG_FORMAT)
     COMMAND "${CMAKE_COMMAND}" -DCLANG_FORMAT=${ECGRASP_CLANG_FORMAT}
       -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P "${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake")
 endif()
+
+ecgrasp_add_test(robot_model_test robot/robot_model_test.cc)
+# The robot descriptions pass urdfdom's own checker (liburdfdom-tools), when it is installed.
+find_program(ECGRASP_CHECK_URDF check_urdf)
+if(ECGRASP_CHECK_URDF)
+  foreach(urdf wam7 bh262 wam7_bh262)
+    add_test(NAME check_urdf_${urdf}
+      COMMAND "${ECGRASP_CHECK_URDF}" "${PROJECT_SOURCE_DIR}/data/urdf/${urdf}.urdf")
+  endforeach()
+endif()

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <sstream>
 
 #include <opencv2/core.hpp>
@@ -32,45 +32,68 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// A ROS sensor_msgs/CameraInfo YAML (camera_calibration's format or a rostopic echo): width,
-// height and the 3×3 K as "K: [...]", "k: [...]" or "camera_matrix: data: [...]".
-io::CameraFile ParseCameraInfoYaml(const std::string& text, const std::string& source) {
-  auto fail = [&](const std::string& what) -> void {
-    throw std::runtime_error(source + ": " + what);
-  };
-  io::CameraFile camera;
-  std::smatch m;
-  const std::regex width(R"((^|\n)\s*(image_)?width:\s*(\d+))");
-  const std::regex height(R"((^|\n)\s*(image_)?height:\s*(\d+))");
-  if (!std::regex_search(text, m, width)) fail("width: missing");
-  camera.intrinsics.width = std::stoi(m[3]);
-  if (!std::regex_search(text, m, height)) fail("height: missing");
-  camera.intrinsics.height = std::stoi(m[3]);
-  const std::regex k(R"((K|k):\s*\[([^\]]*)\])");
-  const std::regex matrix(R"(camera_matrix:[\s\S]*?data:\s*\[([^\]]*)\])");
-  std::string numbers;
-  if (std::regex_search(text, m, k)) {
-    numbers = m[2];
-  } else if (std::regex_search(text, m, matrix)) {
-    numbers = m[1];
-  } else {
-    fail("K (or camera_matrix.data): missing");
+// The integer after the first line "key:" or "image_key:" (leading spaces allowed).
+std::optional<int> YamlInteger(const std::string& text, const std::string& key) {
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const size_t start = line.find_first_not_of(" \t");
+    if (start == std::string::npos) continue;
+    for (const std::string& k : {key, "image_" + key}) {
+      if (line.compare(start, k.size() + 1, k + ":") == 0) {
+        try {
+          return std::stoi(line.substr(start + k.size() + 1));
+        } catch (const std::exception&) {
+          return std::nullopt;
+        }
+      }
+    }
   }
+  return std::nullopt;
+}
+
+// The numbers of the first "[...]" list after `marker` in the text.
+std::optional<std::vector<double>> YamlList(const std::string& text, const std::string& marker) {
+  const size_t at = text.find(marker);
+  if (at == std::string::npos) return std::nullopt;
+  const size_t open = text.find('[', at);
+  const size_t close = text.find(']', open);
+  if (open == std::string::npos || close == std::string::npos) return std::nullopt;
   std::vector<double> values;
-  std::stringstream in(numbers);
+  std::stringstream in(text.substr(open + 1, close - open - 1));
   std::string item;
   while (std::getline(in, item, ',')) {
     try {
       values.push_back(std::stod(item));
     } catch (const std::exception&) {
-      fail("K: not a number: \"" + item + "\"");
+      return std::nullopt;
     }
   }
-  if (values.size() != 9) fail("K: expected 9 numbers, got " + std::to_string(values.size()));
-  camera.intrinsics.fx = values[0];
-  camera.intrinsics.cx = values[2];
-  camera.intrinsics.fy = values[4];
-  camera.intrinsics.cy = values[5];
+  return values;
+}
+
+// A ROS sensor_msgs/CameraInfo YAML (camera_calibration's format or a rostopic echo): width,
+// height and the 3×3 K as "K: [...]", "k: [...]" or "camera_matrix: ... data: [...]".
+io::CameraFile ParseCameraInfoYaml(const std::string& text, const std::string& source) {
+  auto fail = [&](const std::string& what) { throw std::runtime_error(source + ": " + what); };
+  io::CameraFile camera;
+  const std::optional<int> width = YamlInteger(text, "width");
+  const std::optional<int> height = YamlInteger(text, "height");
+  if (!width) fail("width: missing");
+  if (!height) fail("height: missing");
+  camera.intrinsics.width = *width;
+  camera.intrinsics.height = *height;
+  std::optional<std::vector<double>> k;
+  for (const char* marker : {"\nK:", "\nk:", "camera_matrix:"}) {
+    k = YamlList("\n" + text, marker);
+    if (k) break;
+  }
+  if (!k) fail("K (or camera_matrix.data): missing or not a list of numbers");
+  if (k->size() != 9) fail("K: expected 9 numbers, got " + std::to_string(k->size()));
+  camera.intrinsics.fx = (*k)[0];
+  camera.intrinsics.cx = (*k)[2];
+  camera.intrinsics.fy = (*k)[4];
+  camera.intrinsics.cy = (*k)[5];
   std::string error;
   if (!camera.intrinsics.IsValid(&error)) fail(error);
   return camera;

@@ -64,6 +64,42 @@ TEST(EcgraspPlanAppTest, PrintParamsAndParamsFile) {
   EXPECT_NE(run.output.find(params + ": eces.contact_force: unknown parameter"), std::string::npos);
 }
 
+// A ROS camera_info YAML instead of camera.json (both layouts ROS writes), with the object
+// given in the camera frame since the YAML has no pose.
+TEST(EcgraspPlanAppTest, ReadsRosCameraInfoYaml) {
+  const std::string dir = SceneDir();
+  const auto camera =
+      ecgrasp::io::ParseCameraFile(ecgrasp::io::ReadTextFile(dir + "/camera.json"), "camera.json");
+  const auto object =
+      ecgrasp::io::ParseObjectFile(ecgrasp::io::ReadTextFile(dir + "/object.json"), "object.json");
+  ecgrasp::io::ObjectFile in_camera = object;
+  in_camera.frame = "camera";
+  in_camera.X_FO = camera.X_WC->inverse() * object.X_FO;
+  std::ofstream(dir + "/object_camera.json") << ecgrasp::io::FormatObjectFile(in_camera);
+  const auto& k = camera.intrinsics;
+  const std::string matrix = std::to_string(k.fx) + ", 0, " + std::to_string(k.cx) + ", 0, " +
+                             std::to_string(k.fy) + ", " + std::to_string(k.cy) + ", 0, 0, 1";
+  std::ofstream(dir + "/calibration.yaml")
+      << "image_width: 320\nimage_height: 240\ncamera_name: xtion\ncamera_matrix:\n  rows: 3\n"
+         "  cols: 3\n  data: ["
+      << matrix << "]\n";
+  std::ofstream(dir + "/echo.yaml") << "height: 240\nwidth: 320\nK: [" << matrix << "]\n";
+  for (const char* yaml : {"/calibration.yaml", "/echo.yaml"}) {
+    const auto run = Plan("--depth " + dir + "/depth.png --camera " + dir + yaml + " --object " +
+                          dir + "/object_camera.json");
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("frame: world from support plane under the object"),
+              std::string::npos)
+        << run.output;
+  }
+  std::ofstream(dir + "/short.yaml") << "height: 240\nwidth: 320\nK: [1, 2, 3]\n";
+  const auto run = Plan("--depth " + dir + "/depth.png --camera " + dir + "/short.yaml --object " +
+                        dir + "/object_camera.json");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find(dir + "/short.yaml: K: expected 9 numbers, got 3"), std::string::npos)
+      << run.output;
+}
+
 // Copies the scene folder with one file replaced.
 std::string Variant(const std::string& name, const std::string& file, const std::string& text) {
   const std::string dir = SceneDir() + "_bad_" + name;
