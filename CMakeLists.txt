@@ -33,6 +33,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc)
 # Nothing in ecgrasp needs VTK; Debian's PCL config pulls it in otherwise (PITFALLS.md).
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
 find_package(PCL 1.13 REQUIRED COMPONENTS common features segmentation search)
+find_package(urdfdom REQUIRED)  # Debian: liburdfdom-dev, config in lib/<arch>/urdfdom/cmake
 
 add_subdirectory(src)
 add_subdirectory(apps)
