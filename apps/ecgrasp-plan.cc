@@ -153,8 +153,9 @@ int Run(int argc, const char* const* argv) {
   }
   if (args.Has("--out")) {
     ecgrasp::io::PlanFile file;
-    file.frame = inputs.X_WC ? "world" : "world (gravity-aligned camera frame)";
     file.frame = "world";
+    file.pose_world_camera = result.environment.X_WC;
+    file.gravity_source = result.environment.gravity_source;
     file.so3_level = params.eces.so3_level;
     file.hand_pose = result.X_WH;
     file.eces = result.eces;

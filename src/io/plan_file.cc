@@ -248,6 +248,12 @@ PlanFile ParsePlanFile(const std::string& json_text, const std::string& source_n
   if (const json* pose = r.Find(root, "", "hand_pose")) {
     file.hand_pose = PoseFromJson(r, *pose, "hand_pose");
   }
+  if (const json* pose = r.Find(root, "", "pose_world_camera")) {
+    file.pose_world_camera = PoseFromJson(r, *pose, "pose_world_camera");
+  }
+  if (const json* source = r.Find(root, "", "gravity_source")) {
+    file.gravity_source = r.String(*source, "gravity_source");
+  }
 
   const json& eces = r.Array(r.Get(root, "", "eces"), "eces");
   std::set<int> ids;
@@ -323,6 +329,8 @@ std::string FormatPlanFile(const PlanFile& file) {
   root["frame"] = file.frame;
   root["so3_cells"] = core::So3Grid::CellCount(file.so3_level);
   if (file.hand_pose) root["hand_pose"] = PoseJson(*file.hand_pose);
+  if (file.pose_world_camera) root["pose_world_camera"] = PoseJson(*file.pose_world_camera);
+  if (!file.gravity_source.empty()) root["gravity_source"] = file.gravity_source;
   root["eces"] = ordered_json::array();
   for (const ece::Ece& e : file.eces) root["eces"].push_back(EceJson(e));
   if (file.has_graph) {

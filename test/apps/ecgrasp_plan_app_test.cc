@@ -46,6 +46,8 @@ TEST(EcgraspPlanAppTest, PlansARenderedSceneAndWritesItsFiles) {
   EXPECT_FALSE(file.plans.empty());
   EXPECT_TRUE(file.start_id.has_value());
   EXPECT_GT(file.timings_s.count("perception"), 0u);
+  EXPECT_EQ(file.gravity_source, "camera pose");
+  ASSERT_TRUE(file.pose_world_camera.has_value());
   EXPECT_GT(std::filesystem::file_size(out + "/overlay.png"), 1000u);
   EXPECT_EQ(ecgrasp::io::ReadTextFile(out + "/graph.dot").rfind("digraph", 0), 0u);
 }

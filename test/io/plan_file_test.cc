@@ -31,6 +31,8 @@ TEST(PlanFileTest, RoundTripKeepsEverything) {
   X_WH.translation() = Eigen::Vector3d(0.1, -0.2, 0.3);
   X_WH.linear() = test::RandomQuaternion(rng).toRotationMatrix();
   file.hand_pose = X_WH;
+  file.pose_world_camera = X_WH.inverse();
+  file.gravity_source = "support plane under the object";
   const planning::EceGraph graph(file.eces);
   SetGraph(graph, 0, &file);
   SetPlans(planning::FindPlans(graph, 0), &file);
@@ -52,6 +54,10 @@ TEST(PlanFileTest, RoundTripKeepsEverything) {
   ASSERT_TRUE(back.hand_pose.has_value());
   EXPECT_LT((back.hand_pose->matrix() - X_WH.matrix()).cwiseAbs().maxCoeff(), 1e-15);
   EXPECT_EQ(back.timings_s.at("graph"), 0.00125);
+  ASSERT_TRUE(back.pose_world_camera.has_value());
+  EXPECT_LT((back.pose_world_camera->matrix() - X_WH.inverse().matrix()).cwiseAbs().maxCoeff(),
+            1e-15);
+  EXPECT_EQ(back.gravity_source, "support plane under the object");
   EXPECT_EQ(back.so3_level, core::So3Grid::kDefaultLevel);
 
   const std::string path = ::testing::TempDir() + "/plan_file_test.json";

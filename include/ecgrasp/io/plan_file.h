@@ -24,6 +24,11 @@ struct PlanFile {
   int so3_level = core::So3Grid::kDefaultLevel;
   /// The current hand pose X_WH, if the file gives one ("hand_pose").
   std::optional<Eigen::Isometry3d> hand_pose;
+  /// The camera pose X_WC the planner used ("pose_world_camera") and where it came from
+  /// ("gravity_source": "camera pose" when camera.json gave it; otherwise W is the camera frame
+  /// rotated so that z is up, and this says how up was found).
+  std::optional<Eigen::Isometry3d> pose_world_camera;
+  std::string gravity_source;
   std::vector<ece::Ece> eces;
 
   /// The graph section: edges as (from id, to id), the start ECE id and goal ids.
