@@ -11,15 +11,7 @@ using internal::ordered_json;
 using internal::Reader;
 
 std::string FormatCameraFile(const CameraFile& camera) {
-  const core::CameraIntrinsics& k = camera.intrinsics;
-  ordered_json j;
-  j["width"] = k.width;
-  j["height"] = k.height;
-  j["fx"] = k.fx;
-  j["fy"] = k.fy;
-  j["cx"] = k.cx;
-  j["cy"] = k.cy;
-  j["depth_scale"] = k.depth_scale;
+  ordered_json j = internal::IntrinsicsJson(camera.intrinsics);
   if (camera.X_WC) j["pose_world_camera"] = internal::PoseJson(*camera.X_WC);
   return j.dump(2) + "\n";
 }
@@ -28,16 +20,7 @@ CameraFile ParseCameraFile(const std::string& json_text, const std::string& sour
   const Reader r(source);
   const json root = internal::ParseObject(r, json_text, source);
   CameraFile camera;
-  core::CameraIntrinsics& k = camera.intrinsics;
-  k.width = r.Integer(r.Get(root, "", "width"), "width");
-  k.height = r.Integer(r.Get(root, "", "height"), "height");
-  k.fx = r.Number(r.Get(root, "", "fx"), "fx");
-  k.fy = r.Number(r.Get(root, "", "fy"), "fy");
-  k.cx = r.Number(r.Get(root, "", "cx"), "cx");
-  k.cy = r.Number(r.Get(root, "", "cy"), "cy");
-  if (const json* s = r.Find(root, "", "depth_scale")) k.depth_scale = r.Number(*s, "depth_scale");
-  std::string error;
-  if (!k.IsValid(&error)) r.Fail("", error);
+  camera.intrinsics = internal::IntrinsicsFromJson(r, root, "");
   if (const json* pose = r.Find(root, "", "pose_world_camera")) {
     camera.X_WC = internal::PoseFromJson(r, *pose, "pose_world_camera");
   }

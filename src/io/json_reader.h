@@ -10,6 +10,8 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "ecgrasp/core/camera.h"
+
 namespace ecgrasp::io::internal {
 
 using nlohmann::json;
@@ -167,6 +169,37 @@ inline ordered_json PoseJson(const Eigen::Isometry3d& X) {
   ordered_json j;
   j["translation"] = Vector3Json(X.translation());
   j["rotation_quat_wxyz"] = QuaternionJson(X.linear());
+  return j;
+}
+
+/// Camera intrinsics at `path` (width, height, fx, fy, cx, cy, optional depth_scale), checked
+/// with CameraIntrinsics::IsValid; camera.json and scene.json's "camera" share it.
+inline core::CameraIntrinsics IntrinsicsFromJson(const Reader& r, const json& j,
+                                                 const std::string& path) {
+  core::CameraIntrinsics k;
+  k.width = r.Integer(r.Get(j, path, "width"), Reader::Join(path, "width"));
+  k.height = r.Integer(r.Get(j, path, "height"), Reader::Join(path, "height"));
+  k.fx = r.Number(r.Get(j, path, "fx"), Reader::Join(path, "fx"));
+  k.fy = r.Number(r.Get(j, path, "fy"), Reader::Join(path, "fy"));
+  k.cx = r.Number(r.Get(j, path, "cx"), Reader::Join(path, "cx"));
+  k.cy = r.Number(r.Get(j, path, "cy"), Reader::Join(path, "cy"));
+  if (const json* s = r.Find(j, path, "depth_scale")) {
+    k.depth_scale = r.Number(*s, Reader::Join(path, "depth_scale"));
+  }
+  std::string error;
+  if (!k.IsValid(&error)) r.Fail(path, error);
+  return k;
+}
+
+inline ordered_json IntrinsicsJson(const core::CameraIntrinsics& k) {
+  ordered_json j;
+  j["width"] = k.width;
+  j["height"] = k.height;
+  j["fx"] = k.fx;
+  j["fy"] = k.fy;
+  j["cx"] = k.cx;
+  j["cy"] = k.cy;
+  j["depth_scale"] = k.depth_scale;
   return j;
 }
 

@@ -150,20 +150,6 @@ ordered_json SensorJson(const SensorModel& s) {
   return j;
 }
 
-core::CameraIntrinsics IntrinsicsFromJson(const Reader& r, const json& j, const std::string& path) {
-  core::CameraIntrinsics k;
-  k.width = r.Integer(r.Get(j, path, "width"), Reader::Join(path, "width"));
-  k.height = r.Integer(r.Get(j, path, "height"), Reader::Join(path, "height"));
-  k.fx = r.Number(r.Get(j, path, "fx"), Reader::Join(path, "fx"));
-  k.fy = r.Number(r.Get(j, path, "fy"), Reader::Join(path, "fy"));
-  k.cx = r.Number(r.Get(j, path, "cx"), Reader::Join(path, "cx"));
-  k.cy = r.Number(r.Get(j, path, "cy"), Reader::Join(path, "cy"));
-  ReadNumber(r, j, path, "depth_scale", &k.depth_scale);
-  std::string error;
-  if (!k.IsValid(&error)) r.Fail(path, error);
-  return k;
-}
-
 // One face of a box: outward unit normal, center and the two in-plane half axes.
 struct BoxFace {
   Eigen::Vector3d normal;
@@ -282,7 +268,7 @@ Scene ParseScene(const std::string& json_text, const std::string& source) {
   }
 
   const json& camera = r.Get(root, "", "camera");
-  scene.camera.intrinsics = IntrinsicsFromJson(r, camera, "camera");
+  scene.camera.intrinsics = io::internal::IntrinsicsFromJson(r, camera, "camera");
   scene.camera.X_WC =
       PoseFromJson(r, r.Get(camera, "camera", "pose_world_camera"), "camera.pose_world_camera");
   if (const json* sensor = r.Find(root, "", "sensor")) {
@@ -318,15 +304,7 @@ std::string FormatScene(const Scene& scene) {
   object["mass_kg"] = scene.object.mass_kg;
   object["friction"] = scene.object.friction;
   root["object"] = std::move(object);
-  const core::CameraIntrinsics& k = scene.camera.intrinsics;
-  ordered_json camera;
-  camera["width"] = k.width;
-  camera["height"] = k.height;
-  camera["fx"] = k.fx;
-  camera["fy"] = k.fy;
-  camera["cx"] = k.cx;
-  camera["cy"] = k.cy;
-  camera["depth_scale"] = k.depth_scale;
+  ordered_json camera = io::internal::IntrinsicsJson(scene.camera.intrinsics);
   camera["pose_world_camera"] = PoseJson(scene.camera.X_WC);
   root["camera"] = std::move(camera);
   root["sensor"] = SensorJson(scene.sensor);
