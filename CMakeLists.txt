@@ -34,6 +34,10 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc)
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
 find_package(PCL 1.13 REQUIRED COMPONENTS common features segmentation search)
 find_package(urdfdom REQUIRED)  # Debian: liburdfdom-dev, config in lib/<arch>/urdfdom/cmake
+# Bullet in double precision (Debian: libbullet-dev's bullet-float64.pc, -DBT_USE_DOUBLE_PRECISION);
+# its CMake config names only the single-precision libraries.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BulletFloat64 REQUIRED IMPORTED_TARGET bullet-float64)
 
 add_subdirectory(src)
 add_subdirectory(apps)

@@ -33,6 +33,11 @@ add_library(ecgrasp
   planning/planner.cc
   planning/transition_rule.cc
   robot/robot_model.cc
+  robot/urdf_parse.cc
+  sim/arm_controller.cc
+  sim/hand_controller.cc
+  sim/robot_builder.cc
+  sim/world.cc
 )
 add_library(ecgrasp::ecgrasp ALIAS ecgrasp)
 ecgrasp_set_warnings(ecgrasp)
@@ -51,3 +56,7 @@ target_link_libraries(ecgrasp
 target_include_directories(ecgrasp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # URDF parsing stays out of the public headers (robot/robot_model.h).
 target_link_libraries(ecgrasp PRIVATE urdfdom::urdfdom_model)
+# Bullet (double precision build, Debian's bullet-float64) stays behind sim::World's pimpl.
+target_link_libraries(ecgrasp PRIVATE PkgConfig::BulletFloat64)
+# Private headers of the library (src/<module>/*.h) are included as "<module>/<name>.h".
+target_include_directories(ecgrasp PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

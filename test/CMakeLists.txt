@@ -69,3 +69,6 @@ if(ECGRASP_CHECK_URDF)
       COMMAND "${ECGRASP_CHECK_URDF}" "${PROJECT_SOURCE_DIR}/data/urdf/${urdf}.urdf")
   endforeach()
 endif()
+
+ecgrasp_add_test(world_test sim/world_test.cc)
+ecgrasp_add_test(physics_test sim/physics_test.cc)

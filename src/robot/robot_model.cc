@@ -8,49 +8,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <console_bridge/console.h>
-#include <urdf_parser/urdf_parser.h>
+#include <urdf_model/model.h>
 
 #include "ecgrasp/core/check.h"
+#include "robot/urdf_parse.h"
 
 namespace ecgrasp::robot {
 namespace {
 
-// urdfdom reports parse errors only through console_bridge's global log. This handler
-// collects them for the exception message, so the library does not print (STYLE.md).
-class CapturingOutputHandler : public console_bridge::OutputHandler {
- public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/,
-           int /*line*/) override {
-    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
-    if (!messages_.empty()) messages_ += "; ";
-    messages_ += text;
-  }
-  const std::string& messages() const { return messages_; }
-
- private:
-  std::string messages_;
-};
-
-class ScopedOutputHandler {
- public:
-  explicit ScopedOutputHandler(console_bridge::OutputHandler* handler) {
-    console_bridge::useOutputHandler(handler);
-  }
-  ~ScopedOutputHandler() { console_bridge::restorePreviousOutputHandler(); }
-  ScopedOutputHandler(const ScopedOutputHandler&) = delete;
-  ScopedOutputHandler& operator=(const ScopedOutputHandler&) = delete;
-};
-
-Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() =
-      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-          .normalized()
-          .toRotationMatrix();
-  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  return X;
-}
+using internal::ToIsometry;
 
 // Mass and centre of mass, in frame L, of `link` and every descendant of it except the
 // subtree rooted at `skip` (the next chain link), with all joints at zero.
@@ -85,30 +51,14 @@ double RestartUpper(double upper) { return std::isfinite(upper) ? upper : M_PI; 
 
 RobotModel RobotModel::FromUrdfFile(const std::string& urdf_path, const std::string& base_link,
                                     const std::string& end_link) {
-  std::ifstream file(urdf_path);
-  if (!file) {
-    throw std::runtime_error("RobotModel: cannot open URDF file '" + urdf_path + "'");
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) {
-    throw std::runtime_error("RobotModel: cannot read URDF file '" + urdf_path + "'");
-  }
-  return FromUrdfString(text.str(), base_link, end_link, urdf_path);
+  return FromUrdfString(internal::ReadUrdfText(urdf_path, "RobotModel"), base_link, end_link,
+                        urdf_path);
 }
 
 RobotModel RobotModel::FromUrdfString(const std::string& urdf_xml, const std::string& base_link,
                                       const std::string& end_link, const std::string& source_name) {
-  urdf::ModelInterfaceSharedPtr urdf_model;
-  CapturingOutputHandler handler;
-  {
-    const ScopedOutputHandler scoped(&handler);
-    urdf_model = urdf::parseURDF(urdf_xml);
-  }
-  if (urdf_model == nullptr) {
-    throw std::runtime_error("RobotModel: '" + source_name + "' is not a valid URDF" +
-                             (handler.messages().empty() ? "" : ": " + handler.messages()));
-  }
+  const urdf::ModelInterfaceSharedPtr urdf_model =
+      internal::ParseUrdf(urdf_xml, source_name, "RobotModel");
   const urdf::LinkConstSharedPtr base = urdf_model->getLink(base_link);
   ECGRASP_THROW_UNLESS(base != nullptr,
                        "RobotModel: no link '" << base_link << "' in '" << source_name << "'");

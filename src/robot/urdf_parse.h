@@ -1,0 +1,24 @@
+#pragma once
+
+#include <string>
+
+#include <urdf_model/model.h>
+#include <urdf_world/types.h>
+#include <Eigen/Geometry>
+
+namespace ecgrasp::robot::internal {
+
+/// The whole text of `path`. @throws std::runtime_error naming `who` and the file if it cannot
+/// be opened or read.
+std::string ReadUrdfText(const std::string& path, const char* who);
+
+/// Parses URDF text with urdfdom; urdfdom's own log messages are collected for the exception
+/// (the library does not print). Not thread-safe against other console_bridge users.
+/// @throws std::runtime_error "<who>: '<source_name>' is not a valid URDF: <urdfdom's reason>".
+urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::string& source_name,
+                                        const char* who);
+
+/// The URDF pose as X_PC (rotation from the normalised quaternion).
+Eigen::Isometry3d ToIsometry(const urdf::Pose& pose);
+
+}  // namespace ecgrasp::robot::internal

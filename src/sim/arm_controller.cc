@@ -1,0 +1,159 @@
+#include "ecgrasp/sim/arm_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "ecgrasp/core/check.h"
+
+namespace ecgrasp::sim {
+namespace {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+bool AllFiniteNonNegative(const Eigen::MatrixXd& m) {
+  return m.allFinite() && (m.array() >= 0.0).all();
+}
+
+// [R a; R b] for a 6-vector [a; b].
+Vector6d Rotate(const Eigen::Matrix3d& R, const Vector6d& v) {
+  Vector6d result;
+  result.head<3>() = R * v.head<3>();
+  result.tail<3>() = R * v.tail<3>();
+  return result;
+}
+
+}  // namespace
+
+Vector6d PoseError(const Eigen::Isometry3d& X_WD, const Eigen::Isometry3d& X_WA) {
+  const Eigen::AngleAxisd angle_axis(X_WD.linear() * X_WA.linear().transpose());
+  Vector6d error;
+  error.head<3>() = angle_axis.angle() * angle_axis.axis();
+  error.tail<3>() = X_WD.translation() - X_WA.translation();
+  return error;
+}
+
+void ArmController::HoldGravityCompensated() { mode_ = Mode::kGravityCompensation; }
+
+void ArmController::SetJointTarget(const Eigen::VectorXd& q_desired, const JointPdGains& gains) {
+  ECGRASP_THROW_UNLESS(q_desired.size() == World::kNumArmJoints && q_desired.allFinite(),
+                       "ArmController::SetJointTarget: q_desired must be 7 finite values");
+  ECGRASP_THROW_UNLESS(gains.kp.size() == World::kNumArmJoints &&
+                           gains.kd.size() == World::kNumArmJoints &&
+                           AllFiniteNonNegative(gains.kp) && AllFiniteNonNegative(gains.kd),
+                       "ArmController::SetJointTarget: gains must be 7 finite values >= 0");
+  q_desired_ = q_desired;
+  gains_ = gains;
+  mode_ = Mode::kJointPd;
+}
+
+void ArmController::SetHybrid(const HybridCommand& command) {
+  ECGRASP_THROW_UNLESS(command.X_WPalm_desired.matrix().allFinite(),
+                       "ArmController::SetHybrid: X_WPalm_desired must be finite");
+  ECGRASP_THROW_UNLESS(
+      command.R_WT.allFinite() &&
+          (command.R_WT.transpose() * command.R_WT - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
+          command.R_WT.determinant() > 0.0,
+      "ArmController::SetHybrid: R_WT must be a rotation matrix");
+  ECGRASP_THROW_UNLESS(command.wrench_T.allFinite(),
+                       "ArmController::SetHybrid: wrench_T must be finite");
+  ECGRASP_THROW_UNLESS(
+      AllFiniteNonNegative(command.stiffness) && AllFiniteNonNegative(command.damping),
+      "ArmController::SetHybrid: stiffness and damping must be finite and >= 0");
+  ECGRASP_THROW_UNLESS(
+      std::isfinite(command.force_integral_gain_per_s) && command.force_integral_gain_per_s >= 0 &&
+          std::isfinite(command.force_damping) && command.force_damping >= 0 &&
+          std::isfinite(command.torque_damping) && command.torque_damping >= 0 &&
+          std::isfinite(command.posture_stiffness) && command.posture_stiffness >= 0 &&
+          std::isfinite(command.posture_damping) && command.posture_damping >= 0,
+      "ArmController::SetHybrid: force and posture gains must be finite and >= 0");
+  ECGRASP_THROW_UNLESS(
+      command.q_posture.size() == World::kNumArmJoints && command.q_posture.allFinite(),
+      "ArmController::SetHybrid: q_posture must be 7 finite values");
+  hybrid_ = command;
+  force_integral_T_.setZero();
+  mode_ = Mode::kHybrid;
+}
+
+void ArmController::UpdateHybridTarget(const Eigen::Isometry3d& X_WPalm_desired,
+                                       const Vector6d& wrench_T) {
+  if (mode_ != Mode::kHybrid) {
+    throw std::logic_error("ArmController::UpdateHybridTarget: not in hybrid mode");
+  }
+  ECGRASP_THROW_UNLESS(X_WPalm_desired.matrix().allFinite() && wrench_T.allFinite(),
+                       "ArmController::UpdateHybridTarget: pose and wrench must be finite");
+  hybrid_.X_WPalm_desired = X_WPalm_desired;
+  hybrid_.wrench_T = wrench_T;
+}
+
+void ArmController::Update(World& world) {
+  const Eigen::VectorXd q = world.ArmPositions();
+  const Eigen::VectorXd qdot = world.ArmVelocities();
+  Eigen::VectorXd tau = world.ArmGravityTorques();
+  switch (mode_) {
+    case Mode::kGravityCompensation:
+      break;
+    case Mode::kJointPd:
+      tau += gains_.kp.cwiseProduct(q_desired_ - q) - gains_.kd.cwiseProduct(qdot);
+      break;
+    case Mode::kHybrid: {
+      const HybridCommand& c = hybrid_;
+      const Eigen::Matrix<double, 6, 7> J = world.PalmJacobian();
+      const Eigen::Isometry3d X_WPalm = world.PalmPose();
+      const Eigen::Matrix3d R_TW = c.R_WT.transpose();
+      const Vector6d error_T = Rotate(R_TW, PoseError(c.X_WPalm_desired, X_WPalm));
+      const Vector6d velocity_T = Rotate(R_TW, J * qdot);
+      // The wrench the palm exerts on the world, about the palm origin: minus what the sensor
+      // reads (the world on the hand), moved from the sensor origin.
+      const Wrench sensed_W = world.SensorWrenchInWorld();
+      const Eigen::Vector3d p_WSensor = world.LinkPose("ft_sensor").translation();
+      Vector6d exerted_W;
+      exerted_W.head<3>() =
+          -(sensed_W.torque_Nm + (p_WSensor - X_WPalm.translation()).cross(sensed_W.force_N));
+      exerted_W.tail<3>() = -sensed_W.force_N;
+      const Vector6d exerted_T = Rotate(R_TW, exerted_W);
+      const double dt = world.params().time_step_s;
+      Vector6d command_T;
+      for (int i = 0; i < 6; ++i) {
+        if (c.force_controlled[i]) {
+          force_integral_T_[i] += c.force_integral_gain_per_s * (c.wrench_T[i] - exerted_T[i]) * dt;
+          // Anti-windup: the integral never asks for more than the desired value again.
+          const double bound = std::abs(c.wrench_T[i]) + (i < 3 ? 1.0 : 5.0);
+          force_integral_T_[i] = std::clamp(force_integral_T_[i], -bound, bound);
+          const double damping = i < 3 ? c.torque_damping : c.force_damping;
+          command_T[i] = c.wrench_T[i] + force_integral_T_[i] - damping * velocity_T[i];
+        } else {
+          force_integral_T_[i] = 0.0;
+          command_T[i] = c.stiffness[i] * error_T[i] - c.damping[i] * velocity_T[i];
+        }
+      }
+      const Vector6d command_W = Rotate(c.R_WT, command_T);
+      tau += J.transpose() * command_W;
+      // Posture in the dynamically consistent null space of J (Khatib 1987):
+      // N^T = I - J^T Jbar^T with Jbar = M^-1 J^T Lambda, Lambda = (J M^-1 J^T)^-1, so the
+      // posture torque causes no palm acceleration. The plain projector I - J^T J^+T keeps
+      // the static equilibrium but couples through M and drives a slow limit cycle of the
+      // palm orientation (seen at 0.1 rad with posture stiffness 20).
+      const Eigen::Matrix<double, 7, 7> M = world.ArmMassMatrix();
+      const Eigen::LDLT<Eigen::Matrix<double, 7, 7>> M_ldlt(M);
+      const Eigen::Matrix<double, 7, 6> Minv_Jt = M_ldlt.solve(J.transpose());
+      // Near a singularity (WAM: q4 = 0, or q6 = 0 where J5 and J7 align) Lambda blows up;
+      // a damping of 1e-3 of its mean eigenvalue bounds it and leaks ~1e-3 of the posture
+      // torque into the task elsewhere.
+      Eigen::Matrix<double, 6, 6> Lambda_inv = J * Minv_Jt;
+      Lambda_inv.diagonal().array() += 1e-3 * Lambda_inv.trace() / 6.0;
+      const Eigen::Matrix<double, 7, 6> J_bar =
+          Minv_Jt * Lambda_inv.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+      const Eigen::Matrix<double, 7, 7> N =
+          Eigen::Matrix<double, 7, 7>::Identity() - J.transpose() * J_bar.transpose();
+      tau += N * (c.posture_stiffness * (c.q_posture - q) - c.posture_damping * qdot);
+      break;
+    }
+  }
+  world.SetArmTorques(tau);
+}
+
+}  // namespace ecgrasp::sim

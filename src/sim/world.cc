@@ -1,0 +1,673 @@
+#include "ecgrasp/sim/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
+
+#include "ecgrasp/core/check.h"
+#include "sim/robot_builder.h"
+
+namespace ecgrasp::sim {
+namespace {
+
+static_assert(sizeof(btScalar) == sizeof(double),
+              "ecgrasp::sim needs Bullet's double-precision build (bullet-float64)");
+
+// Broadphase groups: the robot touches the scene and the object, never itself or its pedestal.
+constexpr int kGroupStatic = 1;
+constexpr int kGroupObject = 2;
+constexpr int kGroupRobot = 4;
+constexpr int kGroupPedestal = 8;
+
+constexpr std::array<const char*, World::kNumArmJoints> kArmJointNames = {
+    "wam_j1", "wam_j2", "wam_j3", "wam_j4", "wam_j5", "wam_j6", "wam_j7"};
+constexpr std::array<const char*, kNumHandJoints> kHandJointNames = {
+    "bh_spread_1", "bh_spread_2", "bh_f1_prox", "bh_f2_prox",
+    "bh_f3_prox",  "bh_f1_dist",  "bh_f2_dist", "bh_f3_dist"};
+constexpr const char* kSensorLink = "ft_sensor";
+constexpr const char* kPalmLink = "bh_palm";
+
+btVector3 ToBtVector(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d ToEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btMatrix3x3 ToBtMatrix(const Eigen::Matrix3d& R) {
+  return btMatrix3x3(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1),
+                     R(2, 2));
+}
+btTransform ToBtTransform(const Eigen::Isometry3d& X) {
+  return btTransform(ToBtMatrix(Eigen::Matrix3d(X.linear())), ToBtVector(X.translation()));
+}
+Eigen::Isometry3d ToEigen(const btTransform& X) {
+  Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
+  const btMatrix3x3& R = X.getBasis();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) result.linear()(r, c) = R[r][c];
+  }
+  result.translation() = ToEigen(X.getOrigin());
+  return result;
+}
+
+void CheckVector(const Eigen::VectorXd& v, int size, const char* what) {
+  ECGRASP_THROW_UNLESS(v.size() == size, "sim::World::" << what << ": expected " << size
+                                                        << " values, got " << v.size());
+  ECGRASP_THROW_UNLESS(v.allFinite(), "sim::World::" << what << ": values must be finite");
+}
+
+}  // namespace
+
+bool PhysicsParams::IsValid(std::string* error) const {
+  std::string message;
+  auto positive = [&message](double value, const char* name) {
+    if (message.empty() && !(std::isfinite(value) && value > 0.0)) {
+      message = std::string(name) + " must be a finite number > 0";
+    }
+  };
+  auto non_negative = [&message](double value, const char* name) {
+    if (message.empty() && !(std::isfinite(value) && value >= 0.0)) {
+      message = std::string(name) + " must be a finite number >= 0";
+    }
+  };
+  positive(time_step_s, "time_step_s");
+  if (message.empty() && time_step_s > 0.05) message = "time_step_s must be <= 0.05";
+  if (message.empty() && (solver_iterations < 1 || solver_iterations > 10000)) {
+    message = "solver_iterations must be in [1, 10000]";
+  }
+  if (message.empty() && !(contact_erp > 0.0 && contact_erp <= 1.0)) {
+    message = "contact_erp must be in (0, 1]";
+  }
+  non_negative(hand_friction, "hand_friction");
+  non_negative(arm_friction, "arm_friction");
+  non_negative(object_rolling_friction_m, "object_rolling_friction_m");
+  non_negative(object_spinning_friction_m, "object_spinning_friction_m");
+  positive(collision_margin_m, "collision_margin_m");
+  if (message.empty() && collision_margin_m > 0.01) message = "collision_margin_m must be <= 0.01";
+  if (message.empty() && !gravity_W.allFinite()) message = "gravity_W must be finite";
+  if (error != nullptr) *error = message;
+  return message.empty();
+}
+
+struct World::Impl {
+  PhysicsParams params;
+  double time_s = 0.0;
+
+  // Bullet objects, destroyed in reverse order of creation (see ~Impl).
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_configuration;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btDbvtBroadphase> broadphase;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> static_objects;
+  std::unique_ptr<btRigidBody> object;
+  std::unique_ptr<btMultiBody> robot;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
+
+  std::vector<internal::Body> bodies;  // bodies[k] is multibody link k - 1 (0: the base)
+  std::array<int, kNumArmJoints> arm_body{};
+  std::array<int, kNumHandJoints> hand_body{};
+  std::array<btMultiBodyJointMotor*, kNumHandJoints> hand_motor{};
+  // Bodies moved by each arm joint (the joint's body and its descendants).
+  std::array<std::vector<int>, kNumArmJoints> arm_subtree;
+  // URDF link name -> (body, X_BL).
+  std::unordered_map<std::string, std::pair<int, Eigen::Isometry3d>> link_frames;
+  // Per collision object of the robot: its body, and per compound child whether it is below
+  // the F/T sensor.
+  std::unordered_map<const btCollisionObject*, std::vector<bool>> hand_children;
+  std::unordered_map<const btCollisionObject*, bool> is_static;
+
+  Eigen::VectorXd arm_torques = Eigen::VectorXd::Zero(kNumArmJoints);
+  Wrench sensor_W;  // about the sensor origin
+  int hand_object_contacts = 0;
+  int hand_environment_contacts = 0;
+
+  ~Impl() {
+    if (world != nullptr) {
+      for (auto& constraint : constraints) world->removeMultiBodyConstraint(constraint.get());
+      if (robot != nullptr) world->removeMultiBody(robot.get());
+      for (auto& collider : colliders) world->removeCollisionObject(collider.get());
+      if (object != nullptr) world->removeRigidBody(object.get());
+      for (auto& obj : static_objects) world->removeCollisionObject(obj.get());
+    }
+    constraints.clear();
+    robot.reset();
+    colliders.clear();
+    object.reset();
+    static_objects.clear();
+    world.reset();
+    shapes.clear();
+  }
+
+  btCollisionShape* AddShape(std::unique_ptr<btCollisionShape> shape) {
+    shape->setMargin(params.collision_margin_m);
+    shapes.push_back(std::move(shape));
+    return shapes.back().get();
+  }
+
+  // X_W_I of body k (Bullet's link frame: the principal inertial frame).
+  Eigen::Isometry3d BodyInertialPose(int k) const {
+    if (k == 0) return ToEigen(robot->getBaseWorldTransform());
+    const int link = k - 1;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() =
+        ToEigen(btTransform(robot->localFrameToWorld(link, btMatrix3x3::getIdentity()))).linear();
+    X.translation() = ToEigen(robot->localPosToWorld(link, btVector3(0, 0, 0)));
+    return X;
+  }
+  Eigen::Isometry3d BodyPose(int k) const { return BodyInertialPose(k) * bodies[k].X_BI.inverse(); }
+
+  void UpdateKinematics() {
+    btAlignedObjectArray<btQuaternion> scratch_q;
+    btAlignedObjectArray<btVector3> scratch_m;
+    robot->forwardKinematics(scratch_q, scratch_m);
+    robot->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  }
+
+  void ReadContacts() {
+    const Eigen::Isometry3d X_WS = LinkPoseOf(kSensorLink);
+    const Eigen::Vector3d p_WSo = X_WS.translation();
+    Wrench wrench;
+    int with_object = 0;
+    int with_environment = 0;
+    const double dt = params.time_step_s;
+    const int num_manifolds = dispatcher->getNumManifolds();
+    for (int m = 0; m < num_manifolds; ++m) {
+      const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+      const btCollisionObject* bodies_ab[2] = {manifold->getBody0(), manifold->getBody1()};
+      for (int side = 0; side < 2; ++side) {
+        const auto hand = hand_children.find(bodies_ab[side]);
+        if (hand == hand_children.end()) continue;
+        const btCollisionObject* other = bodies_ab[1 - side];
+        if (hand_children.count(other) != 0) continue;
+        const bool other_is_object = other == object.get();
+        for (int c = 0; c < manifold->getNumContacts(); ++c) {
+          const btManifoldPoint& point = manifold->getContactPoint(c);
+          const int child = side == 0 ? point.m_index0 : point.m_index1;
+          const bool below_sensor = child >= 0 && child < static_cast<int>(hand->second.size())
+                                        ? hand->second[child]
+                                        : (hand->second.size() == 1 && hand->second[0]);
+          if (!below_sensor) continue;
+          // Bullet's impulses act on body A (+) and B (-); the normal points from B to A.
+          Eigen::Vector3d impulse_on_a =
+              ToEigen(point.m_normalWorldOnB) * point.m_appliedImpulse +
+              ToEigen(point.m_lateralFrictionDir1) * point.m_appliedImpulseLateral1 +
+              ToEigen(point.m_lateralFrictionDir2) * point.m_appliedImpulseLateral2;
+          const Eigen::Vector3d force = (side == 0 ? 1.0 : -1.0) * impulse_on_a / dt;
+          const Eigen::Vector3d p_W =
+              ToEigen(side == 0 ? point.getPositionWorldOnA() : point.getPositionWorldOnB());
+          wrench.force_N += force;
+          wrench.torque_Nm += (p_W - p_WSo).cross(force);
+          if (point.getDistance() <= 1e-4) {
+            if (other_is_object) {
+              ++with_object;
+            } else if (is_static.count(other) != 0) {
+              ++with_environment;
+            }
+          }
+        }
+      }
+    }
+    sensor_W = wrench;
+    hand_object_contacts = with_object;
+    hand_environment_contacts = with_environment;
+  }
+
+  Eigen::Isometry3d LinkPoseOf(const std::string& name) const {
+    const auto it = link_frames.find(name);
+    ECGRASP_THROW_UNLESS(it != link_frames.end(),
+                         "sim::World: no link '" << name << "' in the robot");
+    return BodyPose(it->second.first) * it->second.second;
+  }
+};
+
+World::World(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+World::~World() = default;
+
+std::unique_ptr<World> World::Create(const scene::Scene& scene, const std::string& urdf_path,
+                                     const PhysicsParams& params) {
+  std::string error;
+  ECGRASP_THROW_UNLESS(params.IsValid(&error), "sim::World: PhysicsParams." << error);
+  auto impl = std::make_unique<Impl>();
+  Impl& s = *impl;
+  s.params = params;
+  s.bodies = internal::BuildBodies(urdf_path, "wam_base");
+
+  auto find_body = [&s, &urdf_path](const char* joint) {
+    for (std::size_t k = 1; k < s.bodies.size(); ++k) {
+      if (s.bodies[k].joint_name == joint) return static_cast<int>(k);
+    }
+    throw std::invalid_argument(std::string("sim::World: no joint '") + joint + "' in '" +
+                                urdf_path + "'");
+  };
+  for (int j = 0; j < kNumArmJoints; ++j) s.arm_body[j] = find_body(kArmJointNames[j]);
+  for (int j = 0; j < kNumHandJoints; ++j) s.hand_body[j] = find_body(kHandJointNames[j]);
+  for (std::size_t k = 0; k < s.bodies.size(); ++k) {
+    for (std::size_t l = 0; l < s.bodies[k].merged_links.size(); ++l) {
+      s.link_frames[s.bodies[k].merged_links[l]] = {static_cast<int>(k), s.bodies[k].X_BL[l]};
+    }
+  }
+  for (const char* link : {kSensorLink, kPalmLink}) {
+    ECGRASP_THROW_UNLESS(s.link_frames.count(link) != 0,
+                         "sim::World: no link '" << link << "' in '" << urdf_path << "'");
+  }
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    for (std::size_t k = 0; k < s.bodies.size(); ++k) {
+      for (int a = static_cast<int>(k); a >= 0; a = s.bodies[a].parent) {
+        if (a == s.arm_body[j]) {
+          s.arm_subtree[j].push_back(static_cast<int>(k));
+          break;
+        }
+      }
+    }
+  }
+
+  s.collision_configuration = std::make_unique<btDefaultCollisionConfiguration>();
+  s.dispatcher = std::make_unique<btCollisionDispatcher>(s.collision_configuration.get());
+  s.broadphase = std::make_unique<btDbvtBroadphase>();
+  s.solver = std::make_unique<btMultiBodyConstraintSolver>();
+  s.world = std::make_unique<btMultiBodyDynamicsWorld>(
+      s.dispatcher.get(), s.broadphase.get(), s.solver.get(), s.collision_configuration.get());
+  s.world->setGravity(ToBtVector(params.gravity_W));
+  btContactSolverInfo& solver_info = s.world->getSolverInfo();
+  solver_info.m_timeStep = params.time_step_s;
+  solver_info.m_numIterations = params.solver_iterations;
+  solver_info.m_erp = params.contact_erp;
+  solver_info.m_erp2 = params.contact_erp;
+  solver_info.m_restitution = 0.0;
+  solver_info.m_splitImpulse = 1;  // position correction does not add momentum
+  solver_info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+
+  // Scene primitives: static collision objects.
+  for (const scene::Primitive& primitive : scene.primitives) {
+    btCollisionShape* shape = nullptr;
+    Eigen::Isometry3d X_WShape = primitive.X_WP;
+    switch (primitive.type) {
+      case scene::PrimitiveType::kBox:
+        shape = s.AddShape(
+            std::make_unique<btBoxShape>(ToBtVector(Eigen::Vector3d(0.5 * primitive.extents_m))));
+        break;
+      case scene::PrimitiveType::kCylinder:
+        shape = s.AddShape(std::make_unique<btCylinderShapeZ>(
+            btVector3(primitive.radius_m, primitive.radius_m, 0.5 * primitive.length_m)));
+        break;
+      case scene::PrimitiveType::kPlane:
+        if (primitive.extents_m.x() <= 0.0 && primitive.extents_m.y() <= 0.0) {
+          shape = s.AddShape(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0));
+        } else {
+          // A bounded plane is a 1 cm slab under its rectangle (an unbounded side: 100 m).
+          constexpr double kThickness = 0.01;
+          const double hx = primitive.extents_m.x() > 0.0 ? 0.5 * primitive.extents_m.x() : 50.0;
+          const double hy = primitive.extents_m.y() > 0.0 ? 0.5 * primitive.extents_m.y() : 50.0;
+          shape = s.AddShape(std::make_unique<btBoxShape>(btVector3(hx, hy, 0.5 * kThickness)));
+          X_WShape = primitive.X_WP * Eigen::Translation3d(0.0, 0.0, -0.5 * kThickness);
+        }
+        break;
+    }
+    auto object = std::make_unique<btCollisionObject>();
+    object->setCollisionShape(shape);
+    object->setWorldTransform(ToBtTransform(X_WShape));
+    object->setFriction(primitive.friction);
+    object->setRestitution(0.0);
+    const bool pedestal = primitive.label == "robot_base";
+    s.world->addCollisionObject(object.get(), pedestal ? kGroupPedestal : kGroupStatic,
+                                pedestal ? kGroupObject : (kGroupObject | kGroupRobot));
+    s.is_static[object.get()] = true;
+    s.static_objects.push_back(std::move(object));
+  }
+
+  // The target box.
+  {
+    btCollisionShape* shape = s.AddShape(
+        std::make_unique<btBoxShape>(ToBtVector(Eigen::Vector3d(0.5 * scene.object.extents_m))));
+    btVector3 inertia(0, 0, 0);
+    shape->calculateLocalInertia(scene.object.mass_kg, inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(scene.object.mass_kg, nullptr, shape, inertia);
+    info.m_friction = scene.object.friction;
+    info.m_rollingFriction = params.object_rolling_friction_m;
+    info.m_spinningFriction = params.object_spinning_friction_m;
+    info.m_restitution = 0.0;
+    info.m_startWorldTransform = ToBtTransform(scene.object.X_WO);
+    s.object = std::make_unique<btRigidBody>(info);
+    s.object->setActivationState(DISABLE_DEACTIVATION);  // no sleeping: tests see real drift
+    s.world->addRigidBody(s.object.get(), kGroupObject,
+                          kGroupStatic | kGroupRobot | kGroupPedestal | kGroupObject);
+  }
+
+  // The robot: a fixed-base btMultiBody whose link frames are the principal inertial frames.
+  const int num_links = static_cast<int>(s.bodies.size()) - 1;
+  const internal::Body& base = s.bodies[0];
+  s.robot =
+      std::make_unique<btMultiBody>(num_links, base.mass_kg, ToBtVector(base.principal_inertia),
+                                    /*fixedBase=*/true, /*canSleep=*/false);
+  s.robot->setBaseWorldTransform(ToBtTransform(scene.X_WRobotBase * base.X_BI));
+  for (int link = 0; link < num_links; ++link) {
+    const internal::Body& body = s.bodies[link + 1];
+    const internal::Body& parent = s.bodies[body.parent];
+    // Joint frame J in the parent's inertial frame, and this body's frame B in its own
+    // inertial frame I; at q = 0, J = B.
+    const Eigen::Isometry3d X_IpJ = parent.X_BI.inverse() * body.X_PJ;
+    const Eigen::Isometry3d X_IB = body.X_BI.inverse();
+    const Eigen::Matrix3d R_IIp = X_IB.linear() * X_IpJ.linear().transpose();
+    const Eigen::Quaterniond q_IIp(R_IIp);
+    const btQuaternion rot_parent_to_this(q_IIp.x(), q_IIp.y(), q_IIp.z(), q_IIp.w());
+    const btVector3 axis_I = ToBtVector(Eigen::Vector3d(X_IB.linear() * body.axis_B));
+    const btVector3 parent_com_to_pivot = ToBtVector(Eigen::Vector3d(X_IpJ.translation()));
+    const btVector3 pivot_to_com = ToBtVector(Eigen::Vector3d(-X_IB.translation()));
+    if (body.prismatic) {
+      s.robot->setupPrismatic(link, body.mass_kg, ToBtVector(body.principal_inertia),
+                              body.parent - 1, rot_parent_to_this, axis_I, parent_com_to_pivot,
+                              pivot_to_com, true);
+    } else {
+      s.robot->setupRevolute(link, body.mass_kg, ToBtVector(body.principal_inertia),
+                             body.parent - 1, rot_parent_to_this, axis_I, parent_com_to_pivot,
+                             pivot_to_com, true);
+    }
+  }
+  s.robot->finalizeMultiDof();
+  s.robot->setLinearDamping(0.0);
+  s.robot->setAngularDamping(0.0);
+  s.robot->setHasSelfCollision(false);
+  s.robot->setUseGyroTerm(true);
+  s.world->addMultiBody(s.robot.get(), kGroupRobot, kGroupStatic | kGroupObject);
+
+  // Which URDF links are below the F/T sensor: the sensor link, links merged under it, and
+  // every body descending from the sensor's body.
+  const int sensor_body = s.link_frames.at(kSensorLink).first;
+  auto is_below_sensor = [&s, sensor_body](int k, const std::string& link) {
+    for (int a = s.bodies[k].parent; a >= 0; a = s.bodies[a].parent) {
+      if (a == sensor_body) return true;
+    }
+    if (k != sensor_body) return false;
+    const internal::Body& body = s.bodies[k];
+    int m = static_cast<int>(std::find(body.merged_links.begin(), body.merged_links.end(), link) -
+                             body.merged_links.begin());
+    for (; m >= 0; m = body.merged_parent[m]) {
+      if (body.merged_links[m] == kSensorLink) return true;
+    }
+    return false;
+  };
+
+  for (int k = 0; k < static_cast<int>(s.bodies.size()); ++k) {
+    const internal::Body& body = s.bodies[k];
+    if (body.shapes.empty()) continue;
+    auto compound = std::make_unique<btCompoundShape>();
+    std::vector<bool> below;
+    const Eigen::Isometry3d X_IB = body.X_BI.inverse();
+    for (const internal::BodyShape& shape : body.shapes) {
+      btCollisionShape* child = nullptr;
+      switch (shape.type) {
+        case internal::BodyShape::Type::kBox:
+          child = s.AddShape(std::make_unique<btBoxShape>(ToBtVector(shape.half_extents_m)));
+          break;
+        case internal::BodyShape::Type::kCylinder:
+          child = s.AddShape(std::make_unique<btCylinderShapeZ>(
+              btVector3(shape.radius_m, shape.radius_m, 0.5 * shape.length_m)));
+          break;
+        case internal::BodyShape::Type::kSphere:
+          child = s.AddShape(std::make_unique<btSphereShape>(shape.radius_m));
+          break;
+      }
+      compound->addChildShape(ToBtTransform(X_IB * shape.X_BS), child);
+      below.push_back(is_below_sensor(k, shape.urdf_link));
+    }
+    btCollisionShape* compound_shape = s.AddShape(std::move(compound));
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(s.robot.get(), k - 1);
+    collider->setCollisionShape(compound_shape);
+    const bool hand = std::any_of(below.begin(), below.end(), [](bool b) { return b; });
+    collider->setFriction(hand ? params.hand_friction : params.arm_friction);
+    collider->setRestitution(0.0);
+    collider->setActivationState(DISABLE_DEACTIVATION);
+    s.hand_children[collider.get()] = below;
+    if (k == 0) {
+      collider->setCollisionFlags(collider->getCollisionFlags() |
+                                  btCollisionObject::CF_STATIC_OBJECT);
+      s.world->addCollisionObject(collider.get(), kGroupRobot, kGroupObject);
+      s.robot->setBaseCollider(collider.get());
+    } else {
+      s.world->addCollisionObject(collider.get(), kGroupRobot, kGroupStatic | kGroupObject);
+      s.robot->getLink(k - 1).m_collider = collider.get();
+    }
+    s.colliders.push_back(std::move(collider));
+  }
+  // Only hand colliders (some child below the sensor) are read by the sensor.
+  for (auto it = s.hand_children.begin(); it != s.hand_children.end();) {
+    const bool any = std::any_of(it->second.begin(), it->second.end(), [](bool b) { return b; });
+    it = any ? std::next(it) : s.hand_children.erase(it);
+  }
+
+  // Joint limits on every limited joint; a motor on each hand joint (off until commanded).
+  for (int link = 0; link < num_links; ++link) {
+    const internal::Body& body = s.bodies[link + 1];
+    if (!body.has_limits) continue;
+    auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(s.robot.get(), link, body.lower,
+                                                                   body.upper);
+    s.world->addMultiBodyConstraint(limit.get());
+    s.constraints.push_back(std::move(limit));
+  }
+  for (int j = 0; j < kNumHandJoints; ++j) {
+    auto motor =
+        std::make_unique<btMultiBodyJointMotor>(s.robot.get(), s.hand_body[j] - 1, 0, 0.0, 0.0);
+    s.hand_motor[j] = motor.get();
+    s.world->addMultiBodyConstraint(motor.get());
+    s.constraints.push_back(std::move(motor));
+  }
+  s.UpdateKinematics();
+  return std::unique_ptr<World>(new World(std::move(impl)));
+}
+
+const PhysicsParams& World::params() const { return impl_->params; }
+double World::time_s() const { return impl_->time_s; }
+
+void World::Step() {
+  Impl& s = *impl_;
+  s.robot->clearForcesAndTorques();
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    s.robot->addJointTorque(s.arm_body[j] - 1, s.arm_torques[j]);
+  }
+  // maxSubSteps = 0: exactly one step of time_step_s, no interpolation.
+  s.world->stepSimulation(s.params.time_step_s, 0, s.params.time_step_s);
+  s.time_s += s.params.time_step_s;
+  s.UpdateKinematics();
+  s.ReadContacts();
+}
+
+Eigen::VectorXd World::ArmPositions() const {
+  Eigen::VectorXd q(kNumArmJoints);
+  for (int j = 0; j < kNumArmJoints; ++j) q[j] = impl_->robot->getJointPos(impl_->arm_body[j] - 1);
+  return q;
+}
+Eigen::VectorXd World::ArmVelocities() const {
+  Eigen::VectorXd v(kNumArmJoints);
+  for (int j = 0; j < kNumArmJoints; ++j) v[j] = impl_->robot->getJointVel(impl_->arm_body[j] - 1);
+  return v;
+}
+Eigen::VectorXd World::ArmLowerLimits() const {
+  Eigen::VectorXd v(kNumArmJoints);
+  for (int j = 0; j < kNumArmJoints; ++j) v[j] = impl_->bodies[impl_->arm_body[j]].lower;
+  return v;
+}
+Eigen::VectorXd World::ArmUpperLimits() const {
+  Eigen::VectorXd v(kNumArmJoints);
+  for (int j = 0; j < kNumArmJoints; ++j) v[j] = impl_->bodies[impl_->arm_body[j]].upper;
+  return v;
+}
+Eigen::VectorXd World::ArmEffortLimits() const {
+  Eigen::VectorXd v(kNumArmJoints);
+  for (int j = 0; j < kNumArmJoints; ++j) v[j] = impl_->bodies[impl_->arm_body[j]].effort;
+  return v;
+}
+
+void World::ResetArm(const Eigen::VectorXd& q) {
+  CheckVector(q, kNumArmJoints, "ResetArm");
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    impl_->robot->setJointPos(impl_->arm_body[j] - 1, q[j]);
+    impl_->robot->setJointVel(impl_->arm_body[j] - 1, 0.0);
+  }
+  impl_->UpdateKinematics();
+}
+
+void World::SetArmTorques(const Eigen::VectorXd& tau) {
+  CheckVector(tau, kNumArmJoints, "SetArmTorques");
+  const Eigen::VectorXd limit = ArmEffortLimits();
+  impl_->arm_torques = tau.cwiseMax(-limit).cwiseMin(limit);
+}
+
+Eigen::VectorXd World::ArmGravityTorques() const {
+  const Impl& s = *impl_;
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(kNumArmJoints);
+  std::vector<Eigen::Vector3d> p_WCm(s.bodies.size());
+  for (std::size_t k = 0; k < s.bodies.size(); ++k) {
+    p_WCm[k] = s.BodyInertialPose(static_cast<int>(k)).translation();
+  }
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    const int k_joint = s.arm_body[j];
+    const Eigen::Isometry3d X_WB = s.BodyPose(k_joint);
+    const Eigen::Vector3d axis_W = X_WB.linear() * s.bodies[k_joint].axis_B;
+    const Eigen::Vector3d& o_W = X_WB.translation();
+    for (const int k : s.arm_subtree[j]) {
+      const Eigen::Vector3d force = s.bodies[k].mass_kg * s.params.gravity_W;
+      tau[j] -= axis_W.dot((p_WCm[k] - o_W).cross(force));
+    }
+  }
+  return tau;
+}
+
+Eigen::Matrix<double, 7, 7> World::ArmMassMatrix() const {
+  const Impl& s = *impl_;
+  std::array<Eigen::Vector3d, kNumArmJoints> axis_W, o_W;
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    const Eigen::Isometry3d X_WB = s.BodyPose(s.arm_body[j]);
+    axis_W[j] = X_WB.linear() * s.bodies[s.arm_body[j]].axis_B;
+    o_W[j] = X_WB.translation();
+  }
+  Eigen::Matrix<double, 7, 7> M = Eigen::Matrix<double, 7, 7>::Zero();
+  // Every body moved by wam_j1 (the whole arm below the base).
+  for (const int k : s.arm_subtree[0]) {
+    const Eigen::Isometry3d X_WI = s.BodyInertialPose(k);
+    const Eigen::Matrix3d I_W =
+        X_WI.linear() * s.bodies[k].principal_inertia.asDiagonal() * X_WI.linear().transpose();
+    Eigen::Matrix<double, 3, 7> J_v = Eigen::Matrix<double, 3, 7>::Zero();
+    Eigen::Matrix<double, 3, 7> J_w = Eigen::Matrix<double, 3, 7>::Zero();
+    for (int j = 0; j < kNumArmJoints; ++j) {
+      const std::vector<int>& subtree = s.arm_subtree[j];
+      if (std::find(subtree.begin(), subtree.end(), k) == subtree.end()) continue;
+      J_w.col(j) = axis_W[j];
+      J_v.col(j) = axis_W[j].cross(X_WI.translation() - o_W[j]);
+    }
+    M += s.bodies[k].mass_kg * J_v.transpose() * J_v + J_w.transpose() * I_W * J_w;
+  }
+  return M;
+}
+
+Eigen::Isometry3d World::LinkPose(const std::string& urdf_link) const {
+  return impl_->LinkPoseOf(urdf_link);
+}
+Eigen::Isometry3d World::PalmPose() const { return impl_->LinkPoseOf(kPalmLink); }
+
+Eigen::Matrix<double, 6, 7> World::PalmJacobian() const {
+  const Impl& s = *impl_;
+  const Eigen::Vector3d p_WPalm = PalmPose().translation();
+  Eigen::Matrix<double, 6, 7> J;
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    const int k = s.arm_body[j];
+    const Eigen::Isometry3d X_WB = s.BodyPose(k);
+    const Eigen::Vector3d axis_W = X_WB.linear() * s.bodies[k].axis_B;
+    J.block<3, 1>(0, j) = axis_W;
+    J.block<3, 1>(3, j) = axis_W.cross(p_WPalm - X_WB.translation());
+  }
+  return J;
+}
+
+Eigen::Matrix<double, 6, 1> World::PalmVelocity() const { return PalmJacobian() * ArmVelocities(); }
+
+Eigen::VectorXd World::HandPositions() const {
+  Eigen::VectorXd q(kNumHandJoints);
+  for (int j = 0; j < kNumHandJoints; ++j) {
+    q[j] = impl_->robot->getJointPos(impl_->hand_body[j] - 1);
+  }
+  return q;
+}
+Eigen::VectorXd World::HandVelocities() const {
+  Eigen::VectorXd v(kNumHandJoints);
+  for (int j = 0; j < kNumHandJoints; ++j) {
+    v[j] = impl_->robot->getJointVel(impl_->hand_body[j] - 1);
+  }
+  return v;
+}
+Eigen::VectorXd World::HandLowerLimits() const {
+  Eigen::VectorXd v(kNumHandJoints);
+  for (int j = 0; j < kNumHandJoints; ++j) v[j] = impl_->bodies[impl_->hand_body[j]].lower;
+  return v;
+}
+Eigen::VectorXd World::HandUpperLimits() const {
+  Eigen::VectorXd v(kNumHandJoints);
+  for (int j = 0; j < kNumHandJoints; ++j) v[j] = impl_->bodies[impl_->hand_body[j]].upper;
+  return v;
+}
+
+void World::SetHandMotor(HandJoint joint, double target_velocity, double max_torque) {
+  const int j = static_cast<int>(joint);
+  ECGRASP_THROW_UNLESS(j >= 0 && j < kNumHandJoints, "sim::World::SetHandMotor: bad joint " << j);
+  ECGRASP_THROW_UNLESS(
+      std::isfinite(target_velocity) && std::isfinite(max_torque) && max_torque >= 0.0,
+      "sim::World::SetHandMotor: target velocity must be finite and the "
+      "torque limit finite and >= 0");
+  btMultiBodyJointMotor* motor = impl_->hand_motor[j];
+  motor->setVelocityTarget(target_velocity, 1.0);
+  motor->setMaxAppliedImpulse(max_torque * impl_->params.time_step_s);
+}
+
+void World::ResetHand(const Eigen::VectorXd& q) {
+  CheckVector(q, kNumHandJoints, "ResetHand");
+  for (int j = 0; j < kNumHandJoints; ++j) {
+    impl_->robot->setJointPos(impl_->hand_body[j] - 1, q[j]);
+    impl_->robot->setJointVel(impl_->hand_body[j] - 1, 0.0);
+  }
+  impl_->UpdateKinematics();
+}
+
+double World::HandMotorTorque(HandJoint joint) const {
+  const int j = static_cast<int>(joint);
+  ECGRASP_THROW_UNLESS(j >= 0 && j < kNumHandJoints,
+                       "sim::World::HandMotorTorque: bad joint " << j);
+  return impl_->hand_motor[j]->getAppliedImpulse(0) / impl_->params.time_step_s;
+}
+
+Wrench World::SensorWrenchInWorld() const { return impl_->sensor_W; }
+
+Wrench World::SensorWrench() const {
+  const Eigen::Matrix3d R_SW = impl_->LinkPoseOf(kSensorLink).linear().transpose();
+  Wrench wrench;
+  wrench.force_N = R_SW * impl_->sensor_W.force_N;
+  wrench.torque_Nm = R_SW * impl_->sensor_W.torque_Nm;
+  return wrench;
+}
+
+int World::HandObjectContacts() const { return impl_->hand_object_contacts; }
+int World::HandEnvironmentContacts() const { return impl_->hand_environment_contacts; }
+
+Eigen::Isometry3d World::ObjectPose() const { return ToEigen(impl_->object->getWorldTransform()); }
+Eigen::Vector3d World::ObjectVelocity() const {
+  return ToEigen(impl_->object->getLinearVelocity());
+}
+void World::ResetObject(const Eigen::Isometry3d& X_WO) {
+  ECGRASP_THROW_UNLESS(X_WO.matrix().allFinite(), "sim::World::ResetObject: pose must be finite");
+  impl_->object->setWorldTransform(ToBtTransform(X_WO));
+  impl_->object->setLinearVelocity(btVector3(0, 0, 0));
+  impl_->object->setAngularVelocity(btVector3(0, 0, 0));
+  impl_->object->clearForces();
+}
+double World::object_mass_kg() const { return 1.0 / impl_->object->getInvMass(); }
+int World::num_static_objects() const { return static_cast<int>(impl_->static_objects.size()); }
+
+}  // namespace ecgrasp::sim
