@@ -72,3 +72,4 @@ endif()
 
 ecgrasp_add_test(world_test sim/world_test.cc)
 ecgrasp_add_test(physics_test sim/physics_test.cc)
+ecgrasp_add_test(hand_controller_test sim/hand_controller_test.cc)

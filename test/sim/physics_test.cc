@@ -178,5 +178,69 @@ TEST(PhysicsTest, ForceControlledHandSlidesOnTableAtTenNewtons) {
   EXPECT_GT(env_contacts_min, 0);
 }
 
+// The hand closes on a box on the table (torque-limited, with breakaway), lifts it 10 cm and
+// holds it for 2 s; the box must not slip in the hand by more than 1 cm, and the F/T sensor
+// must read its weight.
+TEST(PhysicsTest, GraspLiftAndHoldABox) {
+  const double mass_kg = 0.3;
+  const Eigen::Vector3d extents(0.10, 0.06, 0.10);  // along W x, y, z
+  const auto world = World::Create(TestScene(0.55, 0.0, extents, mass_kg), kUrdf);
+  const double box_top_z = kTableTopZ + extents.z();
+  // Palm plate 1 cm above the box top; the open fingers' tips stay 1.5 cm above the table.
+  // F1 and F2 (spread 0) close on one 0.10 m face, F3 on the other.
+  const Eigen::Isometry3d above = PalmDown({0.55, 0.0, box_top_z + 0.0785 + 0.01});
+  world->ResetArm(SolveIk(above));
+  Loop loop{*world, {}, {}};
+  HybridCommand command;
+  command.X_WPalm_desired = above;
+  command.q_posture = world->ArmPositions();
+  loop.arm.SetHybrid(command);
+  loop.Run(0.3);
+  ASSERT_EQ(world->HandObjectContacts(), 0);
+  loop.hand.Close(2.0);
+  loop.Run(1.5);
+  std::printf("hand-object contacts after closing: %d\n", world->HandObjectContacts());
+  EXPECT_GE(world->HandObjectContacts(), 3);
+  const Eigen::Isometry3d X_PalmObject_closed = world->PalmPose().inverse() * world->ObjectPose();
+  const double object_z0 = kTableTopZ + 0.5 * extents.z();  // resting on the table
+  // Lift 10 cm in 1 s.
+  const double dt = world->params().time_step_s;
+  for (int i = 1; i <= 1000; ++i) {
+    loop.arm.UpdateHybridTarget(Eigen::Translation3d(0.0, 0.0, 0.10 * i / 1000.0) * above,
+                                command.wrench_T);
+    loop.Run(dt);
+  }
+  loop.Run(0.5);
+  const Eigen::Isometry3d X_PalmObject_lifted = world->PalmPose().inverse() * world->ObjectPose();
+  // Hold 2 s; the F/T force is averaged over the last 0.5 s.
+  Eigen::Vector3d force_sum = Eigen::Vector3d::Zero();
+  int samples = 0;
+  for (int i = 0; i < 2000; ++i) {
+    loop.Run(dt);
+    if (i >= 1500) {
+      force_sum += world->SensorWrenchInWorld().force_N;
+      ++samples;
+    }
+  }
+  const Eigen::Isometry3d X_PalmObject_held = world->PalmPose().inverse() * world->ObjectPose();
+  const double lifted = world->ObjectPose().translation().z() - object_z0;
+  const double slip_lift =
+      (X_PalmObject_lifted.translation() - X_PalmObject_closed.translation()).norm();
+  const double slip_hold =
+      (X_PalmObject_held.translation() - X_PalmObject_lifted.translation()).norm();
+  const Eigen::Vector3d force = force_sum / samples;
+  const double weight_N = mass_kg * -world->params().gravity_W.z();
+  std::printf(
+      "lifted %.4f m, slip during lift %.4f m, during hold %.4f m, F/T force (%.3f %.3f "
+      "%.3f) N, weight %.3f N\n",
+      lifted, slip_lift, slip_hold, force.x(), force.y(), force.z(), weight_N);
+  EXPECT_GT(lifted, 0.09);  // of the 10 cm the hand rose
+  EXPECT_LT(slip_hold, 0.01);
+  EXPECT_LT(slip_lift, 0.01);
+  // The held box pulls the hand down with its weight.
+  EXPECT_NEAR(force.z(), -weight_N, 0.05 * weight_N);
+  EXPECT_LT(force.head<2>().norm(), 0.05 * weight_N);
+}
+
 }  // namespace
 }  // namespace ecgrasp::sim

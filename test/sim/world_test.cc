@@ -1,7 +1,10 @@
 #include "ecgrasp/sim/world.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
+
+#include <Eigen/Eigenvalues>
 
 #include <gtest/gtest.h>
 
@@ -58,6 +61,113 @@ TEST(WorldTest, LinkPosesMatchRobotModel) {
     // RobotModel lumps the fingers at zero joint angles, as they are here.
     EXPECT_LT((world->ArmGravityTorques() - model.GravityTorques(q, g_B)).norm(), 1e-6);
   }
+}
+
+// The composite-rigid-body mass matrix against Bullet's own dynamics: without gravity and at
+// rest, one step under torques tau changes the joint velocities by dt M^-1 tau (hand joints
+// held by their motors, as M assumes).
+TEST(WorldTest, ArmMassMatrixMatchesBulletsResponse) {
+  PhysicsParams params;
+  params.gravity_W.setZero();
+  const auto world = World::Create(TableScene(), kUrdf, params);
+  const Eigen::VectorXd q = (Eigen::VectorXd(7) << 0.3, 0.8, -0.4, 1.7, 0.5, -0.6, 1.0).finished();
+  const Eigen::Matrix<double, 7, 7> M = [&] {
+    world->ResetArm(q);
+    return world->ArmMassMatrix();
+  }();
+  EXPECT_LT((M - M.transpose()).norm(), 1e-12);
+  using Solver = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>>;
+  EXPECT_GT(Solver(M).eigenvalues().minCoeff(), 0.0);
+  for (int j = 0; j < 7; ++j) {
+    world->ResetArm(q);
+    world->ResetHand(Eigen::VectorXd::Zero(kNumHandJoints));
+    for (int h = 0; h < kNumHandJoints; ++h) {
+      world->SetHandMotor(static_cast<HandJoint>(h), 0.0, 1e6);
+    }
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
+    tau[j] = 1.0;
+    world->SetArmTorques(tau);
+    world->Step();
+    const Eigen::VectorXd qddot = world->ArmVelocities() / params.time_step_s;
+    const Eigen::VectorXd expected = M.ldlt().solve(tau);
+    EXPECT_LT((qddot - expected).norm(), 0.02 * expected.norm()) << "joint " << j;
+  }
+}
+
+TEST(WorldTest, RejectsBadInput) {
+  const scene::Scene scene = TableScene();
+  PhysicsParams params;
+  params.time_step_s = 0.0;
+  EXPECT_THROW(
+      {
+        try {
+          World::Create(scene, kUrdf, params);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("time_step_s"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      std::invalid_argument);
+  params = PhysicsParams();
+  params.solver_iterations = 0;
+  EXPECT_THROW(World::Create(scene, kUrdf, params), std::invalid_argument);
+  params = PhysicsParams();
+  params.hand_friction = std::nan("");
+  EXPECT_THROW(World::Create(scene, kUrdf, params), std::invalid_argument);
+  EXPECT_THROW(World::Create(scene, "/nonexistent/robot.urdf"), std::runtime_error);
+  // The arm alone has no hand joints.
+  try {
+    World::Create(scene, std::string(ECGRASP_DATA_DIR) + "/urdf/wam7.urdf");
+    ADD_FAILURE() << "expected an exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bh_spread_1"), std::string::npos) << e.what();
+  }
+
+  const auto world = World::Create(scene, kUrdf);
+  EXPECT_THROW(world->ResetArm(Eigen::VectorXd::Zero(6)), std::invalid_argument);
+  EXPECT_THROW(world->ResetArm(Eigen::VectorXd::Constant(7, std::nan(""))), std::invalid_argument);
+  EXPECT_THROW(world->SetArmTorques(Eigen::VectorXd::Zero(8)), std::invalid_argument);
+  EXPECT_THROW(world->ResetHand(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(world->SetHandMotor(HandJoint::kF1Proximal, 1.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(world->LinkPose("no_such_link"), std::invalid_argument);
+  Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();
+  bad.translation().x() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(world->ResetObject(bad), std::invalid_argument);
+}
+
+TEST(WorldTest, TorquesAreClampedToTheEffortLimits) {
+  PhysicsParams params;
+  params.gravity_W.setZero();
+  const auto world = World::Create(TableScene(), kUrdf, params);
+  const Eigen::VectorXd limits = world->ArmEffortLimits();
+  // 100 x the J7 limit accelerates J7 no faster than its limit does.
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
+  tau[6] = limits[6];
+  world->SetArmTorques(tau);
+  world->Step();
+  const double v_at_limit = world->ArmVelocities()[6];
+  world->ResetArm(Eigen::VectorXd::Zero(7));
+  world->ResetHand(Eigen::VectorXd::Zero(kNumHandJoints));
+  tau[6] = 100.0 * limits[6];
+  world->SetArmTorques(tau);
+  world->Step();
+  EXPECT_GT(v_at_limit, 0.0);
+  EXPECT_NEAR(world->ArmVelocities()[6], v_at_limit, 1e-9);
+}
+
+// The F/T sensor of a hand resting on nothing reads nothing; the sensor frame is the URDF's.
+TEST(WorldTest, SensorIsZeroInFreeSpace) {
+  const auto world = World::Create(TableScene(), kUrdf);
+  const Eigen::VectorXd q = (Eigen::VectorXd(7) << 0.0, 0.3, 0.0, 1.2, 0.0, 0.4, 0.0).finished();
+  world->ResetArm(q);
+  world->SetArmTorques(world->ArmGravityTorques());
+  world->Step();
+  EXPECT_EQ(world->SensorWrench().force_N.norm(), 0.0);
+  EXPECT_EQ(world->HandEnvironmentContacts(), 0);
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(kUrdf, "wam_base", "ft_sensor");
+  const Eigen::Isometry3d expected =
+      TableScene().X_WRobotBase * model.EndPose(world->ArmPositions());
+  EXPECT_LT((world->LinkPose("ft_sensor").matrix() - expected.matrix()).norm(), 1e-9);
 }
 
 }  // namespace
