@@ -13,3 +13,9 @@ target_link_libraries(perception_bench PRIVATE ecgrasp::ecgrasp benchmark::bench
 target_include_directories(perception_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(perception_bench PRIVATE
   ECGRASP_DATA_DIR="${PROJECT_SOURCE_DIR}/data" ECGRASP_BUILD_DIR="${PROJECT_BINARY_DIR}")
+
+add_executable(sim_bench sim_bench.cc)
+ecgrasp_set_warnings(sim_bench)
+target_link_libraries(sim_bench PRIVATE ecgrasp::ecgrasp benchmark::benchmark)
+target_include_directories(sim_bench PRIVATE "${PROJECT_SOURCE_DIR}/test")
+target_compile_definitions(sim_bench PRIVATE ECGRASP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

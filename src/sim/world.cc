@@ -79,6 +79,7 @@ bool PhysicsParams::IsValid(std::string* error) const {
   };
   positive(time_step_s, "time_step_s");
   if (message.empty() && time_step_s > 0.05) message = "time_step_s must be <= 0.05";
+  non_negative(solver_residual_threshold, "solver_residual_threshold");
   if (message.empty() && (solver_iterations < 1 || solver_iterations > 10000)) {
     message = "solver_iterations must be in [1, 10000]";
   }
@@ -89,6 +90,7 @@ bool PhysicsParams::IsValid(std::string* error) const {
   non_negative(arm_friction, "arm_friction");
   non_negative(object_rolling_friction_m, "object_rolling_friction_m");
   non_negative(object_spinning_friction_m, "object_spinning_friction_m");
+  non_negative(contact_processing_threshold_m, "contact_processing_threshold_m");
   positive(collision_margin_m, "collision_margin_m");
   if (message.empty() && collision_margin_m > 0.01) message = "collision_margin_m must be <= 0.01";
   if (message.empty() && !gravity_W.allFinite()) message = "gravity_W must be finite";
@@ -126,6 +128,20 @@ struct World::Impl {
   std::unordered_map<const btCollisionObject*, std::vector<bool>> hand_children;
   std::unordered_map<const btCollisionObject*, bool> is_static;
 
+  // X_WI of every body, refreshed by UpdateKinematics() (all pose queries read it).
+  std::vector<Eigen::Isometry3d> X_WI;
+  // in_subtree[j][k]: body k is moved by arm joint j.
+  std::array<std::vector<bool>, kNumArmJoints> in_subtree;
+  // Joint limits, added to the solver only near a limit (each adds two rows to every solver
+  // iteration; 15 idle limits cost ~30 % of a grasping step).
+  struct Limit {
+    int link = 0;
+    double lower = 0.0, upper = 0.0;
+    std::unique_ptr<btMultiBodyJointLimitConstraint> constraint;
+    bool active = false;
+  };
+  std::vector<Limit> limits;
+
   Eigen::VectorXd arm_torques = Eigen::VectorXd::Zero(kNumArmJoints);
   Wrench sensor_W;  // about the sensor origin
   int hand_object_contacts = 0;
@@ -133,6 +149,9 @@ struct World::Impl {
 
   ~Impl() {
     if (world != nullptr) {
+      for (auto& limit : limits) {
+        if (limit.active) world->removeMultiBodyConstraint(limit.constraint.get());
+      }
       for (auto& constraint : constraints) world->removeMultiBodyConstraint(constraint.get());
       if (robot != nullptr) world->removeMultiBody(robot.get());
       for (auto& collider : colliders) world->removeCollisionObject(collider.get());
@@ -140,6 +159,7 @@ struct World::Impl {
       for (auto& obj : static_objects) world->removeCollisionObject(obj.get());
     }
     constraints.clear();
+    limits.clear();
     robot.reset();
     colliders.clear();
     object.reset();
@@ -155,15 +175,7 @@ struct World::Impl {
   }
 
   // X_W_I of body k (Bullet's link frame: the principal inertial frame).
-  Eigen::Isometry3d BodyInertialPose(int k) const {
-    if (k == 0) return ToEigen(robot->getBaseWorldTransform());
-    const int link = k - 1;
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() =
-        ToEigen(btTransform(robot->localFrameToWorld(link, btMatrix3x3::getIdentity()))).linear();
-    X.translation() = ToEigen(robot->localPosToWorld(link, btVector3(0, 0, 0)));
-    return X;
-  }
+  const Eigen::Isometry3d& BodyInertialPose(int k) const { return X_WI[k]; }
   Eigen::Isometry3d BodyPose(int k) const { return BodyInertialPose(k) * bodies[k].X_BI.inverse(); }
 
   void UpdateKinematics() {
@@ -171,6 +183,27 @@ struct World::Impl {
     btAlignedObjectArray<btVector3> scratch_m;
     robot->forwardKinematics(scratch_q, scratch_m);
     robot->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+    X_WI.resize(bodies.size());
+    X_WI[0] = ToEigen(robot->getBaseWorldTransform());
+    for (std::size_t k = 1; k < bodies.size(); ++k) {
+      X_WI[k] = ToEigen(robot->getLink(static_cast<int>(k) - 1).m_cachedWorldTransform);
+    }
+  }
+
+  // Adds the limit constraints of joints within a margin of a limit, removes the others.
+  void UpdateLimits() {
+    for (Limit& limit : limits) {
+      const double q = robot->getJointPos(limit.link);
+      const double margin =
+          0.02 + 4.0 * std::abs(robot->getJointVel(limit.link)) * params.time_step_s;
+      const bool near = q < limit.lower + margin || q > limit.upper - margin;
+      if (near && !limit.active) {
+        world->addMultiBodyConstraint(limit.constraint.get());
+      } else if (!near && limit.active) {
+        world->removeMultiBodyConstraint(limit.constraint.get());
+      }
+      limit.active = near;
+    }
   }
 
   void ReadContacts() {
@@ -284,8 +317,13 @@ std::unique_ptr<World> World::Create(const scene::Scene& scene, const std::strin
   solver_info.m_erp = params.contact_erp;
   solver_info.m_erp2 = params.contact_erp;
   solver_info.m_restitution = 0.0;
-  solver_info.m_splitImpulse = 1;  // position correction does not add momentum
-  solver_info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  solver_info.m_splitImpulse = params.split_impulse ? 1 : 0;
+  solver_info.m_leastSquaresResidualThreshold = params.solver_residual_threshold;
+  if (params.two_friction_directions) {
+    solver_info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  } else {
+    solver_info.m_solverMode &= ~SOLVER_USE_2_FRICTION_DIRECTIONS;
+  }
 
   // Scene primitives: static collision objects.
   for (const scene::Primitive& primitive : scene.primitives) {
@@ -318,6 +356,7 @@ std::unique_ptr<World> World::Create(const scene::Scene& scene, const std::strin
     object->setWorldTransform(ToBtTransform(X_WShape));
     object->setFriction(primitive.friction);
     object->setRestitution(0.0);
+    object->setContactProcessingThreshold(params.contact_processing_threshold_m);
     const bool pedestal = primitive.label == "robot_base";
     s.world->addCollisionObject(object.get(), pedestal ? kGroupPedestal : kGroupStatic,
                                 pedestal ? kGroupObject : (kGroupObject | kGroupRobot));
@@ -339,6 +378,7 @@ std::unique_ptr<World> World::Create(const scene::Scene& scene, const std::strin
     info.m_startWorldTransform = ToBtTransform(scene.object.X_WO);
     s.object = std::make_unique<btRigidBody>(info);
     s.object->setActivationState(DISABLE_DEACTIVATION);  // no sleeping: tests see real drift
+    s.object->setContactProcessingThreshold(params.contact_processing_threshold_m);
     s.world->addRigidBody(s.object.get(), kGroupObject,
                           kGroupStatic | kGroupRobot | kGroupPedestal | kGroupObject);
   }
@@ -427,6 +467,7 @@ std::unique_ptr<World> World::Create(const scene::Scene& scene, const std::strin
     collider->setFriction(hand ? params.hand_friction : params.arm_friction);
     collider->setRestitution(0.0);
     collider->setActivationState(DISABLE_DEACTIVATION);
+    collider->setContactProcessingThreshold(params.contact_processing_threshold_m);
     s.hand_children[collider.get()] = below;
     if (k == 0) {
       collider->setCollisionFlags(collider->getCollisionFlags() |
@@ -461,6 +502,10 @@ std::unique_ptr<World> World::Create(const scene::Scene& scene, const std::strin
     s.world->addMultiBodyConstraint(motor.get());
     s.constraints.push_back(std::move(motor));
   }
+  for (int j = 0; j < kNumArmJoints; ++j) {
+    s.in_subtree[j].assign(s.bodies.size(), false);
+    for (const int k : s.arm_subtree[j]) s.in_subtree[j][k] = true;
+  }
   s.UpdateKinematics();
   return std::unique_ptr<World>(new World(std::move(impl)));
 }
@@ -474,6 +519,7 @@ void World::Step() {
   for (int j = 0; j < kNumArmJoints; ++j) {
     s.robot->addJointTorque(s.arm_body[j] - 1, s.arm_torques[j]);
   }
+  s.UpdateLimits();
   // maxSubSteps = 0: exactly one step of time_step_s, no interpolation.
   s.world->stepSimulation(s.params.time_step_s, 0, s.params.time_step_s);
   s.time_s += s.params.time_step_s;
@@ -559,8 +605,7 @@ Eigen::Matrix<double, 7, 7> World::ArmMassMatrix() const {
     Eigen::Matrix<double, 3, 7> J_v = Eigen::Matrix<double, 3, 7>::Zero();
     Eigen::Matrix<double, 3, 7> J_w = Eigen::Matrix<double, 3, 7>::Zero();
     for (int j = 0; j < kNumArmJoints; ++j) {
-      const std::vector<int>& subtree = s.arm_subtree[j];
-      if (std::find(subtree.begin(), subtree.end(), k) == subtree.end()) continue;
+      if (!s.in_subtree[j][k]) continue;
       J_w.col(j) = axis_W[j];
       J_v.col(j) = axis_W[j].cross(X_WI.translation() - o_W[j]);
     }
@@ -668,6 +713,27 @@ void World::ResetObject(const Eigen::Isometry3d& X_WO) {
   impl_->object->clearForces();
 }
 double World::object_mass_kg() const { return 1.0 / impl_->object->getInvMass(); }
+int World::num_contact_points() const {
+  int count = 0;
+  for (int m = 0; m < impl_->dispatcher->getNumManifolds(); ++m) {
+    count += impl_->dispatcher->getManifoldByIndexInternal(m)->getNumContacts();
+  }
+  return count;
+}
+
+int World::num_solved_contact_points() const {
+  int count = 0;
+  for (int m = 0; m < impl_->dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = impl_->dispatcher->getManifoldByIndexInternal(m);
+    for (int c = 0; c < manifold->getNumContacts(); ++c) {
+      if (manifold->getContactPoint(c).getDistance() <= manifold->getContactProcessingThreshold()) {
+        ++count;
+      }
+    }
+  }
+  return count;
+}
+
 int World::num_static_objects() const { return static_cast<int>(impl_->static_objects.size()); }
 
 }  // namespace ecgrasp::sim

@@ -11,41 +11,18 @@
 #include "ecgrasp/sim/arm_controller.h"
 #include "ecgrasp/sim/hand_controller.h"
 #include "ecgrasp/sim/world.h"
+#include "sim/grasp_scenario.h"
 
 namespace ecgrasp::sim {
 namespace {
 
 const std::string kUrdf = std::string(ECGRASP_DATA_DIR) + "/urdf/wam7_bh262.urdf";
-constexpr double kTableTopZ = 0.0;
+using testing::kTableTopZ;
+using testing::Loop;
+using testing::PalmDown;
 
-// The robot base at W's origin, a table whose top is at z = 0 in front of it, and the target
-// box on the table at (x, y).
-scene::Scene TestScene(double object_x, double object_y, const Eigen::Vector3d& object_extents,
-                       double object_mass_kg) {
-  scene::Scene scene;
-  scene.name = "physics_test";
-  scene::Primitive table;
-  table.name = "table";
-  table.label = "table";
-  table.type = scene::PrimitiveType::kBox;
-  table.extents_m = Eigen::Vector3d(1.0, 1.4, 0.05);
-  table.X_WP.translation() = Eigen::Vector3d(0.8, 0.0, kTableTopZ - 0.025);
-  table.friction = 0.5;
-  scene.primitives.push_back(table);
-  scene.object.extents_m = object_extents;
-  scene.object.mass_kg = object_mass_kg;
-  scene.object.friction = 0.6;
-  scene.object.X_WO.translation() =
-      Eigen::Vector3d(object_x, object_y, kTableTopZ + 0.5 * object_extents.z());
-  return scene;
-}
-
-// Palm pointing down (palm z = -W z), palm x along W x.
-Eigen::Isometry3d PalmDown(const Eigen::Vector3d& p_W) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  X.translation() = p_W;
-  return X;
+scene::Scene TestScene(double x, double y, const Eigen::Vector3d& extents, double mass_kg) {
+  return testing::TableScene(x, y, extents, mass_kg);
 }
 
 Eigen::VectorXd Elbow() {
@@ -65,24 +42,10 @@ Eigen::VectorXd SolveIk(const Eigen::Isometry3d& X_WPalm) {
   return ik.q;
 }
 
-struct Loop {
-  World& world;
-  ArmController arm;
-  HandController hand;
-  void Run(double seconds) {
-    const int steps = static_cast<int>(std::lround(seconds / world.params().time_step_s));
-    for (int i = 0; i < steps; ++i) {
-      arm.Update(world);
-      hand.Update(world);
-      world.Step();
-    }
-  }
-};
-
 TEST(PhysicsTest, GravityCompensatedArmHoldsStill) {
-  const auto world = World::Create(TestScene(0.9, 0.4, {0.05, 0.05, 0.05}, 0.1), kUrdf);
   for (const Eigen::VectorXd& q :
        {Elbow(), (Eigen::VectorXd(7) << 0.5, -0.4, 0.8, 1.2, -0.7, 0.4, 1.0).finished()}) {
+    const auto world = World::Create(TestScene(0.9, 0.4, {0.05, 0.05, 0.05}, 0.1), kUrdf);
     world->ResetArm(q);
     Loop loop{*world, {}, {}};
     loop.arm.HoldGravityCompensated();
@@ -182,64 +145,20 @@ TEST(PhysicsTest, ForceControlledHandSlidesOnTableAtTenNewtons) {
 // holds it for 2 s; the box must not slip in the hand by more than 1 cm, and the F/T sensor
 // must read its weight.
 TEST(PhysicsTest, GraspLiftAndHoldABox) {
-  const double mass_kg = 0.3;
-  const Eigen::Vector3d extents(0.10, 0.06, 0.10);  // along W x, y, z
-  const auto world = World::Create(TestScene(0.55, 0.0, extents, mass_kg), kUrdf);
-  const double box_top_z = kTableTopZ + extents.z();
-  // Palm plate 1 cm above the box top; the open fingers' tips stay 1.5 cm above the table.
-  // F1 and F2 (spread 0) close on one 0.10 m face, F3 on the other.
-  const Eigen::Isometry3d above = PalmDown({0.55, 0.0, box_top_z + 0.0785 + 0.01});
-  world->ResetArm(SolveIk(above));
-  Loop loop{*world, {}, {}};
-  HybridCommand command;
-  command.X_WPalm_desired = above;
-  command.q_posture = world->ArmPositions();
-  loop.arm.SetHybrid(command);
-  loop.Run(0.3);
-  ASSERT_EQ(world->HandObjectContacts(), 0);
-  loop.hand.Close(2.0);
-  loop.Run(1.5);
-  std::printf("hand-object contacts after closing: %d\n", world->HandObjectContacts());
-  EXPECT_GE(world->HandObjectContacts(), 3);
-  const Eigen::Isometry3d X_PalmObject_closed = world->PalmPose().inverse() * world->ObjectPose();
-  const double object_z0 = kTableTopZ + 0.5 * extents.z();  // resting on the table
-  // Lift 10 cm in 1 s.
-  const double dt = world->params().time_step_s;
-  for (int i = 1; i <= 1000; ++i) {
-    loop.arm.UpdateHybridTarget(Eigen::Translation3d(0.0, 0.0, 0.10 * i / 1000.0) * above,
-                                command.wrench_T);
-    loop.Run(dt);
-  }
-  loop.Run(0.5);
-  const Eigen::Isometry3d X_PalmObject_lifted = world->PalmPose().inverse() * world->ObjectPose();
-  // Hold 2 s; the F/T force is averaged over the last 0.5 s.
-  Eigen::Vector3d force_sum = Eigen::Vector3d::Zero();
-  int samples = 0;
-  for (int i = 0; i < 2000; ++i) {
-    loop.Run(dt);
-    if (i >= 1500) {
-      force_sum += world->SensorWrenchInWorld().force_N;
-      ++samples;
-    }
-  }
-  const Eigen::Isometry3d X_PalmObject_held = world->PalmPose().inverse() * world->ObjectPose();
-  const double lifted = world->ObjectPose().translation().z() - object_z0;
-  const double slip_lift =
-      (X_PalmObject_lifted.translation() - X_PalmObject_closed.translation()).norm();
-  const double slip_hold =
-      (X_PalmObject_held.translation() - X_PalmObject_lifted.translation()).norm();
-  const Eigen::Vector3d force = force_sum / samples;
-  const double weight_N = mass_kg * -world->params().gravity_W.z();
+  const testing::GraspResult r = testing::RunGraspLiftHold(kUrdf, PhysicsParams());
   std::printf(
       "lifted %.4f m, slip during lift %.4f m, during hold %.4f m, F/T force (%.3f %.3f "
-      "%.3f) N, weight %.3f N\n",
-      lifted, slip_lift, slip_hold, force.x(), force.y(), force.z(), weight_N);
-  EXPECT_GT(lifted, 0.09);  // of the 10 cm the hand rose
-  EXPECT_LT(slip_hold, 0.01);
-  EXPECT_LT(slip_lift, 0.01);
+      "%.3f) N, weight %.3f N, %d contacts\n",
+      r.lifted_m, r.slip_lift_m, r.slip_hold_m, r.mean_force_W_N.x(), r.mean_force_W_N.y(),
+      r.mean_force_W_N.z(), r.weight_N, r.contacts_after_closing);
+  EXPECT_TRUE(r.ik_ok);
+  EXPECT_GE(r.contacts_after_closing, 3);
+  EXPECT_GT(r.lifted_m, 0.09);  // of the 10 cm the hand rose
+  EXPECT_LT(r.slip_lift_m, 0.01);
+  EXPECT_LT(r.slip_hold_m, 0.01);
   // The held box pulls the hand down with its weight.
-  EXPECT_NEAR(force.z(), -weight_N, 0.05 * weight_N);
-  EXPECT_LT(force.head<2>().norm(), 0.05 * weight_N);
+  EXPECT_NEAR(r.mean_force_W_N.z(), -r.weight_N, 0.05 * r.weight_N);
+  EXPECT_LT(r.mean_force_W_N.head<2>().norm(), 0.05 * r.weight_N);
 }
 
 }  // namespace

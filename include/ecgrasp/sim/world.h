@@ -12,14 +12,24 @@
 
 namespace ecgrasp::sim {
 
-/// Time step, solver and contact parameters of the Bullet world. Defaults are the settings the
-/// grasp tests and the stability sweep (bench/sim_bench.cc) hold the grasp with; see README.
+/// Time step, solver and contact parameters of the Bullet world. The defaults are where the
+/// grasp-lift-hold experiment holds in the step x iterations sweep of bench/sim_bench.cc
+/// (README, "Simulator"): grasp stability is not monotonic in either.
 struct PhysicsParams {
-  /// Fixed integration step [s]. 1 ms resolves the finger links (0.04-0.14 kg, ~1e-5 kg m^2)
-  /// under stiff contact; the sweep shows where larger steps start to lose the grasp.
+  /// Fixed integration step [s]. At 1 ms the grasp held at 20, 30 and 50 iterations with every
+  /// friction variant tried; at 2 ms it held or not depending on the iteration count, and at
+  /// 4 ms never. The finger links (0.04-0.14 kg, ~1e-5 kg m^2) set this limit.
   double time_step_s = 1e-3;
-  /// Sequential-impulse iterations per step (Bullet's default of 10 lets a squeezed box creep).
-  int solver_iterations = 50;
+  /// Sequential-impulse iterations per step (Bullet's default of 10 lets the held box slip
+  /// 1-2 cm when it is lifted; 30 keeps slip under 1 mm).
+  int solver_iterations = 30;
+  /// The solver stops iterating early once Bullet's least-squares residual of all rows falls
+  /// below this; 0 always runs every iteration. 1e-5 changes no outcome of the sweep and saves
+  /// ~15 % of the steps' cost.
+  double solver_residual_threshold = 1e-5;
+  /// Split-impulse position correction for the target object (Bullet; removes the momentum
+  /// the penetration correction adds).
+  bool split_impulse = true;
   /// Error reduction of contacts and joint limits (Bullet's erp2; fraction of the penetration
   /// removed per step).
   double contact_erp = 0.2;
@@ -32,6 +42,15 @@ struct PhysicsParams {
   /// contact normal, which point contacts alone cannot resist.
   double object_rolling_friction_m = 1e-4;
   double object_spinning_friction_m = 5e-3;
+  /// Two orthogonal friction directions per contact point with Bullet's implicit cone
+  /// (true), or one along the sliding direction (false: cheaper, but no grasp held in the
+  /// sweep: the box slides out along the unresisted direction).
+  bool two_friction_directions = true;
+  /// Contact points farther apart than this [m] are not given to the solver (Bullet keeps
+  /// manifold points up to 2 cm apart and by default solves them all). 3 mm still catches a
+  /// contact a step early at grasping speeds (< 1 m/s at 1 ms). In the grasp benchmark every
+  /// manifold point was closer than this, so it guards against worst cases only.
+  double contact_processing_threshold_m = 0.003;
   /// Collision margin of every shape [m]. Bullet keeps boxes and cylinders at their true size
   /// and shrinks the core by this much; the default 4 cm would swallow the 12 mm palm plate.
   double collision_margin_m = 1e-3;
@@ -155,6 +174,11 @@ class World {
   Eigen::Vector3d ObjectVelocity() const;           ///< [m/s] of O's origin in W
   void ResetObject(const Eigen::Isometry3d& X_WO);  ///< teleport, velocities zero
   double object_mass_kg() const;
+
+  /// Contact points of all manifolds after the last step, and how many of them were within
+  /// the contact processing threshold (given to the solver).
+  int num_contact_points() const;
+  int num_solved_contact_points() const;
 
   /// Number of static collision objects made from scene primitives.
   int num_static_objects() const;
