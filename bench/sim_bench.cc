@@ -53,11 +53,11 @@ void BM_GraspSweep(benchmark::State& state) {
   PhysicsParams params;
   params.time_step_s = static_cast<double>(state.range(0)) * 1e-6;
   params.solver_iterations = static_cast<int>(state.range(1));
-  testing::GraspResult result;
+  TopGraspResult result;
   for (auto _ : state) {
     result = testing::RunGraspLiftHold(kUrdf, params, kClutter);
   }
-  state.counters["held"] = result.Held() ? 1 : 0;
+  state.counters["held"] = result.held ? 1 : 0;
   state.counters["lifted_mm"] = 1e3 * result.lifted_m;
   state.counters["slip_lift_mm"] = 1e3 * result.slip_lift_m;
   state.counters["slip_hold_mm"] = 1e3 * result.slip_hold_m;

@@ -36,7 +36,9 @@ add_library(ecgrasp
   robot/urdf_parse.cc
   sim/arm_controller.cc
   sim/hand_controller.cc
+  sim/physics_params.cc
   sim/robot_builder.cc
+  sim/top_grasp.cc
   sim/world.cc
 )
 add_library(ecgrasp::ecgrasp ALIAS ecgrasp)

@@ -39,7 +39,10 @@ HandController::HandController(const HandParams& params) : params_(params) {
   ECGRASP_THROW_UNLESS(params.IsValid(&error), "HandController: HandParams." << error);
 }
 
-void HandController::Open() {
+void HandController::Open(double proximal_rad) {
+  ECGRASP_THROW_UNLESS(std::isfinite(proximal_rad),
+                       "HandController::Open: proximal angle must be finite");
+  open_proximal_rad_ = proximal_rad;
   closing_ = false;
   phase_.fill(FingerPhase::kOpen);
 }
@@ -83,8 +86,10 @@ void HandController::Update(World& world) {
     const int p = static_cast<int>(kProximal[f]);
     switch (phase_[f]) {
       case FingerPhase::kOpen:
-        servo(kProximal[f], 0.0, params_.open_velocity_rad_per_s, params_.hold_torque_Nm);
-        servo(kDistal[f], 0.0, params_.open_velocity_rad_per_s, params_.hold_torque_Nm);
+        servo(kProximal[f], open_proximal_rad_, params_.open_velocity_rad_per_s,
+              params_.hold_torque_Nm);
+        servo(kDistal[f], kDistalRatio * std::clamp(open_proximal_rad_, lower[p], upper[p]),
+              params_.open_velocity_rad_per_s, params_.hold_torque_Nm);
         break;
       case FingerPhase::kCoupled: {
         world.SetHandMotor(kProximal[f], params_.close_velocity_rad_per_s, torque_limit_Nm_);

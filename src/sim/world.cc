@@ -65,39 +65,6 @@ void CheckVector(const Eigen::VectorXd& v, int size, const char* what) {
 
 }  // namespace
 
-bool PhysicsParams::IsValid(std::string* error) const {
-  std::string message;
-  auto positive = [&message](double value, const char* name) {
-    if (message.empty() && !(std::isfinite(value) && value > 0.0)) {
-      message = std::string(name) + " must be a finite number > 0";
-    }
-  };
-  auto non_negative = [&message](double value, const char* name) {
-    if (message.empty() && !(std::isfinite(value) && value >= 0.0)) {
-      message = std::string(name) + " must be a finite number >= 0";
-    }
-  };
-  positive(time_step_s, "time_step_s");
-  if (message.empty() && time_step_s > 0.05) message = "time_step_s must be <= 0.05";
-  non_negative(solver_residual_threshold, "solver_residual_threshold");
-  if (message.empty() && (solver_iterations < 1 || solver_iterations > 10000)) {
-    message = "solver_iterations must be in [1, 10000]";
-  }
-  if (message.empty() && !(contact_erp > 0.0 && contact_erp <= 1.0)) {
-    message = "contact_erp must be in (0, 1]";
-  }
-  non_negative(hand_friction, "hand_friction");
-  non_negative(arm_friction, "arm_friction");
-  non_negative(object_rolling_friction_m, "object_rolling_friction_m");
-  non_negative(object_spinning_friction_m, "object_spinning_friction_m");
-  non_negative(contact_processing_threshold_m, "contact_processing_threshold_m");
-  positive(collision_margin_m, "collision_margin_m");
-  if (message.empty() && collision_margin_m > 0.01) message = "collision_margin_m must be <= 0.01";
-  if (message.empty() && !gravity_W.allFinite()) message = "gravity_W must be finite";
-  if (error != nullptr) *error = message;
-  return message.empty();
-}
-
 struct World::Impl {
   PhysicsParams params;
   double time_s = 0.0;
@@ -127,6 +94,11 @@ struct World::Impl {
   // the F/T sensor.
   std::unordered_map<const btCollisionObject*, std::vector<bool>> hand_children;
   std::unordered_map<const btCollisionObject*, bool> is_static;
+  std::unordered_map<const btCollisionObject*, bool> is_robot;
+  // Names for messages: URDF link of each robot compound child, primitive of each static.
+  std::unordered_map<const btCollisionObject*, std::vector<std::string>> child_links;
+  std::unordered_map<const btCollisionObject*, std::string> static_names;
+  std::string robot_environment_pair;
 
   // X_WI of every body, refreshed by UpdateKinematics() (all pose queries read it).
   std::vector<Eigen::Isometry3d> X_WI;
@@ -143,9 +115,11 @@ struct World::Impl {
   std::vector<Limit> limits;
 
   Eigen::VectorXd arm_torques = Eigen::VectorXd::Zero(kNumArmJoints);
+  Eigen::Vector3d object_extents = Eigen::Vector3d::Zero();
   Wrench sensor_W;  // about the sensor origin
   int hand_object_contacts = 0;
   int hand_environment_contacts = 0;
+  int robot_environment_contacts = 0;
 
   ~Impl() {
     if (world != nullptr) {
@@ -212,11 +186,29 @@ struct World::Impl {
     Wrench wrench;
     int with_object = 0;
     int with_environment = 0;
+    int robot_with_environment = 0;
     const double dt = params.time_step_s;
     const int num_manifolds = dispatcher->getNumManifolds();
     for (int m = 0; m < num_manifolds; ++m) {
       const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
       const btCollisionObject* bodies_ab[2] = {manifold->getBody0(), manifold->getBody1()};
+      for (int side = 0; side < 2; ++side) {
+        if (is_robot.count(bodies_ab[side]) == 0 || is_static.count(bodies_ab[1 - side]) == 0) {
+          continue;
+        }
+        for (int c = 0; c < manifold->getNumContacts(); ++c) {
+          const btManifoldPoint& point = manifold->getContactPoint(c);
+          if (point.getDistance() > 1e-4) continue;
+          if (robot_with_environment++ == 0) {
+            const std::vector<std::string>& links = child_links.at(bodies_ab[side]);
+            const int child = side == 0 ? point.m_index0 : point.m_index1;
+            robot_environment_pair =
+                (child >= 0 && child < static_cast<int>(links.size()) ? links[child]
+                                                                      : links.front()) +
+                " touches '" + static_names.at(bodies_ab[1 - side]) + "'";
+          }
+        }
+      }
       for (int side = 0; side < 2; ++side) {
         const auto hand = hand_children.find(bodies_ab[side]);
         if (hand == hand_children.end()) continue;
@@ -253,6 +245,8 @@ struct World::Impl {
     sensor_W = wrench;
     hand_object_contacts = with_object;
     hand_environment_contacts = with_environment;
+    robot_environment_contacts = robot_with_environment;
+    if (robot_with_environment == 0) robot_environment_pair.clear();
   }
 
   Eigen::Isometry3d LinkPoseOf(const std::string& name) const {
@@ -361,10 +355,12 @@ std::unique_ptr<World> World::Create(const scene::Scene& scene, const std::strin
     s.world->addCollisionObject(object.get(), pedestal ? kGroupPedestal : kGroupStatic,
                                 pedestal ? kGroupObject : (kGroupObject | kGroupRobot));
     s.is_static[object.get()] = true;
+    s.static_names[object.get()] = primitive.name;
     s.static_objects.push_back(std::move(object));
   }
 
   // The target box.
+  s.object_extents = scene.object.extents_m;
   {
     btCollisionShape* shape = s.AddShape(
         std::make_unique<btBoxShape>(ToBtVector(Eigen::Vector3d(0.5 * scene.object.extents_m))));
@@ -469,6 +465,10 @@ std::unique_ptr<World> World::Create(const scene::Scene& scene, const std::strin
     collider->setActivationState(DISABLE_DEACTIVATION);
     collider->setContactProcessingThreshold(params.contact_processing_threshold_m);
     s.hand_children[collider.get()] = below;
+    s.is_robot[collider.get()] = true;
+    for (const internal::BodyShape& shape : body.shapes) {
+      s.child_links[collider.get()].push_back(shape.urdf_link);
+    }
     if (k == 0) {
       collider->setCollisionFlags(collider->getCollisionFlags() |
                                   btCollisionObject::CF_STATIC_OBJECT);
@@ -700,6 +700,10 @@ Wrench World::SensorWrench() const {
 
 int World::HandObjectContacts() const { return impl_->hand_object_contacts; }
 int World::HandEnvironmentContacts() const { return impl_->hand_environment_contacts; }
+int World::RobotEnvironmentContacts() const { return impl_->robot_environment_contacts; }
+const std::string& World::RobotEnvironmentContactPair() const {
+  return impl_->robot_environment_pair;
+}
 
 Eigen::Isometry3d World::ObjectPose() const { return ToEigen(impl_->object->getWorldTransform()); }
 Eigen::Vector3d World::ObjectVelocity() const {
@@ -712,6 +716,7 @@ void World::ResetObject(const Eigen::Isometry3d& X_WO) {
   impl_->object->setAngularVelocity(btVector3(0, 0, 0));
   impl_->object->clearForces();
 }
+Eigen::Vector3d World::object_extents_m() const { return impl_->object_extents; }
 double World::object_mass_kg() const { return 1.0 / impl_->object->getInvMass(); }
 int World::num_contact_points() const {
   int count = 0;

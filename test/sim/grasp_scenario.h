@@ -10,6 +10,7 @@
 #include "ecgrasp/scene/scene.h"
 #include "ecgrasp/sim/arm_controller.h"
 #include "ecgrasp/sim/hand_controller.h"
+#include "ecgrasp/sim/top_grasp.h"
 #include "ecgrasp/sim/world.h"
 
 namespace ecgrasp::sim::testing {
@@ -76,71 +77,14 @@ struct Loop {
   }
 };
 
-struct GraspResult {
-  bool ik_ok = false;
-  int contacts_after_closing = 0;
-  double lifted_m = 0.0;     ///< object rise from its resting height (the hand rises 0.10 m)
-  double slip_lift_m = 0.0;  ///< object motion in the palm frame from closed to lifted
-  double slip_hold_m = 0.0;  ///< ... during the 2 s hold
-  Eigen::Vector3d mean_force_W_N = Eigen::Vector3d::Zero();  ///< F/T, last 0.5 s of the hold
-  double weight_N = 0.0;
-  /// The grasp held: lifted >= 9 cm, slip <= 1 cm in both phases.
-  bool Held() const { return lifted_m >= 0.09 && slip_lift_m <= 0.01 && slip_hold_m <= 0.01; }
-};
-
-/// Palm-down over a 0.10 x 0.06 x 0.10 m, 0.3 kg box on the table; close (2 N m), lift 10 cm
-/// in 1 s, hold 2 s.
-inline GraspResult RunGraspLiftHold(const std::string& urdf, const PhysicsParams& params,
-                                    int num_clutter = 0) {
-  GraspResult result;
-  const double mass_kg = 0.3;
-  const Eigen::Vector3d extents(0.10, 0.06, 0.10);  // along W x, y, z
-  const auto world =
-      World::Create(TableScene(0.55, 0.0, extents, mass_kg, num_clutter), urdf, params);
-  // Palm plate 1 cm above the box top; the open fingers' tips stay 1.5 cm above the table.
-  // F1 and F2 (spread 0) close on one 0.10 m face, F3 on the other.
-  const Eigen::Isometry3d above = PalmDown({0.55, 0.0, kTableTopZ + extents.z() + 0.0785 + 0.01});
-  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(urdf);
-  const robot::IkResult ik =
-      model.SolveIk(above, (Eigen::VectorXd(7) << 0, 0.7, 0, 1.9, 0, 0.5, 1.57).finished());
-  result.ik_ok = ik.success;
-  world->ResetArm(ik.q);
-  Loop loop{*world, {}, {}};
-  HybridCommand command;
-  command.X_WPalm_desired = above;
-  command.q_posture = ik.q;
-  loop.arm.SetHybrid(command);
-  loop.Run(0.3);
-  loop.hand.Close(2.0);
-  loop.Run(1.5);
-  result.contacts_after_closing = world->HandObjectContacts();
-  const Eigen::Isometry3d X_PO_closed = world->PalmPose().inverse() * world->ObjectPose();
-  const double dt = world->params().time_step_s;
-  const int lift_steps = static_cast<int>(std::lround(1.0 / dt));
-  for (int i = 1; i <= lift_steps; ++i) {
-    loop.arm.UpdateHybridTarget(
-        Eigen::Translation3d(0.0, 0.0, 0.10 * i / static_cast<double>(lift_steps)) * above,
-        command.wrench_T);
-    loop.Run(dt);
-  }
-  loop.Run(0.5);
-  const Eigen::Isometry3d X_PO_lifted = world->PalmPose().inverse() * world->ObjectPose();
-  const int hold_steps = static_cast<int>(std::lround(2.0 / dt));
-  int samples = 0;
-  for (int i = 0; i < hold_steps; ++i) {
-    loop.Run(dt);
-    if (i >= hold_steps * 3 / 4) {
-      result.mean_force_W_N += world->SensorWrenchInWorld().force_N;
-      ++samples;
-    }
-  }
-  result.mean_force_W_N /= std::max(samples, 1);
-  const Eigen::Isometry3d X_PO_held = world->PalmPose().inverse() * world->ObjectPose();
-  result.lifted_m = world->ObjectPose().translation().z() - (kTableTopZ + 0.5 * extents.z());
-  result.slip_lift_m = (X_PO_lifted.translation() - X_PO_closed.translation()).norm();
-  result.slip_hold_m = (X_PO_held.translation() - X_PO_lifted.translation()).norm();
-  result.weight_N = mass_kg * -params.gravity_W.z();
-  return result;
+/// The grasp experiment of the acceptance test: a 0.10 x 0.06 x 0.10 m, 0.3 kg box on the
+/// table at (0.55, 0), RunTopGrasp with its defaults (close at 2 N m, lift 10 cm in 1 s, hold
+/// 2 s).
+inline TopGraspResult RunGraspLiftHold(const std::string& urdf, const PhysicsParams& params,
+                                       int num_clutter = 0) {
+  const auto world = World::Create(
+      TableScene(0.55, 0.0, Eigen::Vector3d(0.10, 0.06, 0.10), 0.3, num_clutter), urdf, params);
+  return RunTopGrasp(*world, robot::RobotModel::FromUrdfFile(urdf));
 }
 
 }  // namespace ecgrasp::sim::testing

@@ -145,13 +145,14 @@ TEST(PhysicsTest, ForceControlledHandSlidesOnTableAtTenNewtons) {
 // holds it for 2 s; the box must not slip in the hand by more than 1 cm, and the F/T sensor
 // must read its weight.
 TEST(PhysicsTest, GraspLiftAndHoldABox) {
-  const testing::GraspResult r = testing::RunGraspLiftHold(kUrdf, PhysicsParams());
+  const TopGraspResult r = testing::RunGraspLiftHold(kUrdf, PhysicsParams());
   std::printf(
       "lifted %.4f m, slip during lift %.4f m, during hold %.4f m, F/T force (%.3f %.3f "
       "%.3f) N, weight %.3f N, %d contacts\n",
       r.lifted_m, r.slip_lift_m, r.slip_hold_m, r.mean_force_W_N.x(), r.mean_force_W_N.y(),
       r.mean_force_W_N.z(), r.weight_N, r.contacts_after_closing);
-  EXPECT_TRUE(r.ik_ok);
+  EXPECT_TRUE(r.reachable);
+  EXPECT_TRUE(r.held) << r.reason;
   EXPECT_GE(r.contacts_after_closing, 3);
   EXPECT_GT(r.lifted_m, 0.09);  // of the 10 cm the hand rose
   EXPECT_LT(r.slip_lift_m, 0.01);
@@ -159,6 +160,22 @@ TEST(PhysicsTest, GraspLiftAndHoldABox) {
   // The held box pulls the hand down with its weight.
   EXPECT_NEAR(r.mean_force_W_N.z(), -r.weight_N, 0.05 * r.weight_N);
   EXPECT_LT(r.mean_force_W_N.head<2>().norm(), 0.05 * r.weight_N);
+}
+
+TEST(TopGraspTest, UnreachableIsAResultAndBadOptionsThrow) {
+  // A box 2.5 m away: no IK solution, reported, not thrown.
+  const auto world = World::Create(TestScene(2.5, 0.0, {0.10, 0.06, 0.10}, 0.3), kUrdf);
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(kUrdf);
+  const TopGraspResult far = RunTopGrasp(*world, model);
+  EXPECT_FALSE(far.reachable);
+  EXPECT_FALSE(far.held);
+  EXPECT_NE(far.reason.find("reach"), std::string::npos) << far.reason;
+  TopGraspOptions options;
+  options.hold_time_s = 0.0;
+  EXPECT_THROW(RunTopGrasp(*world, model, options), std::invalid_argument);
+  options = TopGraspOptions();
+  options.torque_limit_Nm = std::nan("");
+  EXPECT_THROW(RunTopGrasp(*world, model, options), std::invalid_argument);
 }
 
 }  // namespace

@@ -170,5 +170,41 @@ TEST(WorldTest, SensorIsZeroInFreeSpace) {
   EXPECT_LT((world->LinkPose("ft_sensor").matrix() - expected.matrix()).norm(), 1e-9);
 }
 
+TEST(PhysicsParamsTest, JsonRoundTripAndErrorsNameTheField) {
+  PhysicsParams params;
+  params.time_step_s = 0.0005;
+  params.solver_iterations = 80;
+  params.two_friction_directions = false;
+  params.gravity_W = Eigen::Vector3d(0.1, 0.0, -9.7);
+  const PhysicsParams parsed = ParsePhysicsParams(FormatPhysicsParams(params), "p.json");
+  EXPECT_EQ(parsed.time_step_s, 0.0005);
+  EXPECT_EQ(parsed.solver_iterations, 80);
+  EXPECT_FALSE(parsed.two_friction_directions);
+  EXPECT_EQ(parsed.gravity_W, params.gravity_W);
+  EXPECT_EQ(FormatPhysicsParams(parsed), FormatPhysicsParams(params));
+  // A subset keeps the other defaults.
+  EXPECT_EQ(ParsePhysicsParams("{\"solver_iterations\": 7}", "p.json").time_step_s,
+            PhysicsParams().time_step_s);
+  const std::pair<const char*, const char*> bad[] = {
+      {"{\"solver_iterations\": 2.5}", "p.json: solver_iterations: expected an integer"},
+      {"{\"solver_iterations\": 0}", "p.json: solver_iterations: must be in [1, 10000]"},
+      {"{\"hand_friction\": \"high\"}", "p.json: hand_friction: expected a number"},
+      {"{\"split_impulse\": 1}", "p.json: split_impulse: expected true or false"},
+      {"{\"gravity_W\": [0, 0, \"z\"]}", "p.json: gravity_W[2]: expected a number"},
+      {"{\"contact_erp\": 2}", "p.json: contact_erp: must be in (0, 1]"},
+      {"{\"time_step\": 0.001}", "p.json: time_step: unknown parameter"},
+      {"[1, 2]", "p.json: top level: expected an object"},
+  };
+  for (const auto& [text, message] : bad) {
+    try {
+      ParsePhysicsParams(text, "p.json");
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(ReadPhysicsParamsFile("/nonexistent/physics.json"), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace ecgrasp::sim

@@ -38,8 +38,10 @@ class HandController {
   /// @throws std::invalid_argument naming the field if params are not valid.
   explicit HandController(const HandParams& params);
 
-  /// Opens all fingers (keeps the spread).
-  void Open();
+  /// Opens all fingers (keeps the spread) to a proximal angle [rad] (0: fully open, flat;
+  /// more: a pre-shape, the distal joints at 1/3 of it), clamped to the range on use.
+  /// @throws std::invalid_argument if not finite.
+  void Open(double proximal_rad = 0.0);
   /// Closes all fingers, each proximal/distal motor limited to torque_limit_Nm.
   /// @throws std::invalid_argument unless torque_limit_Nm is finite and > 0.
   void Close(double torque_limit_Nm);
@@ -55,6 +57,7 @@ class HandController {
  private:
   HandParams params_;
   double spread_rad_ = 0.0;
+  double open_proximal_rad_ = 0.0;
   bool closing_ = false;
   double torque_limit_Nm_ = 1.0;
   std::array<FingerPhase, 3> phase_{FingerPhase::kOpen, FingerPhase::kOpen, FingerPhase::kOpen};

@@ -1,0 +1,190 @@
+// ecgrasp-sim: a scene.json in the Bullet simulator with the WAM + BarrettHand: check that the
+// scene rests in physics as it claims, or run a top grasp of its object, and report the F/T
+// sensor and the speed.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "cli.h"
+#include "ecgrasp/robot/robot_model.h"
+#include "ecgrasp/scene/scene.h"
+#include "ecgrasp/sim/arm_controller.h"
+#include "ecgrasp/sim/hand_controller.h"
+#include "ecgrasp/sim/top_grasp.h"
+#include "ecgrasp/sim/world.h"
+
+namespace {
+
+// The installed URDF (<prefix>/share/ecgrasp/urdf) next to this executable's <prefix>/bin, or
+// the source tree's.
+std::string DefaultUrdf() {
+  char buffer[4096];
+  const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  if (n > 0) {
+    buffer[n] = '\0';
+    std::string exe(buffer);
+    const std::string installed =
+        exe.substr(0, exe.find_last_of('/')) + "/../share/ecgrasp/urdf/wam7_bh262.urdf";
+    if (std::ifstream(installed)) return installed;
+  }
+  return ECGRASP_SOURCE_DATA_DIR "/urdf/wam7_bh262.urdf";
+}
+
+Eigen::VectorXd ParseJoints(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(value)) {
+      throw std::invalid_argument("--arm-q: '" + item + "' is not a number");
+    }
+    values.push_back(value);
+  }
+  if (values.size() != 7) {
+    throw std::invalid_argument("--arm-q: expected 7 comma-separated joint angles [rad], got " +
+                                std::to_string(values.size()));
+  }
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), 7);
+}
+
+int Run(int argc, const char* const* argv) {
+  ecgrasp::cli::ArgParser args(
+      "ecgrasp-sim --scene SCENE.json [--grasp] [options]",
+      "Builds the Bullet world of a scene (every primitive static, the target box dynamic) with\n"
+      "the Barrett WAM + BarrettHand BH-262 from URDF on its fixed base at the scene's\n"
+      "robot_base pose, and simulates it. Without --grasp the arm holds --arm-q under joint PD\n"
+      "with gravity compensation for --duration seconds and the tool reports how far the\n"
+      "object moved (a statically stable scene should not move it). With --grasp it grasps the\n"
+      "object from above (palm along gravity, fingers across its shorter side), lifts it\n"
+      "10 cm and holds it 2 s, and reports lift, slip and the wrist F/T reading.",
+      "Exit status: 0 on success (with --grasp: the object was held), 1 if --grasp did not\n"
+      "hold the object or could not reach it, 2 on bad arguments or a bad input file.\n\n"
+      "Examples:\n"
+      "  ecgrasp-sim --scene data/scenes/table_open/scene.json --duration 2\n"
+      "  ecgrasp-sim --scene data/scenes/table_open/scene.json --grasp --torque 2.0");
+  args.AddOption("--scene", "FILE", "scene.json (required)");
+  args.AddOption("--urdf", "FILE", "robot URDF (default: the installed/bundled wam7_bh262.urdf)");
+  args.AddOption("--params", "FILE", "physics parameters JSON (see --print-params)");
+  args.AddFlag("--print-params", "print the physics parameters in use as JSON and exit");
+  args.AddOption("--duration", "S", "seconds to simulate without --grasp (default 2)");
+  args.AddOption("--arm-q", "Q1,...,Q7",
+                 "arm configuration [rad] held without --grasp (default 0,-1.5,0,2.9,0,0,0: "
+                 "folded up, away from the table)");
+  args.AddFlag("--grasp", "grasp the object from above, lift 10 cm, hold 2 s");
+  args.AddOption("--torque", "NM", "finger torque limit for --grasp [N m] (default 2.0)");
+  if (const auto code = args.ParseOrExitCode("ecgrasp-sim", argc, argv)) return *code;
+
+  ecgrasp::sim::PhysicsParams params;
+  if (args.Has("--params")) params = ecgrasp::sim::ReadPhysicsParamsFile(args.Get("--params"));
+  if (args.Has("--print-params")) {
+    std::cout << ecgrasp::sim::FormatPhysicsParams(params);
+    return 0;
+  }
+  if (!args.positionals().empty() || !args.Has("--scene")) {
+    std::cerr << "ecgrasp-sim: expected --scene FILE (see --help)\n";
+    return 2;
+  }
+  auto number = [&args](const char* name, double fallback, double min) {
+    if (!args.Has(name)) return fallback;
+    const std::string text = args.Get(name);
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != text.size() || !std::isfinite(value) || value < min) {
+      throw std::invalid_argument(std::string(name) + ": expected a number >= " +
+                                  std::to_string(min) + ", got '" + text + "'");
+    }
+    return value;
+  };
+  const double duration_s = number("--duration", 2.0, 0.0);
+  if (duration_s > 3600.0) throw std::invalid_argument("--duration: at most 3600 s");
+  const double torque_Nm = number("--torque", 2.0, 1e-3);
+  const Eigen::VectorXd q_hold =
+      args.Has("--arm-q") ? ParseJoints(args.Get("--arm-q"))
+                          : (Eigen::VectorXd(7) << 0.0, -1.5, 0.0, 2.9, 0.0, 0.0, 0.0).finished();
+  const std::string urdf = args.Get("--urdf", DefaultUrdf());
+
+  const ecgrasp::scene::Scene scene = ecgrasp::scene::ReadSceneFile(args.Get("--scene"));
+  const auto world = ecgrasp::sim::World::Create(scene, urdf, params);
+  std::printf(
+      "%s: %d static primitives, target box %.3f x %.3f x %.3f m %.3f kg; step %.4f s, "
+      "%d solver iterations\n",
+      scene.name.c_str(), world->num_static_objects(), scene.object.extents_m.x(),
+      scene.object.extents_m.y(), scene.object.extents_m.z(), scene.object.mass_kg,
+      params.time_step_s, params.solver_iterations);
+  const auto start = std::chrono::steady_clock::now();
+  auto wall_s = [&start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+
+  if (args.Has("--grasp")) {
+    ecgrasp::sim::TopGraspOptions options;
+    options.torque_limit_Nm = torque_Nm;
+    const ecgrasp::sim::TopGraspResult r =
+        ecgrasp::sim::RunTopGrasp(*world, ecgrasp::robot::RobotModel::FromUrdfFile(urdf), options);
+    const double wall = wall_s();
+    if (!r.reachable) {
+      std::printf("grasp: not held: %s\n", r.reason.c_str());
+      return 1;
+    }
+    std::printf("grasp: palm at (%.3f, %.3f, %.3f) m, %d hand-object contacts after closing\n",
+                r.X_WPalm_grasp.translation().x(), r.X_WPalm_grasp.translation().y(),
+                r.X_WPalm_grasp.translation().z(), r.contacts_after_closing);
+    std::printf("lifted %.1f mm; slip %.1f mm while lifting, %.1f mm while holding\n",
+                1e3 * r.lifted_m, 1e3 * r.slip_lift_m, 1e3 * r.slip_hold_m);
+    std::printf("F/T force while holding (world) %.3f %.3f %.3f N; object weight %.3f N\n",
+                r.mean_force_W_N.x(), r.mean_force_W_N.y(), r.mean_force_W_N.z(), r.weight_N);
+    std::printf("%s; simulated %.2f s in %.2f s wall (%.1fx real time)\n",
+                r.held ? "held" : ("not held: " + r.reason).c_str(), r.simulated_s, wall,
+                r.simulated_s / wall);
+    return r.held ? 0 : 1;
+  }
+
+  world->ResetArm(world->ArmLowerLimits().cwiseMax(q_hold).cwiseMin(world->ArmUpperLimits()));
+  ecgrasp::sim::ArmController arm;
+  arm.SetJointTarget(world->ArmPositions());
+  ecgrasp::sim::HandController hand;
+  const Eigen::Vector3d p_WO_start = world->ObjectPose().translation();
+  const int steps = static_cast<int>(std::lround(duration_s / params.time_step_s));
+  int max_contacts = 0;
+  for (int i = 0; i < steps; ++i) {
+    arm.Update(*world);
+    hand.Update(*world);
+    world->Step();
+    max_contacts = std::max(max_contacts, world->num_solved_contact_points());
+  }
+  const double wall = wall_s();
+  const Eigen::Vector3d moved = world->ObjectPose().translation() - p_WO_start;
+  const Eigen::Isometry3d X_WPalm = world->PalmPose();
+  const ecgrasp::sim::Wrench ft = world->SensorWrench();
+  std::printf("simulated %.2f s in %.3f s wall (%.1fx real time), up to %d contact points\n",
+              world->time_s(), wall, world->time_s() / std::max(wall, 1e-9), max_contacts);
+  std::printf(
+      "object moved %.2f mm (%.2f, %.2f, %.2f); palm at (%.3f, %.3f, %.3f) m; F/T "
+      "force %.2f %.2f %.2f N\n",
+      1e3 * moved.norm(), 1e3 * moved.x(), 1e3 * moved.y(), 1e3 * moved.z(),
+      X_WPalm.translation().x(), X_WPalm.translation().y(), X_WPalm.translation().z(),
+      ft.force_N.x(), ft.force_N.y(), ft.force_N.z());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return ecgrasp::cli::Main("ecgrasp-sim", argc, argv, Run); }

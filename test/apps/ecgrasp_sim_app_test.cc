@@ -1,0 +1,104 @@
+// Runs ecgrasp-sim as a user would: a statically stable scene stays put, a top grasp of a
+// reachable object holds and the F/T reads its weight, a blocked one says what blocks it,
+// and bad input gets exit code 2 with a message naming the problem.
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "app_runner.h"
+#include "ecgrasp/scene/scene.h"
+#include "ecgrasp/sim/physics_params.h"
+
+namespace {
+
+const std::string kScenes = std::string(ECGRASP_DATA_DIR) + "/scenes/";
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(EcgraspSimAppTest, SceneRestsUnderGravity) {
+  const auto run =
+      ecgrasp::test::RunApp("ecgrasp-sim", "--scene " + kScenes + "table_open/scene.json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("table_open: 7 static primitives"), std::string::npos) << run.output;
+  // "object moved X mm": the box rests on the table (statically stable by construction).
+  const auto at = run.output.find("object moved ");
+  ASSERT_NE(at, std::string::npos) << run.output;
+  EXPECT_LT(std::stod(run.output.substr(at + 13)), 1.0) << run.output;
+}
+
+TEST(EcgraspSimAppTest, TopGraspHoldsAndReadsTheWeight) {
+  const auto run = ecgrasp::test::RunApp(
+      "ecgrasp-sim", "--scene " + kScenes + "table_edge/scene.json --grasp --torque 2");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("held;"), std::string::npos) << run.output;
+  // The F/T z force while holding is minus the printed weight (within 5 %).
+  const auto f = run.output.find("F/T force while holding (world) ");
+  const auto w = run.output.find("object weight ");
+  ASSERT_NE(f, std::string::npos);
+  ASSERT_NE(w, std::string::npos);
+  std::istringstream forces(run.output.substr(f + 32));
+  double fx = 0, fy = 0, fz = 0;
+  forces >> fx >> fy >> fz;
+  const double weight = std::stod(run.output.substr(w + 14));
+  EXPECT_NEAR(weight, 0.12 * 9.81, 1e-3);
+  EXPECT_NEAR(-fz, weight, 0.05 * weight) << run.output;
+}
+
+TEST(EcgraspSimAppTest, BlockedOrUnreachableGraspsSayWhy) {
+  const auto blocked =
+      ecgrasp::test::RunApp("ecgrasp-sim", "--scene " + kScenes + "banana/scene.json --grasp");
+  EXPECT_EQ(blocked.exit_code, 1) << blocked.output;
+  EXPECT_NE(blocked.output.find("touches 'amplifier'"), std::string::npos) << blocked.output;
+  const auto far =
+      ecgrasp::test::RunApp("ecgrasp-sim", "--scene " + kScenes + "table_open/scene.json --grasp");
+  EXPECT_EQ(far.exit_code, 1) << far.output;
+  EXPECT_NE(far.output.find("out of the arm's reach"), std::string::npos) << far.output;
+}
+
+TEST(EcgraspSimAppTest, ParamsRoundTripAndBadInput) {
+  const auto printed = ecgrasp::test::RunApp("ecgrasp-sim", "--print-params");
+  ASSERT_EQ(printed.exit_code, 0) << printed.output;
+  const ecgrasp::sim::PhysicsParams parsed =
+      ecgrasp::sim::ParsePhysicsParams(printed.output, "printed");
+  EXPECT_EQ(ecgrasp::sim::FormatPhysicsParams(parsed), printed.output);
+  const std::string params = Write("physics.json", "{\"time_step_s\": 0.002}");
+  const auto custom =
+      ecgrasp::test::RunApp("ecgrasp-sim", "--params " + params + " --print-params");
+  EXPECT_NE(custom.output.find("\"time_step_s\": 0.002"), std::string::npos) << custom.output;
+
+  const std::string scene = kScenes + "table_open/scene.json";
+  struct Case {
+    std::string arguments;
+    std::string message;
+  };
+  const Case cases[] = {
+      {"", "expected --scene FILE"},
+      {"--scene /nonexistent/scene.json", "/nonexistent/scene.json"},
+      {"--scene " + scene + " --duration -1", "--duration"},
+      {"--scene " + scene + " --duration abc", "--duration"},
+      {"--scene " + scene + " --arm-q 1,2,3", "expected 7"},
+      {"--scene " + scene + " --arm-q 0,0,0,0,0,0,x", "'x' is not a number"},
+      {"--scene " + scene + " --torque 0", "--torque"},
+      {"--scene " + scene + " --urdf /nonexistent.urdf", "/nonexistent.urdf"},
+      {"--scene " + scene + " --params " + Write("bad1.json", "{\"time_step_s\": -1}"),
+       "time_step_s"},
+      {"--scene " + scene + " --params " + Write("bad2.json", "{\"timestep\": 0.001}"),
+       "timestep: unknown parameter"},
+      {"--scene " + scene + " --params " + Write("bad3.json", "{\"gravity_W\": [0, 0]}"),
+       "gravity_W"},
+      {"--scene " + scene + " --params " + Write("bad4.json", "not json"), "not valid JSON"},
+      {"--scene " + scene + " --bogus", "--bogus"},
+  };
+  for (const Case& c : cases) {
+    const auto run = ecgrasp::test::RunApp("ecgrasp-sim", c.arguments);
+    EXPECT_EQ(run.exit_code, 2) << c.arguments << "\n" << run.output;
+    EXPECT_NE(run.output.find(c.message), std::string::npos) << c.arguments << "\n" << run.output;
+  }
+}
+
+}  // namespace
