@@ -147,8 +147,10 @@ int Run(int argc, const char* const* argv) {
     std::printf("grasp: palm at (%.3f, %.3f, %.3f) m, %d hand-object contacts after closing\n",
                 r.X_WPalm_grasp.translation().x(), r.X_WPalm_grasp.translation().y(),
                 r.X_WPalm_grasp.translation().z(), r.contacts_after_closing);
-    std::printf("lifted %.1f mm; slip %.1f mm while lifting, %.1f mm while holding\n",
-                1e3 * r.lifted_m, 1e3 * r.slip_lift_m, 1e3 * r.slip_hold_m);
+    std::printf(
+        "palm lifted %.1f mm, object %.1f mm; slip %.1f mm while lifting, %.1f mm while "
+        "holding\n",
+        1e3 * r.palm_lifted_m, 1e3 * r.lifted_m, 1e3 * r.slip_lift_m, 1e3 * r.slip_hold_m);
     std::printf("F/T force while holding (world) %.3f %.3f %.3f N; object weight %.3f N\n",
                 r.mean_force_W_N.x(), r.mean_force_W_N.y(), r.mean_force_W_N.z(), r.weight_N);
     std::printf("%s; simulated %.2f s in %.2f s wall (%.1fx real time)\n",

@@ -3,8 +3,9 @@
 //   WAM + BH-262 + target box + 20 static primitives while the hand squeezes the box; the
 //   "real_time_factor" counter is simulated seconds per wall second (target >= 20 on one core).
 // - BM_GraspSweep/<dt_us>/<iterations>: the whole grasp-lift-hold experiment at one time step
-//   and solver iteration count; counters say whether the grasp held (lifted >= 9 cm, slip
-//   <= 1 cm), how far it lifted and slipped, and the F/T weight error. Run with
+//   and solver iteration count; counters say whether the grasp held (the box rose with the
+//   palm, slip <= 1 cm), how far palm and box rose and how far the box slipped in the hand,
+//   and the F/T weight error. Run with
 //   --benchmark_filter=Sweep for the table the defaults of PhysicsParams are chosen from.
 #include <benchmark/benchmark.h>
 
@@ -59,6 +60,7 @@ void BM_GraspSweep(benchmark::State& state) {
   }
   state.counters["held"] = result.held ? 1 : 0;
   state.counters["lifted_mm"] = 1e3 * result.lifted_m;
+  state.counters["palm_lifted_mm"] = 1e3 * result.palm_lifted_m;
   state.counters["slip_lift_mm"] = 1e3 * result.slip_lift_m;
   state.counters["slip_hold_mm"] = 1e3 * result.slip_hold_m;
   state.counters["weight_error_pct"] =

@@ -212,6 +212,7 @@ TopGraspResult RunTopGrasp(World& world, const robot::RobotModel& model,
   loop.Move(X_WApproach, X_WGrasp, options.approach_time_s);
   loop.Run(options.settle_time_s);
   const Eigen::Vector3d p_WO_rest = world.ObjectPose().translation();
+  const Eigen::Vector3d p_WPalm_rest = world.PalmPose().translation();
   hand.Close(options.torque_limit_Nm);
   loop.Run(options.close_time_s);
   result.contacts_after_closing = world.HandObjectContacts();
@@ -233,13 +234,15 @@ TopGraspResult RunTopGrasp(World& world, const robot::RobotModel& model,
   result.mean_force_W_N /= std::max(samples, 1);
   const Eigen::Isometry3d X_PO_held = world.PalmPose().inverse() * world.ObjectPose();
   result.lifted_m = (world.ObjectPose().translation() - p_WO_rest).dot(up);
+  result.palm_lifted_m = (world.PalmPose().translation() - p_WPalm_rest).dot(up);
   result.slip_lift_m = (X_PO_lifted.translation() - X_PO_closed.translation()).norm();
   result.slip_hold_m = (X_PO_held.translation() - X_PO_lifted.translation()).norm();
   result.weight_N = world.object_mass_kg() * world.params().gravity_W.norm();
   result.simulated_s = world.time_s() - start_time;
   if (result.contacts_after_closing == 0) {
     result.reason = "the fingers did not touch the object";
-  } else if (result.lifted_m < options.lift_m - options.max_slip_m) {
+  } else if (result.lifted_m < result.palm_lifted_m - options.max_slip_m ||
+             result.lifted_m < 0.5 * options.lift_m) {
     result.reason = "the object was not lifted (it slipped out or stayed behind)";
   } else if (result.slip_lift_m > options.max_slip_m) {
     result.reason = "the object slipped in the hand while lifting";

@@ -154,7 +154,8 @@ TEST(PhysicsTest, GraspLiftAndHoldABox) {
   EXPECT_TRUE(r.reachable);
   EXPECT_TRUE(r.held) << r.reason;
   EXPECT_GE(r.contacts_after_closing, 3);
-  EXPECT_GT(r.lifted_m, 0.09);  // of the 10 cm the hand rose
+  EXPECT_GT(r.palm_lifted_m, 0.085);  // of the 10 cm commanded (impedance, see TopGraspOptions)
+  EXPECT_GT(r.lifted_m, r.palm_lifted_m - 0.01);
   EXPECT_LT(r.slip_lift_m, 0.01);
   EXPECT_LT(r.slip_hold_m, 0.01);
   // The held box pulls the hand down with its weight.

@@ -22,8 +22,10 @@ struct TopGraspOptions {
   double lift_time_s = 1.0;
   double lifted_settle_time_s = 0.5;
   double hold_time_s = 2.0;
-  /// Success: the object rose at least lift_m - max_slip_m, and moved in the palm frame by
-  /// at most max_slip_m while lifting and while holding.
+  /// Success: the object rose with the palm (at least the palm's rise - max_slip_m, and at
+  /// least lift_m / 2), and moved in the palm frame by at most max_slip_m while lifting and
+  /// while holding. (The palm rises ~9 of the 10 cm: its impedance yields under the load and
+  /// it starts a few mm high, pushed up by the fingers pressing the object on the table.)
   double max_slip_m = 0.01;
 
   bool IsValid(std::string* error = nullptr) const;
@@ -37,6 +39,7 @@ struct TopGraspResult {
   Eigen::VectorXd q_grasp;         ///< arm configuration of the grasp pose
   int contacts_after_closing = 0;  ///< hand-object contact points
   double lifted_m = 0.0;           ///< rise of the object's centre
+  double palm_lifted_m = 0.0;      ///< rise of the palm over the same time
   double slip_lift_m = 0.0;        ///< object motion in the palm frame while lifting
   double slip_hold_m = 0.0;        ///< ... while holding
   Eigen::Vector3d mean_force_W_N = Eigen::Vector3d::Zero();  ///< F/T, last quarter of the hold
