@@ -147,10 +147,10 @@ TEST(PhysicsTest, ForceControlledHandSlidesOnTableAtTenNewtons) {
 TEST(PhysicsTest, GraspLiftAndHoldABox) {
   const TopGraspResult r = testing::RunGraspLiftHold(kUrdf, PhysicsParams());
   std::printf(
-      "lifted %.4f m, slip during lift %.4f m, during hold %.4f m, F/T force (%.3f %.3f "
-      "%.3f) N, weight %.3f N, %d contacts\n",
-      r.lifted_m, r.slip_lift_m, r.slip_hold_m, r.mean_force_W_N.x(), r.mean_force_W_N.y(),
-      r.mean_force_W_N.z(), r.weight_N, r.contacts_after_closing);
+      "palm lifted %.4f m, object %.4f m, slip during lift %.4f m, during hold %.4f m, F/T "
+      "force (%.3f %.3f %.3f) N, weight %.3f N, %d contacts\n",
+      r.palm_lifted_m, r.lifted_m, r.slip_lift_m, r.slip_hold_m, r.mean_force_W_N.x(),
+      r.mean_force_W_N.y(), r.mean_force_W_N.z(), r.weight_N, r.contacts_after_closing);
   EXPECT_TRUE(r.reachable);
   EXPECT_TRUE(r.held) << r.reason;
   EXPECT_GE(r.contacts_after_closing, 3);
