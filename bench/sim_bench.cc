@@ -63,6 +63,8 @@ void BM_GraspSweep(benchmark::State& state) {
   state.counters["palm_lifted_mm"] = 1e3 * result.palm_lifted_m;
   state.counters["slip_lift_mm"] = 1e3 * result.slip_lift_m;
   state.counters["slip_hold_mm"] = 1e3 * result.slip_hold_m;
+  state.counters["real_time_factor"] =
+      benchmark::Counter(result.simulated_s, benchmark::Counter::kIsRate);
   state.counters["weight_error_pct"] =
       100.0 * std::abs(-result.mean_force_W_N.z() - result.weight_N) / result.weight_N;
 }

@@ -14,6 +14,14 @@ namespace {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
+// Gains are explicit (the torques of a step come from the state at its start), so a gain acting
+// on an effective inertia m is stable only while d dt / m and k dt^2 / m stay small
+// (semi-implicit Euler of m x'' = -k x - d x' needs k dt^2 / m < 4 - 2 d dt / m). These caps
+// keep a margin of ~10x for the coupling between directions that the per-direction bound
+// ignores.
+constexpr double kMaxDampingStep = 0.5;    // max d dt / m
+constexpr double kMaxStiffnessStep = 0.2;  // max k dt^2 / m
+
 bool AllFiniteNonNegative(const Eigen::MatrixXd& m) {
   return m.allFinite() && (m.array() >= 0.0).all();
 }
@@ -96,9 +104,22 @@ void ArmController::Update(World& world) {
   switch (mode_) {
     case Mode::kGravityCompensation:
       break;
-    case Mode::kJointPd:
-      tau += gains_.kp.cwiseProduct(q_desired_ - q) - gains_.kd.cwiseProduct(qdot);
+    case Mode::kJointPd: {
+      // Each joint's gains are capped at the explicit-integration stability bound of its
+      // effective inertia m = 1 / (M^-1)_jj (see EffectiveGainLimits): with the wrist joints
+      // aligned (q4 or q6 near 0) that inertia falls to ~1e-3 kg m^2 and a fixed kd would
+      // make J5 and J7 oscillate.
+      const Eigen::Matrix<double, 7, 7> M_inv =
+          world.ArmMassMatrix().ldlt().solve(Eigen::Matrix<double, 7, 7>::Identity());
+      const double dt = world.params().time_step_s;
+      for (int j = 0; j < World::kNumArmJoints; ++j) {
+        const double m = 1.0 / M_inv(j, j);
+        const double kp = std::min(gains_.kp[j], kMaxStiffnessStep * m / (dt * dt));
+        const double kd = std::min(gains_.kd[j], kMaxDampingStep * m / dt);
+        tau[j] += kp * (q_desired_[j] - q[j]) - kd * qdot[j];
+      }
       break;
+    }
     case Mode::kHybrid: {
       const HybridCommand& c = hybrid_;
       const Eigen::Matrix<double, 6, 7> J = world.PalmJacobian();
@@ -116,6 +137,20 @@ void ArmController::Update(World& world) {
       exerted_W.tail<3>() = -sensed_W.force_N;
       const Vector6d exerted_T = Rotate(R_TW, exerted_W);
       const double dt = world.params().time_step_s;
+      const Eigen::Matrix<double, 7, 7> M = world.ArmMassMatrix();
+      const Eigen::LDLT<Eigen::Matrix<double, 7, 7>> M_ldlt(M);
+      const Eigen::Matrix<double, 7, 6> Minv_Jt = M_ldlt.solve(J.transpose());
+      // Near a singularity (WAM: q4 = 0, or q6 = 0 where J5 and J7 align) Lambda blows up;
+      // a damping of 1e-3 of its mean eigenvalue bounds it and leaks ~1e-3 of the posture
+      // torque into the task elsewhere.
+      Eigen::Matrix<double, 6, 6> Lambda_inv = J * Minv_Jt;
+      Lambda_inv.diagonal().array() += 1e-3 * Lambda_inv.trace() / 6.0;
+      // Effective mass (inertia) of each task direction in T, 1 / (Lambda^-1)_ii: the gains
+      // of a direction are capped at its explicit-integration stability bound.
+      Eigen::Matrix<double, 6, 6> R6 = Eigen::Matrix<double, 6, 6>::Zero();
+      R6.topLeftCorner<3, 3>() = R_TW;
+      R6.bottomRightCorner<3, 3>() = R_TW;
+      const Eigen::Matrix<double, 6, 6> Lambda_inv_T = R6 * Lambda_inv * R6.transpose();
       Vector6d command_T;
       for (int i = 0; i < 6; ++i) {
         if (c.force_controlled[i]) {
@@ -123,11 +158,16 @@ void ArmController::Update(World& world) {
           // Anti-windup: the integral never asks for more than the desired value again.
           const double bound = std::abs(c.wrench_T[i]) + (i < 3 ? 1.0 : 5.0);
           force_integral_T_[i] = std::clamp(force_integral_T_[i], -bound, bound);
-          const double damping = i < 3 ? c.torque_damping : c.force_damping;
+          const double m = 1.0 / Lambda_inv_T(i, i);
+          const double damping =
+              std::min(i < 3 ? c.torque_damping : c.force_damping, kMaxDampingStep * m / dt);
           command_T[i] = c.wrench_T[i] + force_integral_T_[i] - damping * velocity_T[i];
         } else {
           force_integral_T_[i] = 0.0;
-          command_T[i] = c.stiffness[i] * error_T[i] - c.damping[i] * velocity_T[i];
+          const double m = 1.0 / Lambda_inv_T(i, i);
+          const double stiffness = std::min(c.stiffness[i], kMaxStiffnessStep * m / (dt * dt));
+          const double damping = std::min(c.damping[i], kMaxDampingStep * m / dt);
+          command_T[i] = stiffness * error_T[i] - damping * velocity_T[i];
         }
       }
       const Vector6d command_W = Rotate(c.R_WT, command_T);
@@ -137,19 +177,15 @@ void ArmController::Update(World& world) {
       // posture torque causes no palm acceleration. The plain projector I - J^T J^+T keeps
       // the static equilibrium but couples through M and drives a slow limit cycle of the
       // palm orientation (seen at 0.1 rad with posture stiffness 20).
-      const Eigen::Matrix<double, 7, 7> M = world.ArmMassMatrix();
-      const Eigen::LDLT<Eigen::Matrix<double, 7, 7>> M_ldlt(M);
-      const Eigen::Matrix<double, 7, 6> Minv_Jt = M_ldlt.solve(J.transpose());
-      // Near a singularity (WAM: q4 = 0, or q6 = 0 where J5 and J7 align) Lambda blows up;
-      // a damping of 1e-3 of its mean eigenvalue bounds it and leaks ~1e-3 of the posture
-      // torque into the task elsewhere.
-      Eigen::Matrix<double, 6, 6> Lambda_inv = J * Minv_Jt;
-      Lambda_inv.diagonal().array() += 1e-3 * Lambda_inv.trace() / 6.0;
       const Eigen::Matrix<double, 7, 6> J_bar =
           Minv_Jt * Lambda_inv.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
       const Eigen::Matrix<double, 7, 7> N =
           Eigen::Matrix<double, 7, 7>::Identity() - J.transpose() * J_bar.transpose();
-      tau += N * (c.posture_stiffness * (c.q_posture - q) - c.posture_damping * qdot);
+      const Eigen::Matrix<double, 7, 7> M_inv =
+          M_ldlt.solve(Eigen::Matrix<double, 7, 7>::Identity());
+      const double m_min = 1.0 / M_inv.diagonal().maxCoeff();
+      const double posture_damping = std::min(c.posture_damping, kMaxDampingStep * m_min / dt);
+      tau += N * (c.posture_stiffness * (c.q_posture - q) - posture_damping * qdot);
       break;
     }
   }

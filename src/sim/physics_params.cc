@@ -50,6 +50,7 @@ std::string FormatPhysicsParams(const PhysicsParams& p) {
   ordered_json j;
   j["time_step_s"] = p.time_step_s;
   j["solver_iterations"] = p.solver_iterations;
+  j["articulated_warm_starting"] = p.articulated_warm_starting;
   j["solver_residual_threshold"] = p.solver_residual_threshold;
   j["split_impulse"] = p.split_impulse;
   j["contact_erp"] = p.contact_erp;
@@ -79,7 +80,9 @@ PhysicsParams ParsePhysicsParams(const std::string& json_text, const std::string
       {"contact_processing_threshold_m", &p.contact_processing_threshold_m},
       {"collision_margin_m", &p.collision_margin_m}};
   const std::map<std::string, bool*> booleans = {
-      {"split_impulse", &p.split_impulse}, {"two_friction_directions", &p.two_friction_directions}};
+      {"split_impulse", &p.split_impulse},
+      {"two_friction_directions", &p.two_friction_directions},
+      {"articulated_warm_starting", &p.articulated_warm_starting}};
   for (const auto& [key, value] : root.items()) {
     if (const auto it = doubles.find(key); it != doubles.end()) {
       *it->second = r.Number(value, key);

@@ -313,6 +313,9 @@ std::unique_ptr<World> World::Create(const scene::Scene& scene, const std::strin
   solver_info.m_restitution = 0.0;
   solver_info.m_splitImpulse = params.split_impulse ? 1 : 0;
   solver_info.m_leastSquaresResidualThreshold = params.solver_residual_threshold;
+  if (params.articulated_warm_starting) {
+    solver_info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+  }
   if (params.two_friction_directions) {
     solver_info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   } else {

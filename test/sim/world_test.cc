@@ -138,21 +138,21 @@ TEST(WorldTest, RejectsBadInput) {
 TEST(WorldTest, TorquesAreClampedToTheEffortLimits) {
   PhysicsParams params;
   params.gravity_W.setZero();
-  const auto world = World::Create(TableScene(), kUrdf, params);
-  const Eigen::VectorXd limits = world->ArmEffortLimits();
-  // 100 x the J7 limit accelerates J7 no faster than its limit does.
-  Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
-  tau[6] = limits[6];
-  world->SetArmTorques(tau);
-  world->Step();
-  const double v_at_limit = world->ArmVelocities()[6];
-  world->ResetArm(Eigen::VectorXd::Zero(7));
-  world->ResetHand(Eigen::VectorXd::Zero(kNumHandJoints));
-  tau[6] = 100.0 * limits[6];
-  world->SetArmTorques(tau);
-  world->Step();
+  // 100 x the J7 limit accelerates J7 no faster than its limit does (fresh worlds: warm
+  // starting carries impulses from step to step).
+  auto j7_velocity_after_one_step = [&params](double torque) {
+    const auto world = World::Create(TableScene(), kUrdf, params);
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
+    tau[6] = torque;
+    world->SetArmTorques(tau);
+    world->Step();
+    return world->ArmVelocities()[6];
+  };
+  const double limit = World::Create(TableScene(), kUrdf, params)->ArmEffortLimits()[6];
+  const double v_at_limit = j7_velocity_after_one_step(limit);
   EXPECT_GT(v_at_limit, 0.0);
-  EXPECT_NEAR(world->ArmVelocities()[6], v_at_limit, 1e-9);
+  EXPECT_NEAR(j7_velocity_after_one_step(100.0 * limit), v_at_limit, 1e-9);
+  EXPECT_LT(j7_velocity_after_one_step(0.5 * limit), 0.75 * v_at_limit);
 }
 
 // The F/T sensor of a hand resting on nothing reads nothing; the sensor frame is the URDF's.

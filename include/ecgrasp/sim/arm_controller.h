@@ -45,8 +45,12 @@ struct HybridCommand {
 
 /// Torque controller of the WAM: gravity compensation, joint-space PD, or hybrid
 /// position/force control of the palm frame, computed from the World's state (Bullet's
-/// gravity torques and the geometric Jacobian; no inertia shaping, which is why gains are
-/// moderate). Call Update() once before every World::Step().
+/// gravity torques, the geometric Jacobian and the mass matrix; no inertia shaping). The
+/// torques are explicit in time, so every gain is capped, per joint or task direction, at a
+/// fraction of the stability bound of that direction's effective inertia (d <= 0.5 m / dt,
+/// k <= 0.2 m / dt^2): the given gains are used where they are stable and reduced where the
+/// arm is light (the wrist near q4 = 0 or q6 = 0). Call Update() once before every
+/// World::Step().
 class ArmController {
  public:
   enum class Mode { kGravityCompensation, kJointPd, kHybrid };

@@ -7,19 +7,21 @@
 namespace ecgrasp::sim {
 
 /// Time step, solver and contact parameters of the Bullet world. The defaults are where the
-/// grasp-lift-hold experiment holds in the step x iterations sweep of bench/sim_bench.cc
-/// (README, "Simulator"): grasp stability is not monotonic in either.
+/// grasp experiments of bench/sim_bench.cc hold (README, "Simulator"): grasp stability is not
+/// monotonic in the step nor in the iteration count, so keep the sweep when changing them.
 struct PhysicsParams {
-  /// Fixed integration step [s]. At 1 ms the grasp held at 20, 30 and 50 iterations with every
-  /// friction variant tried; at 2 ms it held or not depending on the iteration count, and at
-  /// 4 ms never. The finger links (0.04-0.14 kg, ~1e-5 kg m^2) set this limit.
-  double time_step_s = 1e-3;
-  /// Sequential-impulse iterations per step (Bullet's default of 10 lets the held box slip
-  /// 1-2 cm when it is lifted; 30 keeps slip under 1 mm).
+  /// Fixed integration step [s]. With articulated warm starting and 30 iterations, 2 ms holds
+  /// 5 of the 6 test grasps, as many as 1 ms does, at 1.6x its speed; 4 ms loses grasps.
+  double time_step_s = 2e-3;
+  /// Sequential-impulse iterations per step (Bullet's default is 10; at 2 ms, 10 held 2 of
+  /// the 6 test grasps, 20 held 4, 30 held 5).
   int solver_iterations = 30;
+  /// Warm-start the multibody contact rows from the last step's impulses (Bullet's
+  /// SOLVER_USE_ARTICULATED_WARMSTARTING, off in Bullet by default). Without it 2 ms steps
+  /// lose the grasp at some iteration counts.
+  bool articulated_warm_starting = true;
   /// The solver stops iterating early once Bullet's least-squares residual of all rows falls
-  /// below this; 0 always runs every iteration. 1e-5 changes no outcome of the sweep and saves
-  /// ~15 % of the steps' cost.
+  /// below this; 0 always runs every iteration.
   double solver_residual_threshold = 1e-5;
   /// Split-impulse position correction for the target object (Bullet; removes the momentum
   /// the penetration correction adds).
@@ -32,9 +34,11 @@ struct PhysicsParams {
   double hand_friction = 1.0;
   double arm_friction = 0.5;
   /// Rolling and spinning friction of the target object [m] (torque per normal force, Bullet
-  /// multiplies them too): a little of both keeps a pinched box from pivoting about the
-  /// contact normal, which point contacts alone cannot resist.
-  double object_rolling_friction_m = 1e-4;
+  /// combines them with the other body's friction). Spinning friction keeps a pinched box
+  /// from pivoting about the contact normal, which point contacts alone cannot resist.
+  /// Rolling friction adds three rows per contact to the solver and held no more grasps in
+  /// the sweep, so it is off.
+  double object_rolling_friction_m = 0.0;
   double object_spinning_friction_m = 5e-3;
   /// Two orthogonal friction directions per contact point with Bullet's implicit cone
   /// (true), or one along the sliding direction (false: cheaper, but no grasp held in the
