@@ -1,6 +1,7 @@
 #include "cli.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -91,6 +92,28 @@ int ArgParser::GetInt(const std::string& name, int fallback, int min, int max) c
                                 text + "\"");
   }
   return static_cast<int>(value);
+}
+
+double ArgParser::GetDouble(const std::string& name, double fallback, double min,
+                            double max) const {
+  if (!Has(name)) return fallback;
+  const std::string text = Get(name);
+  const std::optional<double> value = ParseDouble(text);
+  if (!value || *value < min || *value > max) {
+    std::ostringstream range;
+    range << "[" << min << ", " << max << "]";
+    throw std::invalid_argument("option " + name + ": expected a number in " + range.str() +
+                                ", got \"" + text + "\"");
+  }
+  return *value;
+}
+
+std::optional<double> ParseDouble(const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(value)) return std::nullopt;
+  return value;
 }
 
 std::string ArgParser::Help() const {

@@ -31,6 +31,9 @@ class ArgParser {
   std::vector<std::string> GetAll(const std::string& name) const;
   /// The value as an integer in [min, max]. @throws std::invalid_argument naming the option.
   int GetInt(const std::string& name, int fallback, int min, int max) const;
+  /// The value as a finite number in [min, max]. @throws std::invalid_argument naming the
+  /// option.
+  double GetDouble(const std::string& name, double fallback, double min, double max) const;
   const std::vector<std::string>& positionals() const { return positionals_; }
 
   std::string Help() const;
@@ -54,6 +57,9 @@ class ArgParser {
   std::vector<std::string> positionals_;
   bool help_requested_ = false;
 };
+
+/// `text` as a finite number, or nullopt if it is not one (trailing characters included).
+std::optional<double> ParseDouble(const std::string& text);
 
 /// Runs an app's Run(argc, argv): the one place that catches exceptions, printing
 /// "name: what" to stderr and returning 2.

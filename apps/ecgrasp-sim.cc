@@ -41,17 +41,9 @@ Eigen::VectorXd ParseJoints(const std::string& text) {
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(value)) {
-      throw std::invalid_argument("--arm-q: '" + item + "' is not a number");
-    }
-    values.push_back(value);
+    const std::optional<double> value = ecgrasp::cli::ParseDouble(item);
+    if (!value) throw std::invalid_argument("--arm-q: '" + item + "' is not a number");
+    values.push_back(*value);
   }
   if (values.size() != 7) {
     throw std::invalid_argument("--arm-q: expected 7 comma-separated joint angles [rad], got " +
@@ -74,7 +66,7 @@ int Run(int argc, const char* const* argv) {
       "hold the object or could not reach it, 2 on bad arguments or a bad input file.\n\n"
       "Examples:\n"
       "  ecgrasp-sim --scene data/scenes/table_open/scene.json --duration 2\n"
-      "  ecgrasp-sim --scene data/scenes/table_open/scene.json --grasp --torque 2.0");
+      "  ecgrasp-sim --scene data/scenes/table_edge/scene.json --grasp --torque 2.0");
   args.AddOption("--scene", "FILE", "scene.json (required)");
   args.AddOption("--urdf", "FILE", "robot URDF (default: the installed/bundled wam7_bh262.urdf)");
   args.AddOption("--params", "FILE", "physics parameters JSON (see --print-params)");
@@ -97,25 +89,8 @@ int Run(int argc, const char* const* argv) {
     std::cerr << "ecgrasp-sim: expected --scene FILE (see --help)\n";
     return 2;
   }
-  auto number = [&args](const char* name, double fallback, double min) {
-    if (!args.Has(name)) return fallback;
-    const std::string text = args.Get(name);
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != text.size() || !std::isfinite(value) || value < min) {
-      throw std::invalid_argument(std::string(name) + ": expected a number >= " +
-                                  std::to_string(min) + ", got '" + text + "'");
-    }
-    return value;
-  };
-  const double duration_s = number("--duration", 2.0, 0.0);
-  if (duration_s > 3600.0) throw std::invalid_argument("--duration: at most 3600 s");
-  const double torque_Nm = number("--torque", 2.0, 1e-3);
+  const double duration_s = args.GetDouble("--duration", 2.0, 0.0, 3600.0);
+  const double torque_Nm = args.GetDouble("--torque", 2.0, 1e-3, 100.0);
   const Eigen::VectorXd q_hold =
       args.Has("--arm-q") ? ParseJoints(args.Get("--arm-q"))
                           : (Eigen::VectorXd(7) << 0.0, -1.5, 0.0, 2.9, 0.0, 0.0, 0.0).finished();

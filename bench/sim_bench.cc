@@ -30,7 +30,7 @@ void BM_GraspStep(benchmark::State& state) {
   const Eigen::VectorXd q =
       model.SolveIk(above, (Eigen::VectorXd(7) << 0, 0.7, 0, 1.9, 0, 0.5, 1.57).finished()).q;
   world->ResetArm(q);
-  testing::Loop loop{*world, {}, {}};
+  testing::Loop loop(*world);
   HybridCommand command;
   command.X_WPalm_desired = above;
   command.q_posture = q;

@@ -35,6 +35,7 @@ add_library(ecgrasp
   robot/robot_model.cc
   robot/urdf_parse.cc
   sim/arm_controller.cc
+  sim/control_loop.cc
   sim/hand_controller.cc
   sim/physics_params.cc
   sim/robot_builder.cc

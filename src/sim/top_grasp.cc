@@ -5,6 +5,7 @@
 
 #include "ecgrasp/core/check.h"
 #include "ecgrasp/sim/arm_controller.h"
+#include "ecgrasp/sim/control_loop.h"
 #include "ecgrasp/sim/hand_controller.h"
 
 namespace ecgrasp::sim {
@@ -12,34 +13,6 @@ namespace {
 
 // Distance of bh_palm's origin from the palm plate's face (URDF: bh_palm collision).
 constexpr double kPalmSurfaceZ = 0.0785;
-
-struct Loop {
-  World& world;
-  ArmController& arm;
-  HandController& hand;
-  void Run(double seconds) {
-    const int steps = static_cast<int>(std::lround(seconds / world.params().time_step_s));
-    for (int i = 0; i < steps; ++i) {
-      arm.Update(world);
-      hand.Update(world);
-      world.Step();
-    }
-  }
-  // Moves the desired palm pose linearly (and by slerp) from `from` to `to` in `seconds`.
-  void Move(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to, double seconds) {
-    const int steps =
-        std::max(1, static_cast<int>(std::lround(seconds / world.params().time_step_s)));
-    const Eigen::Quaterniond q_from(from.linear()), q_to(to.linear());
-    for (int i = 1; i <= steps; ++i) {
-      const double s = static_cast<double>(i) / steps;
-      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-      X.linear() = q_from.slerp(s, q_to).toRotationMatrix();
-      X.translation() = (1.0 - s) * from.translation() + s * to.translation();
-      arm.UpdateHybridTarget(X, Eigen::Matrix<double, 6, 1>::Zero());
-      Run(world.params().time_step_s);
-    }
-  }
-};
 
 // A closing fingertip (F3; F1 and F2 mirror it) in the palm frame at proximal angle `prox`,
 // coupled (distal = proximal / 3), from the simulator's own finger kinematics: the hand is
@@ -186,7 +159,7 @@ TopGraspResult RunTopGrasp(World& world, const robot::RobotModel& model,
 
   ArmController arm;
   HandController hand;
-  Loop loop{world, arm, hand};
+  ControlLoop loop(world, arm, hand);
   world.ResetArm(q_approach);
   Eigen::VectorXd q_hand = Eigen::VectorXd::Zero(kNumHandJoints);
   for (const HandJoint joint :
@@ -209,7 +182,7 @@ TopGraspResult RunTopGrasp(World& world, const robot::RobotModel& model,
   arm.SetHybrid(command);
   hand.Open(preshape_rad);
   loop.Run(options.settle_time_s);
-  loop.Move(X_WApproach, X_WGrasp, options.approach_time_s);
+  loop.MovePalm(X_WApproach, X_WGrasp, options.approach_time_s);
   loop.Run(options.settle_time_s);
   const Eigen::Vector3d p_WO_rest = world.ObjectPose().translation();
   const Eigen::Vector3d p_WPalm_rest = world.PalmPose().translation();
@@ -218,7 +191,7 @@ TopGraspResult RunTopGrasp(World& world, const robot::RobotModel& model,
   result.contacts_after_closing = world.HandObjectContacts();
   const Eigen::Isometry3d X_PO_closed = world.PalmPose().inverse() * world.ObjectPose();
   const Eigen::Isometry3d X_WLifted = Eigen::Translation3d(options.lift_m * up) * X_WGrasp;
-  loop.Move(X_WGrasp, X_WLifted, options.lift_time_s);
+  loop.MovePalm(X_WGrasp, X_WLifted, options.lift_time_s);
   loop.Run(options.lifted_settle_time_s);
   const Eigen::Isometry3d X_PO_lifted = world.PalmPose().inverse() * world.ObjectPose();
   const double dt = world.params().time_step_s;

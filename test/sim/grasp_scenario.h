@@ -9,6 +9,7 @@
 #include "ecgrasp/robot/robot_model.h"
 #include "ecgrasp/scene/scene.h"
 #include "ecgrasp/sim/arm_controller.h"
+#include "ecgrasp/sim/control_loop.h"
 #include "ecgrasp/sim/hand_controller.h"
 #include "ecgrasp/sim/top_grasp.h"
 #include "ecgrasp/sim/world.h"
@@ -62,19 +63,13 @@ inline Eigen::Isometry3d PalmDown(const Eigen::Vector3d& p_W) {
   return X;
 }
 
-/// Arm and hand controllers stepped with the world.
+/// A World with its own controllers and a ControlLoop over them.
 struct Loop {
-  World& world;
+  explicit Loop(World& world) : loop(world, arm, hand) {}
   ArmController arm;
   HandController hand;
-  void Run(double seconds) {
-    const int steps = static_cast<int>(std::lround(seconds / world.params().time_step_s));
-    for (int i = 0; i < steps; ++i) {
-      arm.Update(world);
-      hand.Update(world);
-      world.Step();
-    }
-  }
+  ControlLoop loop;
+  void Run(double seconds) { loop.Run(seconds); }
 };
 
 /// The grasp experiment of the acceptance test: a 0.10 x 0.06 x 0.10 m, 0.3 kg box on the

@@ -6,6 +6,7 @@
 
 #include "ecgrasp/scene/scene.h"
 #include "ecgrasp/sim/arm_controller.h"
+#include "ecgrasp/sim/control_loop.h"
 #include "ecgrasp/sim/world.h"
 
 namespace ecgrasp::sim {
@@ -26,12 +27,7 @@ scene::Scene EmptyScene() {
 }
 
 void Simulate(World& world, ArmController& arm, HandController& hand, double seconds) {
-  const int steps = static_cast<int>(std::lround(seconds / world.params().time_step_s));
-  for (int i = 0; i < steps; ++i) {
-    arm.Update(world);
-    hand.Update(world);
-    world.Step();
-  }
+  ControlLoop(world, arm, hand).Run(seconds);
 }
 
 // In free air every finger closes coupled (distal = proximal / 3) to the proximal limit.

@@ -47,7 +47,7 @@ TEST(PhysicsTest, GravityCompensatedArmHoldsStill) {
        {Elbow(), (Eigen::VectorXd(7) << 0.5, -0.4, 0.8, 1.2, -0.7, 0.4, 1.0).finished()}) {
     const auto world = World::Create(TestScene(0.9, 0.4, {0.05, 0.05, 0.05}, 0.1), kUrdf);
     world->ResetArm(q);
-    Loop loop{*world, {}, {}};
+    Loop loop(*world);
     loop.arm.HoldGravityCompensated();
     const Eigen::Isometry3d X_start = world->PalmPose();
     loop.Run(2.0);
@@ -64,7 +64,7 @@ TEST(PhysicsTest, GravityCompensatedArmHoldsStill) {
 
 TEST(PhysicsTest, CommandedPalmPoseIsReached) {
   const auto world = World::Create(TestScene(0.9, 0.4, {0.05, 0.05, 0.05}, 0.1), kUrdf);
-  Loop loop{*world, {}, {}};
+  Loop loop(*world);
   const Eigen::Isometry3d start = PalmDown({0.55, 0.0, 0.30});
   world->ResetArm(SolveIk(start));
   // Each target from the previous one: a translation, a turn about the approach axis, a tilt.
@@ -101,7 +101,7 @@ TEST(PhysicsTest, ForceControlledHandSlidesOnTableAtTenNewtons) {
   // Sliding towards -x keeps q6 (the wrist, singular at 0) between -0.34 and -0.6 rad.
   const Eigen::Isometry3d start = PalmDown({0.50, 0.0, kTableTopZ + 0.14});
   world->ResetArm(SolveIk(start));
-  Loop loop{*world, {}, {}};
+  Loop loop(*world);
   loop.hand.Open();
   HybridCommand command;
   command.X_WPalm_desired = start;
