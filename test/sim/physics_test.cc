@@ -8,6 +8,7 @@
 
 #include "ecgrasp/robot/robot_model.h"
 #include "ecgrasp/scene/scene.h"
+#include "ecgrasp/scene/scene_generator.h"
 #include "ecgrasp/sim/arm_controller.h"
 #include "ecgrasp/sim/hand_controller.h"
 #include "ecgrasp/sim/world.h"
@@ -161,6 +162,35 @@ TEST(PhysicsTest, GraspLiftAndHoldABox) {
   // The held box pulls the hand down with its weight.
   EXPECT_NEAR(r.mean_force_W_N.z(), -r.weight_N, 0.05 * r.weight_N);
   EXPECT_LT(r.mean_force_W_N.head<2>().norm(), 0.05 * r.weight_N);
+}
+
+// The scene module's analytic static-stability check against physics: every generated clutter
+// scene (object statically stable by construction) rests in Bullet, the robot held folded up
+// out of the way.
+TEST(PhysicsTest, GeneratedScenesRestInBullet) {
+  const std::vector<scene::Scene> scenes = scene::GenerateClutterScenes(30, 1);
+  double worst_m = 0.0;
+  std::string worst;
+  for (const scene::Scene& s : scenes) {
+    const auto world = World::Create(s, kUrdf);
+    const Eigen::VectorXd folded =
+        (Eigen::VectorXd(7) << 0.0, -1.5, 0.0, 2.9, 0.0, 0.0, 0.0).finished();
+    world->ResetArm(folded);
+    Loop loop(*world);
+    loop.arm.SetJointTarget(folded);
+    const Eigen::Vector3d p_start = world->ObjectPose().translation();
+    loop.Run(1.0);
+    const double moved = (world->ObjectPose().translation() - p_start).norm();
+    EXPECT_EQ(world->RobotEnvironmentContacts(), 0)
+        << s.name << ": " << world->RobotEnvironmentContactPair();
+    if (moved > worst_m) {
+      worst_m = moved;
+      worst = s.name;
+    }
+  }
+  std::printf("30 generated scenes: the object moved at most %.3g m (%s) in 1 s\n", worst_m,
+              worst.c_str());
+  EXPECT_LT(worst_m, 1e-3);
 }
 
 TEST(TopGraspTest, UnreachableIsAResultAndBadOptionsThrow) {
