@@ -291,8 +291,11 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
 
   // 4. PCL's organized edges: NaN boundaries, occluding and occluded pixels.
   t0 = std::chrono::steady_clock::now();
-  features.pixel_edges.assign(n, static_cast<std::uint8_t>(PixelEdge::kNone));
-  {
+  if (params.backend == PerceptionParams::Backend::kOrganized) {
+    features.pixel_edges = internal::ClassifyDepthEdges(
+        features.points_C, width, height, static_cast<float>(jump), Scaled(50, width));
+  } else {
+    features.pixel_edges.assign(n, static_cast<std::uint8_t>(PixelEdge::kNone));
     pcl::OrganizedEdgeBase<pcl::PointXYZ, pcl::Label> edges;
     edges.setInputCloud(cloud);
     edges.setDepthDisconThreshold(static_cast<float>(jump));

@@ -215,4 +215,67 @@ std::vector<std::int32_t> GrowOrganizedRegions(const std::vector<Eigen::Vector3f
   return label;
 }
 
+std::vector<std::uint8_t> ClassifyDepthEdges(const std::vector<Eigen::Vector3f>& points, int width,
+                                             int height, float jump_factor,
+                                             int max_search_neighbors) {
+  std::vector<std::uint8_t> label(points.size(), static_cast<std::uint8_t>(PixelEdge::kNone));
+  // PCL's neighbour order (it decides the search direction across missing data).
+  const int du[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
+  const int dv[8] = {0, -1, -1, -1, 0, 1, 1, 1};
+  int offset[8];
+  for (int k = 0; k < 8; ++k) offset[k] = dv[k] * width + du[k];
+  for (int v = 1; v < height - 1; ++v) {
+    for (int u = 1; u < width - 1; ++u) {
+      const int i = v * width + u;
+      const float z = points[static_cast<size_t>(i)].z();
+      if (!std::isfinite(z)) continue;
+      const float depth = std::abs(z);
+      float dist_min = std::numeric_limits<float>::infinity();
+      float dist_max = -std::numeric_limits<float>::infinity();
+      int dx = 0, dy = 0, invalid = 0;
+      for (int k = 0; k < 8; ++k) {
+        const float q = points[static_cast<size_t>(i + offset[k])].z();
+        if (!std::isfinite(q)) {
+          dx += du[k];
+          dy += dv[k];
+          ++invalid;
+          continue;
+        }
+        const float dist = depth - std::abs(q);
+        dist_min = std::min(dist_min, dist);
+        dist_max = std::max(dist_max, dist);
+      }
+      float dist = 0.0f;
+      if (invalid == 0) {
+        dist = std::abs(dist_min) > std::abs(dist_max) ? dist_min : dist_max;
+      } else {
+        // Across the missing data, in the mean direction of the invalid neighbours.
+        const float fx = static_cast<float>(dx) / static_cast<float>(invalid);
+        const float fy = static_cast<float>(dy) / static_cast<float>(invalid);
+        float across = std::numeric_limits<float>::quiet_NaN();
+        for (int s = 1; s < max_search_neighbors; ++s) {
+          const int vv = v + static_cast<int>(std::floor(fy * static_cast<float>(s)));
+          const int uu = u + static_cast<int>(std::floor(fx * static_cast<float>(s)));
+          if (vv < 0 || vv >= height || uu < 0 || uu >= width) break;
+          const float q = points[static_cast<size_t>(vv) * width + uu].z();
+          if (std::isfinite(q)) {
+            across = std::abs(q);
+            break;
+          }
+        }
+        if (std::isnan(across)) {
+          label[static_cast<size_t>(i)] = static_cast<std::uint8_t>(PixelEdge::kNanBoundary);
+          continue;
+        }
+        dist = depth - across;
+      }
+      if (std::abs(dist) > jump_factor * depth) {
+        label[static_cast<size_t>(i)] =
+            static_cast<std::uint8_t>(dist > 0.0f ? PixelEdge::kOccluded : PixelEdge::kOccluding);
+      }
+    }
+  }
+  return label;
+}
+
 }  // namespace ecgrasp::perception::internal

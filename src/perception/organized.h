@@ -1,14 +1,17 @@
 #pragma once
 
-// Internal: normals and region growing that read the organized grid directly (no search
-// structure, no per-point allocation). Same quantities as PCL's covariance-method
-// IntegralImageNormalEstimation and RegionGrowing (non-smooth mode), at a fraction of the cost.
+// Internal: normals, region growing and depth edges that read the organized grid directly (no
+// search structure, no per-point allocation). Same quantities as PCL's covariance-method
+// IntegralImageNormalEstimation, RegionGrowing (non-smooth mode) and OrganizedEdgeBase, at a
+// fraction of the cost.
 
 #include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+#include "ecgrasp/perception/scene_features.h"
 
 namespace ecgrasp::perception::internal {
 
@@ -38,5 +41,15 @@ std::vector<std::int32_t> GrowOrganizedRegions(const std::vector<Eigen::Vector3f
                                                double max_curvature,
                                                double max_plane_distance_at_1m_m, int min_size,
                                                int* segment_count);
+
+/// PCL's OrganizedEdgeBase with NaN-boundary, occluding and occluded edges, pixel for pixel
+/// (PCL allocates a vector per pixel): a PixelEdge per pixel. A valid pixel (not on the image
+/// border) whose 8 neighbours are valid is occluded (occluding) when the neighbour depth
+/// difference of largest magnitude exceeds jump_factor·z and the pixel is farther (nearer); with
+/// invalid neighbours, the first valid pixel within max_search_neighbors steps in their mean
+/// direction takes the neighbours' place, and when there is none the pixel is a NaN boundary.
+std::vector<std::uint8_t> ClassifyDepthEdges(const std::vector<Eigen::Vector3f>& points, int width,
+                                             int height, float jump_factor,
+                                             int max_search_neighbors);
 
 }  // namespace ecgrasp::perception::internal

@@ -5,6 +5,9 @@
 #include <map>
 
 #include <gtest/gtest.h>
+#include <pcl/features/organized_edge_detection.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
 
 #include "ecgrasp/scene/ground_truth.h"
 #include "ecgrasp/scene/renderer.h"
@@ -185,6 +188,56 @@ TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
               true_positive_detections, detections, recall, recalled, detectable);
   EXPECT_GE(precision, 0.9);
   EXPECT_GE(recall, 0.9);
+}
+
+// The organized backend labels depth edges itself; PCL's OrganizedEdgeBase on the same cloud
+// must agree on every pixel (rendered frames have shadows, holes and depth jumps).
+TEST(ExtractFeaturesTest, PixelEdgesAreThoseOfPclOrganizedEdgeBase) {
+  std::vector<std::pair<std::string, scene::Scene>> scenes;
+  for (const char* name : {"banana", "shelf", "table_edge"}) {
+    scenes.emplace_back(name, scene::ReadSceneFile(kScenes + name + "/scene.json"));
+  }
+  const std::vector<scene::Scene> generated = scene::GenerateClutterScenes(3, 7);
+  for (size_t g = 0; g < generated.size(); ++g) {
+    scenes.emplace_back("generated:" + std::to_string(g), generated[g]);
+  }
+  for (const auto& [name, s] : scenes) {
+    const scene::RenderedFrame frame = scene::Render(s);
+    const SceneFeatures f = ExtractFeatures(DepthImage::FromUnits(frame.intrinsics, frame.depth));
+    const int width = frame.width();
+    const int height = frame.height();
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>(
+        static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height)));
+    cloud->is_dense = false;
+    for (size_t i = 0; i < f.points_C.size(); ++i) {
+      (*cloud)[i].getVector3fMap() = f.points_C[i];
+    }
+    pcl::OrganizedEdgeBase<pcl::PointXYZ, pcl::Label> edges;
+    edges.setInputCloud(cloud);
+    edges.setDepthDisconThreshold(
+        static_cast<float>(PerceptionParams().depth_discontinuity_factor));
+    edges.setMaxSearchNeighbors(static_cast<int>(std::lround(50 * width / 640.0)));
+    edges.setEdgeType(edges.EDGELABEL_NAN_BOUNDARY | edges.EDGELABEL_OCCLUDING |
+                      edges.EDGELABEL_OCCLUDED);
+    pcl::PointCloud<pcl::Label> labels;
+    std::vector<pcl::PointIndices> label_indices;
+    edges.compute(labels, label_indices);
+    std::vector<std::uint8_t> expected(f.points_C.size(), 0);
+    const PixelEdge kinds[] = {PixelEdge::kNanBoundary, PixelEdge::kOccluding,
+                               PixelEdge::kOccluded};
+    std::map<PixelEdge, int> counts;
+    for (size_t kind = 0; kind < 3; ++kind) {
+      for (pcl::index_t i : label_indices[kind].indices) {
+        expected[static_cast<size_t>(i)] = static_cast<std::uint8_t>(kinds[kind]);
+        ++counts[kinds[kind]];
+      }
+    }
+    EXPECT_GT(counts[PixelEdge::kOccluded], 0) << name;
+    EXPECT_GT(counts[PixelEdge::kOccluding], 0) << name;
+    int differing = 0;
+    for (size_t i = 0; i < expected.size(); ++i) differing += expected[i] != f.pixel_edges[i];
+    EXPECT_EQ(differing, 0) << name;
+  }
 }
 
 TEST(ExtractFeaturesTest, RejectsBadInput) {
