@@ -63,13 +63,23 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
     }
   }
 
-  // Integral images (width+1)×(height+1) of 1, x, y, z, xx, xy, xz, yy, yz, zz over valid pixels.
+  // Integral images of 1, x, y, z, xx, xy, xz, yy, yz, zz over valid pixels, one row of
+  // (width+1) cells per image row plus a zero row on top. Row v of the output reads integral rows
+  // v−r … v+r+1 (r <= radius_px) only, so a ring of 2·radius_px+2 rows suffices: it stays in
+  // cache, where a full VGA integral image (25 MB) does not. Same sums as the full image.
   constexpr int kChannels = 10;
   const size_t iw = static_cast<size_t>(width) + 1;
-  std::vector<double> integral(iw * (static_cast<size_t>(height) + 1) * kChannels, 0.0);
-  auto cell = [&](size_t row, size_t col) { return &integral[(row * iw + col) * kChannels]; };
-  for (int v = 0; v < height; ++v) {
+  const int ring_rows = std::min(height + 1, 2 * radius_px + 2);
+  std::vector<double> ring(static_cast<size_t>(ring_rows) * iw * kChannels, 0.0);
+  auto cell = [&](int row, size_t col) {
+    return &ring[(static_cast<size_t>(row % ring_rows) * iw + col) * kChannels];
+  };
+  int rows_done = 0;  // integral rows 0 … rows_done are in the ring (row 0 is the zero row)
+  auto integrate_row = [&](int row) {  // integral row `row` from image row row − 1
+    const int v = row - 1;
     double row_sum[kChannels] = {0};
+    double* here = cell(row, 0);
+    for (int c = 0; c < kChannels; ++c) here[c] = 0.0;
     for (int u = 0; u < width; ++u) {
       const Eigen::Vector3f& p = points[static_cast<size_t>(v) * width + u];
       if (Valid(p)) {
@@ -77,21 +87,23 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
         const double values[kChannels] = {1, x, y, z, x * x, x * y, x * z, y * y, y * z, z * z};
         for (int c = 0; c < kChannels; ++c) row_sum[c] += values[c];
       }
-      const double* above = cell(static_cast<size_t>(v), static_cast<size_t>(u) + 1);
-      double* here = cell(static_cast<size_t>(v) + 1, static_cast<size_t>(u) + 1);
+      const double* above = cell(row - 1, static_cast<size_t>(u) + 1);
+      here = cell(row, static_cast<size_t>(u) + 1);
       for (int c = 0; c < kChannels; ++c) here[c] = above[c] + row_sum[c];
     }
-  }
+  };
 
   for (int v = 0; v < height; ++v) {
+    const int needed = std::min(height, v + radius_px + 1);
+    while (rows_done < needed) integrate_row(++rows_done);
     for (int u = 0; u < width; ++u) {
       const size_t i = static_cast<size_t>(v) * width + u;
       const int r = std::min(radius_px, distance[i] - 1);
       if (r < 1) continue;
       const size_t u0 = static_cast<size_t>(std::max(0, u - r));
-      const size_t v0 = static_cast<size_t>(std::max(0, v - r));
+      const int v0 = std::max(0, v - r);
       const size_t u1 = static_cast<size_t>(std::min(width - 1, u + r)) + 1;
-      const size_t v1 = static_cast<size_t>(std::min(height - 1, v + r)) + 1;
+      const int v1 = std::min(height - 1, v + r) + 1;
       const double* a = cell(v0, u0);
       const double* b = cell(v0, u1);
       const double* c = cell(v1, u0);
