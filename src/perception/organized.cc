@@ -20,46 +20,56 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
   out.normal.assign(n, Eigen::Vector3f::Constant(kNaN));
   out.curvature.assign(n, kNaN);
 
-  // Chessboard distance (px) to the nearest discontinuity or invalid pixel, two passes.
-  const int big = std::numeric_limits<int>::max() / 4;
-  std::vector<int> distance(n, big);
+  // Chessboard distance (px) to the nearest discontinuity or invalid pixel, two passes; only
+  // distances up to radius_px + 1 matter (the window radius is min(radius_px, distance − 1)).
+  const auto cap = static_cast<std::int16_t>(std::clamp(radius_px + 1, 1, 32766));
+  std::vector<std::int16_t> distance(n, cap);
+  const float factor = static_cast<float>(jump_factor);
   for (int v = 0; v < height; ++v) {
+    const Eigen::Vector3f* row = &points[static_cast<size_t>(v) * width];
+    const Eigen::Vector3f* up = v > 0 ? row - width : nullptr;
+    const Eigen::Vector3f* down = v + 1 < height ? row + width : nullptr;
+    std::int16_t* d = &distance[static_cast<size_t>(v) * width];
     for (int u = 0; u < width; ++u) {
-      const size_t i = static_cast<size_t>(v) * width + u;
-      if (!Valid(points[i])) {
-        distance[i] = 0;
+      if (!Valid(row[u])) {
+        d[u] = 0;
         continue;
       }
-      const float z = points[i].z();
-      const float limit = static_cast<float>(jump_factor) * z;
-      auto jumps = [&](int du, int dv) {
-        const int uu = u + du;
-        const int vv = v + dv;
-        if (uu < 0 || vv < 0 || uu >= width || vv >= height) return false;
-        const Eigen::Vector3f& q = points[static_cast<size_t>(vv) * width + uu];
-        return !Valid(q) || std::abs(q.z() - z) > limit;
-      };
-      if (jumps(1, 0) || jumps(-1, 0) || jumps(0, 1) || jumps(0, -1)) distance[i] = 1;
+      const float z = row[u].z();
+      const float limit = factor * z;
+      // A missing neighbour (NaN) or a depth jump; neighbours outside the image do not count.
+      auto jumps = [&](const Eigen::Vector3f& q) { return !(std::abs(q.z() - z) <= limit); };
+      if ((u + 1 < width && jumps(row[u + 1])) || (u > 0 && jumps(row[u - 1])) ||
+          (down != nullptr && jumps(down[u])) || (up != nullptr && jumps(up[u]))) {
+        d[u] = 1;
+      }
     }
   }
+  auto relax = [](std::int16_t& d, std::int16_t neighbour) {
+    if (neighbour + 1 < d) d = static_cast<std::int16_t>(neighbour + 1);
+  };
   for (int v = 0; v < height; ++v) {
+    std::int16_t* d = &distance[static_cast<size_t>(v) * width];
+    const std::int16_t* above = v > 0 ? d - width : nullptr;
     for (int u = 0; u < width; ++u) {
-      const size_t i = static_cast<size_t>(v) * width + u;
-      if (u > 0) distance[i] = std::min(distance[i], distance[i - 1] + 1);
-      if (v > 0) distance[i] = std::min(distance[i], distance[i - width] + 1);
-      if (u > 0 && v > 0) distance[i] = std::min(distance[i], distance[i - width - 1] + 1);
-      if (u + 1 < width && v > 0) distance[i] = std::min(distance[i], distance[i - width + 1] + 1);
+      if (u > 0) relax(d[u], d[u - 1]);
+      if (above != nullptr) {
+        relax(d[u], above[u]);
+        if (u > 0) relax(d[u], above[u - 1]);
+        if (u + 1 < width) relax(d[u], above[u + 1]);
+      }
     }
   }
   for (int v = height - 1; v >= 0; --v) {
+    std::int16_t* d = &distance[static_cast<size_t>(v) * width];
+    const std::int16_t* below = v + 1 < height ? d + width : nullptr;
     for (int u = width - 1; u >= 0; --u) {
-      const size_t i = static_cast<size_t>(v) * width + u;
-      if (u + 1 < width) distance[i] = std::min(distance[i], distance[i + 1] + 1);
-      if (v + 1 < height) distance[i] = std::min(distance[i], distance[i + width] + 1);
-      if (u + 1 < width && v + 1 < height) {
-        distance[i] = std::min(distance[i], distance[i + width + 1] + 1);
+      if (u + 1 < width) relax(d[u], d[u + 1]);
+      if (below != nullptr) {
+        relax(d[u], below[u]);
+        if (u + 1 < width) relax(d[u], below[u + 1]);
+        if (u > 0) relax(d[u], below[u - 1]);
       }
-      if (u > 0 && v + 1 < height) distance[i] = std::min(distance[i], distance[i + width - 1] + 1);
     }
   }
 
@@ -77,19 +87,38 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
   int rows_done = 0;  // integral rows 0 … rows_done are in the ring (row 0 is the zero row)
   auto integrate_row = [&](int row) {  // integral row `row` from image row row − 1
     const int v = row - 1;
-    double row_sum[kChannels] = {0};
+    // Running row sums in named registers: an array written by scalars and read as pairs
+    // stalls on store forwarding.
+    double s1 = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
     double* here = cell(row, 0);
     for (int c = 0; c < kChannels; ++c) here[c] = 0.0;
     for (int u = 0; u < width; ++u) {
       const Eigen::Vector3f& p = points[static_cast<size_t>(v) * width + u];
       if (Valid(p)) {
         const double x = p.x(), y = p.y(), z = p.z();
-        const double values[kChannels] = {1, x, y, z, x * x, x * y, x * z, y * y, y * z, z * z};
-        for (int c = 0; c < kChannels; ++c) row_sum[c] += values[c];
+        s1 += 1;
+        sx += x;
+        sy += y;
+        sz += z;
+        sxx += x * x;
+        sxy += x * y;
+        sxz += x * z;
+        syy += y * y;
+        syz += y * z;
+        szz += z * z;
       }
       const double* above = cell(row - 1, static_cast<size_t>(u) + 1);
       here = cell(row, static_cast<size_t>(u) + 1);
-      for (int c = 0; c < kChannels; ++c) here[c] = above[c] + row_sum[c];
+      here[0] = above[0] + s1;
+      here[1] = above[1] + sx;
+      here[2] = above[2] + sy;
+      here[3] = above[3] + sz;
+      here[4] = above[4] + sxx;
+      here[5] = above[5] + sxy;
+      here[6] = above[6] + sxz;
+      here[7] = above[7] + syy;
+      here[8] = above[8] + syz;
+      here[9] = above[9] + szz;
     }
   };
 
@@ -112,26 +141,52 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
       for (int k = 0; k < kChannels; ++k) s[k] = d[k] - b[k] - c[k] + a[k];
       const double count = s[0];
       if (count < 5) continue;
-      const Eigen::Vector3d mean(s[1] / count, s[2] / count, s[3] / count);
-      Eigen::Matrix3d C;
-      C(0, 0) = s[4] / count - mean.x() * mean.x();
-      C(0, 1) = C(1, 0) = s[5] / count - mean.x() * mean.y();
-      C(0, 2) = C(2, 0) = s[6] / count - mean.x() * mean.z();
-      C(1, 1) = s[7] / count - mean.y() * mean.y();
-      C(1, 2) = C(2, 1) = s[8] / count - mean.y() * mean.z();
-      C(2, 2) = s[9] / count - mean.z() * mean.z();
-      const Eigen::Vector3d c01 = C.row(0).cross(C.row(1));
-      const Eigen::Vector3d c02 = C.row(0).cross(C.row(2));
-      const Eigen::Vector3d c12 = C.row(1).cross(C.row(2));
-      const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
-      Eigen::Vector3d normal = n01 >= n02 && n01 >= n12 ? c01 : (n02 >= n12 ? c02 : c12);
-      const double length = normal.norm();
-      const double trace = C.trace();
-      if (!(length > 0.0) || !(trace > 0.0)) continue;
-      normal /= length;
-      if (normal.dot(points[i].cast<double>()) > 0.0) normal = -normal;  // toward the camera
-      out.normal[i] = normal.cast<float>();
-      out.curvature[i] = static_cast<float>(std::max(0.0, normal.dot(C * normal)) / trace);
+      // The scatter matrix M = count·C: the normal and the curvature do not depend on its scale,
+      // and it takes one division instead of nine.
+      const double inv_count = 1.0 / count;
+      const double mx = s[1] * inv_count, my = s[2] * inv_count, mz = s[3] * inv_count;
+      const double mxx = s[4] - s[1] * mx, mxy = s[5] - s[1] * my, mxz = s[6] - s[1] * mz;
+      const double myy = s[7] - s[2] * my, myz = s[8] - s[2] * mz, mzz = s[9] - s[3] * mz;
+      // Cross products of rows 0×1, 0×2 and 1×2 of M (its adjugate's columns), in scalars:
+      // Eigen temporaries chosen by a ternary cost a third more here.
+      const double a0 = mxy * myz - mxz * myy, a1 = mxz * mxy - mxx * myz,
+                   a2 = mxx * myy - mxy * mxy;
+      const double b0 = mxy * mzz - mxz * myz, b1 = mxz * mxz - mxx * mzz,
+                   b2 = mxx * myz - mxy * mxz;
+      const double c0 = myy * mzz - myz * myz, c1 = myz * mxz - mxy * mzz,
+                   c2 = mxy * myz - myy * mxz;
+      const double n01 = a0 * a0 + a1 * a1 + a2 * a2;
+      const double n02 = b0 * b0 + b1 * b1 + b2 * b2;
+      const double n12 = c0 * c0 + c1 * c1 + c2 * c2;
+      // The longest one (ties go to 0×1, then 0×2).
+      double nx = c0, ny = c1, nz = c2, length2 = n12;
+      if (n02 >= n12) {
+        nx = b0;
+        ny = b1;
+        nz = b2;
+        length2 = n02;
+      }
+      if (n01 >= n02 && n01 >= n12) {
+        nx = a0;
+        ny = a1;
+        nz = a2;
+        length2 = n01;
+      }
+      const double trace = mxx + myy + mzz;
+      if (!(length2 > 0.0) || !(trace > 0.0)) continue;
+      // Unit length, toward the camera.
+      const Eigen::Vector3f& p = points[i];
+      const double scale =
+          (nx * p.x() + ny * p.y() + nz * p.z() > 0.0 ? -1.0 : 1.0) / std::sqrt(length2);
+      nx *= scale;
+      ny *= scale;
+      nz *= scale;
+      const double rayleigh = nx * (mxx * nx + mxy * ny + mxz * nz) +
+                              ny * (mxy * nx + myy * ny + myz * nz) +
+                              nz * (mxz * nx + myz * ny + mzz * nz);
+      out.normal[i] =
+          Eigen::Vector3f(static_cast<float>(nx), static_cast<float>(ny), static_cast<float>(nz));
+      out.curvature[i] = static_cast<float>(std::max(0.0, rayleigh) / trace);
     }
   }
   return out;
