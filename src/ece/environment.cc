@@ -73,30 +73,37 @@ bool SegmentHitsBox(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, cons
   return true;
 }
 
-// Largest axis-aligned rectangle of true cells that contains cell (cx, cy): for every top row
-// y0 <= cy, the columns that stay true from y0 down to each bottom row y1 >= cy form one run
-// around cx. O(rows² · columns).
+// Largest axis-aligned rectangle of true cells that contains cell (cx, cy). For rows y0 <= cy <=
+// y1, the columns that stay true over all of them form one run around cx, bounded by the
+// shortest of the rows' own runs from cx to the left and to the right. O(rows · (rows + columns)).
 Rect MaximalRectangleContaining(const std::vector<char>& grid, int nx, int ny, int cx, int cy) {
   Rect best;
   if (cx < 0 || cy < 0 || cx >= nx || cy >= ny || !grid[static_cast<size_t>(cy) * nx + cx]) {
     return best;
   }
+  // Per row: how far its true cells reach from cx to the left and to the right (−1: cx false).
+  std::vector<int> left(static_cast<size_t>(ny), -1);
+  std::vector<int> right(static_cast<size_t>(ny), -1);
+  for (int y = 0; y < ny; ++y) {
+    const char* row = &grid[static_cast<size_t>(y) * nx];
+    if (!row[cx]) continue;
+    int x0 = cx, x1 = cx;
+    while (x0 > 0 && row[x0 - 1]) --x0;
+    while (x1 + 1 < nx && row[x1 + 1]) ++x1;
+    left[static_cast<size_t>(y)] = x0;
+    right[static_cast<size_t>(y)] = x1;
+  }
   int best_area = 0;
-  std::vector<char> top(static_cast<size_t>(nx), 1);
+  int top_x0 = 0, top_x1 = nx - 1;
   for (int y0 = cy; y0 >= 0; --y0) {
-    for (int x = 0; x < nx; ++x)
-      top[static_cast<size_t>(x)] &= grid[static_cast<size_t>(y0) * nx + x];
-    if (!top[static_cast<size_t>(cx)]) break;
-    std::vector<char> column = top;
+    if (left[static_cast<size_t>(y0)] < 0) break;
+    top_x0 = std::max(top_x0, left[static_cast<size_t>(y0)]);
+    top_x1 = std::min(top_x1, right[static_cast<size_t>(y0)]);
+    int x0 = top_x0, x1 = top_x1;
     for (int y1 = cy; y1 < ny; ++y1) {
-      if (y1 > cy) {
-        for (int x = 0; x < nx; ++x)
-          column[static_cast<size_t>(x)] &= grid[static_cast<size_t>(y1) * nx + x];
-      }
-      if (!column[static_cast<size_t>(cx)]) break;
-      int x0 = cx, x1 = cx;
-      while (x0 > 0 && column[static_cast<size_t>(x0 - 1)]) --x0;
-      while (x1 + 1 < nx && column[static_cast<size_t>(x1 + 1)]) ++x1;
+      if (left[static_cast<size_t>(y1)] < 0) break;
+      x0 = std::max(x0, left[static_cast<size_t>(y1)]);
+      x1 = std::min(x1, right[static_cast<size_t>(y1)]);
       const int area = (x1 - x0 + 1) * (y1 - y0 + 1);
       if (area > best_area) {
         best_area = area;
@@ -105,6 +112,35 @@ Rect MaximalRectangleContaining(const std::vector<char>& grid, int nx, int ny, i
     }
   }
   return best;
+}
+
+// Binary 3×3 dilation then erosion (cells outside the grid count as false), each as a row pass
+// and a column pass: the same result as the 3×3 windows, a third of the work.
+void Close3x3(std::vector<char>* grid, int nx, int ny) {
+  std::vector<char>& g = *grid;
+  std::vector<char> a(g.size()), b(g.size());
+  auto at = [nx](int x, int y) { return static_cast<size_t>(y) * nx + x; };
+  for (int y = 0; y < ny; ++y) {  // dilate along rows: g → a
+    for (int x = 0; x < nx; ++x) {
+      a[at(x, y)] = g[at(x, y)] || (x > 0 && g[at(x - 1, y)]) || (x + 1 < nx && g[at(x + 1, y)]);
+    }
+  }
+  for (int y = 0; y < ny; ++y) {  // dilate along columns: a → b
+    for (int x = 0; x < nx; ++x) {
+      b[at(x, y)] = a[at(x, y)] || (y > 0 && a[at(x, y - 1)]) || (y + 1 < ny && a[at(x, y + 1)]);
+    }
+  }
+  for (int y = 0; y < ny; ++y) {  // erode along rows: b → a
+    for (int x = 0; x < nx; ++x) {
+      a[at(x, y)] = b[at(x, y)] && x > 0 && b[at(x - 1, y)] && x + 1 < nx && b[at(x + 1, y)];
+    }
+  }
+  for (int y = 0; y < ny; ++y) {  // erode along columns, kept where g was already true
+    for (int x = 0; x < nx; ++x) {
+      const bool closed = a[at(x, y)] && y > 0 && a[at(x, y - 1)] && y + 1 < ny && a[at(x, y + 1)];
+      g[at(x, y)] = closed || g[at(x, y)];
+    }
+  }
 }
 
 }  // namespace
@@ -155,6 +191,9 @@ Environment MakeEnvironment(const perception::SceneFeatures& features,
 
   // Surfaces with their inscribed rectangles.
   std::vector<std::vector<Eigen::Vector3d>> points(features.segments.size());
+  for (size_t s = 0; s < points.size(); ++s) {
+    points[s].reserve(static_cast<size_t>(features.segments[s].pixel_count));
+  }
   for (size_t i = 0; i < features.segment_of_pixel.size(); ++i) {
     const int s = features.segment_of_pixel[i];
     if (s >= 0)
@@ -236,36 +275,9 @@ Environment MakeEnvironment(const perception::SceneFeatures& features,
       }
     }
     // Close one-cell gaps between the (perspective-sparse) samples: dilate, then erode.
-    std::vector<char> dilated(grid.size(), 0);
-    for (int y = 0; y < ny; ++y) {
-      for (int x = 0; x < nx; ++x) {
-        bool any = false;
-        for (int dy = -1; dy <= 1 && !any; ++dy) {
-          for (int dx = -1; dx <= 1 && !any; ++dx) {
-            const int xx = x + dx, yy = y + dy;
-            any =
-                xx >= 0 && yy >= 0 && xx < nx && yy < ny && grid[static_cast<size_t>(yy) * nx + xx];
-          }
-        }
-        dilated[static_cast<size_t>(y) * nx + x] = any;
-      }
-    }
-    int occupied = 0;
-    for (int y = 0; y < ny; ++y) {
-      for (int x = 0; x < nx; ++x) {
-        bool all = true;
-        for (int dy = -1; dy <= 1 && all; ++dy) {
-          for (int dx = -1; dx <= 1 && all; ++dx) {
-            const int xx = x + dx, yy = y + dy;
-            all = xx >= 0 && yy >= 0 && xx < nx && yy < ny &&
-                  dilated[static_cast<size_t>(yy) * nx + xx];
-          }
-        }
-        grid[static_cast<size_t>(y) * nx + x] = all || grid[static_cast<size_t>(y) * nx + x];
-        occupied += grid[static_cast<size_t>(y) * nx + x];
-      }
-    }
-    surface.area_m2 = occupied * c * c;
+    Close3x3(&grid, nx, ny);
+    const auto occupied = std::count(grid.begin(), grid.end(), 1);
+    surface.area_m2 = static_cast<double>(occupied) * c * c;
     // On the object's support, the largest rectangle that holds the object: the one it can be
     // slid on.
     Rect r;
