@@ -125,21 +125,42 @@ struct PlaneFit {
   double thinnest_m;  // standard deviation along the thinner in-plane axis
 };
 
-PlaneFit FitPlane(const Cloud& cloud, const pcl::Indices& indices) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (pcl::index_t i : indices) mean += cloud[i].getVector3fMap().cast<double>();
-  mean /= static_cast<double>(indices.size());
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (pcl::index_t i : indices) {
-    const Eigen::Vector3d d = cloud[i].getVector3fMap().cast<double>() - mean;
-    covariance += d * d.transpose();
+// A plane fit per cluster of pixels (cluster_of_pixel: −1 for none), in two row-major passes
+// (mean, then covariance about it) instead of one gather per cluster.
+std::vector<PlaneFit> FitPlanes(const std::vector<Eigen::Vector3f>& points,
+                                const std::vector<std::int32_t>& cluster_of_pixel, int clusters,
+                                std::vector<int>* sizes) {
+  sizes->clear();
+  if (clusters == 0) return {};
+  std::vector<Eigen::Vector3d> mean(static_cast<size_t>(clusters), Eigen::Vector3d::Zero());
+  sizes->assign(static_cast<size_t>(clusters), 0);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int c = cluster_of_pixel[i];
+    if (c < 0) continue;
+    mean[static_cast<size_t>(c)] += points[i].cast<double>();
+    ++(*sizes)[static_cast<size_t>(c)];
   }
-  covariance /= static_cast<double>(indices.size());
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-  Eigen::Vector3d n = solver.eigenvectors().col(0);
-  if (n.dot(mean) > 0.0) n = -n;  // toward the camera at the origin of C
-  return {n, -n.dot(mean), mean, std::sqrt(std::max(0.0, solver.eigenvalues()[0])),
-          std::sqrt(std::max(0.0, solver.eigenvalues()[1]))};
+  for (int c = 0; c < clusters; ++c) {
+    mean[static_cast<size_t>(c)] /= static_cast<double>((*sizes)[static_cast<size_t>(c)]);
+  }
+  std::vector<Eigen::Matrix3d> covariance(static_cast<size_t>(clusters), Eigen::Matrix3d::Zero());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int c = cluster_of_pixel[i];
+    if (c < 0) continue;
+    const Eigen::Vector3d d = points[i].cast<double>() - mean[static_cast<size_t>(c)];
+    covariance[static_cast<size_t>(c)] += d * d.transpose();
+  }
+  std::vector<PlaneFit> fits;
+  fits.reserve(static_cast<size_t>(clusters));
+  for (size_t c = 0; c < static_cast<size_t>(clusters); ++c) {
+    covariance[c] /= static_cast<double>((*sizes)[c]);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance[c]);
+    Eigen::Vector3d n = solver.eigenvectors().col(0);
+    if (n.dot(mean[c]) > 0.0) n = -n;  // toward the camera at the origin of C
+    fits.push_back({n, -n.dot(mean[c]), mean[c], std::sqrt(std::max(0.0, solver.eigenvalues()[0])),
+                    std::sqrt(std::max(0.0, solver.eigenvalues()[1]))});
+  }
+  return fits;
 }
 
 // Splits sorted positions along a line into runs without gaps longer than max_gap, each
@@ -185,23 +206,30 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
     if (!(value > 0.0f) || !std::isfinite(value)) value = kNaN;
   }
   FillHoles(&z, width, height, Scaled(params.hole_fill_max_px_vga, width), jump);
-  auto cloud = std::make_shared<Cloud>(static_cast<std::uint32_t>(width),
-                                       static_cast<std::uint32_t>(height));
-  cloud->is_dense = false;
+  // Rays x/z and y/z per column and row.
+  std::vector<float> ray_x(static_cast<size_t>(width));
+  std::vector<float> ray_y(static_cast<size_t>(height));
+  for (int u = 0; u < width; ++u)
+    ray_x[static_cast<size_t>(u)] = static_cast<float>((u - k.cx) / k.fx);
+  for (int v = 0; v < height; ++v)
+    ray_y[static_cast<size_t>(v)] = static_cast<float>((v - k.cy) / k.fy);
   features.points_C.resize(n);
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {
       const size_t i = static_cast<size_t>(v) * width + u;
-      pcl::PointXYZ& p = (*cloud)[i];
-      if (std::isnan(z[i])) {
-        p.x = p.y = p.z = kNaN;
-      } else {
-        p.x = static_cast<float>((u - k.cx) / k.fx) * z[i];
-        p.y = static_cast<float>((v - k.cy) / k.fy) * z[i];
-        p.z = z[i];
-      }
-      features.points_C[i] = p.getVector3fMap();
+      features.points_C[i] = std::isnan(z[i])
+                                 ? Eigen::Vector3f::Constant(kNaN)
+                                 : Eigen::Vector3f(ray_x[static_cast<size_t>(u)] * z[i],
+                                                   ray_y[static_cast<size_t>(v)] * z[i], z[i]);
     }
+  }
+  // A PCL copy of the organized cloud only for the PCL backend.
+  std::shared_ptr<Cloud> cloud;
+  if (params.backend == PerceptionParams::Backend::kPcl) {
+    cloud = std::make_shared<Cloud>(static_cast<std::uint32_t>(width),
+                                    static_cast<std::uint32_t>(height));
+    cloud->is_dense = false;
+    for (size_t i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = features.points_C[i];
   }
   features.hole_fill_s = Seconds(t0);
 
@@ -209,7 +237,8 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   const double smoothing_px = params.normal_smoothing_px_vga * width / 640.0;
   const int min_segment = std::max(
       10, static_cast<int>(params.min_segment_px_vga * (static_cast<double>(n) / (640.0 * 480.0))));
-  std::vector<pcl::Indices> clusters;
+  std::vector<std::int32_t> cluster_of_pixel;
+  int cluster_count = 0;
   if (params.backend == PerceptionParams::Backend::kOrganized) {
     t0 = std::chrono::steady_clock::now();
     const internal::OrganizedNormals normals = internal::ComputeOrganizedNormals(
@@ -217,15 +246,10 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
         std::max(1, static_cast<int>(std::lround(smoothing_px / 2))), jump);
     features.normals_s = Seconds(t0);
     t0 = std::chrono::steady_clock::now();
-    int count = 0;
-    const std::vector<std::int32_t> labels = internal::GrowOrganizedRegions(
+    cluster_of_pixel = internal::GrowOrganizedRegions(
         features.points_C, normals, width, height, jump, params.smoothness_deg * M_PI / 180.0,
-        params.curvature_threshold, params.max_seed_plane_distance_at_1m_m, min_segment, &count);
-    clusters.resize(static_cast<size_t>(count));
-    for (size_t i = 0; i < n; ++i) {
-      if (labels[i] >= 0)
-        clusters[static_cast<size_t>(labels[i])].push_back(static_cast<pcl::index_t>(i));
-    }
+        params.curvature_threshold, params.max_seed_plane_distance_at_1m_m, min_segment,
+        &cluster_count);
   } else {
     t0 = std::chrono::steady_clock::now();
     auto normals = std::make_shared<Normals>();
@@ -267,13 +291,23 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
       growing.setResidualTestFlag(false);
       std::vector<pcl::PointIndices> pcl_clusters;
       growing.extract(pcl_clusters);
-      for (pcl::PointIndices& c : pcl_clusters) clusters.push_back(std::move(c.indices));
+      cluster_of_pixel.assign(n, -1);
+      for (const pcl::PointIndices& cluster : pcl_clusters) {
+        for (pcl::index_t i : cluster.indices) {
+          cluster_of_pixel[static_cast<size_t>(i)] = cluster_count;
+        }
+        ++cluster_count;
+      }
     }
   }
   features.segment_of_pixel.assign(n, -1);
   const double min_width_px = params.min_segment_width_px_vga * width / 640.0;
-  for (const pcl::Indices& cluster : clusters) {
-    const PlaneFit fit = FitPlane(*cloud, cluster);
+  std::vector<int> cluster_sizes;
+  const std::vector<PlaneFit> fits =
+      FitPlanes(features.points_C, cluster_of_pixel, cluster_count, &cluster_sizes);
+  std::vector<int> segment_of_cluster(static_cast<size_t>(cluster_count), -1);
+  for (size_t c = 0; c < fits.size(); ++c) {
+    const PlaneFit& fit = fits[c];
     const double depth_scale2 = std::max(1.0, fit.centroid.z() * fit.centroid.z());
     if (fit.rms > params.max_plane_rms_at_1m_m * depth_scale2) continue;
     if (2.0 * fit.thinnest_m * k.fx / fit.centroid.z() < min_width_px) continue;
@@ -282,10 +316,14 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
     segment.normal_C = fit.normal;
     segment.offset_m = fit.offset;
     segment.centroid_C = fit.centroid;
-    segment.pixel_count = static_cast<int>(cluster.size());
+    segment.pixel_count = cluster_sizes[c];
     segment.rms_m = fit.rms;
-    for (pcl::index_t i : cluster) features.segment_of_pixel[static_cast<size_t>(i)] = segment.id;
+    segment_of_cluster[c] = segment.id;
     features.segments.push_back(segment);
+  }
+  for (size_t i = 0; i < n && cluster_count > 0; ++i) {
+    const int c = cluster_of_pixel[i];
+    if (c >= 0) features.segment_of_pixel[i] = segment_of_cluster[static_cast<size_t>(c)];
   }
   features.segmentation_s = Seconds(t0);
 
