@@ -356,8 +356,10 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   // row or a column vote for an edge when each point lies near the other's plane and nothing
   // between them is missing data or the far side of a depth jump.
   const int band = Scaled(params.crease_band_px_vga, width);
-  const int min_votes =
+  const int min_crease_votes =
       std::max(4, static_cast<int>(params.min_crease_px_vga * static_cast<double>(width) / 640.0));
+  const int min_votes = std::max(
+      4, static_cast<int>(params.min_boundary_px_vga * static_cast<double>(width) / 640.0));
   struct Votes {
     int count = 0;
     int shadow = 0;
@@ -419,7 +421,7 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
     const PlanarSegment& A = features.segments[static_cast<size_t>(key.first)];
     const PlanarSegment& B = features.segments[static_cast<size_t>(key.second)];
     const Eigen::Vector3d cross = A.normal_C.cross(B.normal_C);
-    if (v.count < min_votes || cross.norm() < std::sin(5.0 * M_PI / 180.0)) {
+    if (v.count < min_crease_votes || cross.norm() < std::sin(5.0 * M_PI / 180.0)) {
       if (v.shadow >= min_votes && v.shadow > v.count) {
         RejectedEdge r;
         r.segment = key.first;
@@ -448,7 +450,7 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
     for (const Eigen::Vector3d& m : v.midpoints) s.push_back((m - origin).dot(d));
     std::sort(s.begin(), s.end());
     const double max_gap = params.max_edge_gap_px_vga * (width / 640.0) * origin.z() / k.fx;
-    for (const auto& [s0, s1] : Runs(s, std::max(max_gap, 0.02), min_votes / 2)) {
+    for (const auto& [s0, s1] : Runs(s, std::max(max_gap, 0.02), min_crease_votes / 2)) {
       if (s1 - s0 < params.min_edge_length_m) continue;
       SceneEdge edge;
       edge.segment_a = key.first;

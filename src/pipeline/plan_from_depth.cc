@@ -195,6 +195,7 @@ std::string FormatPipelineParams(const PipelineParams& p) {
       {"crease_band_px_vga", q.crease_band_px_vga},
       {"crease_plane_distance_m", q.crease_plane_distance_m},
       {"min_crease_px_vga", q.min_crease_px_vga},
+      {"min_boundary_px_vga", q.min_boundary_px_vga},
       {"min_edge_length_m", q.min_edge_length_m},
       {"max_edge_gap_px_vga", q.max_edge_gap_px_vga},
       {"boundary_behind_plane_at_1m_m", q.boundary_behind_plane_at_1m_m},
@@ -270,7 +271,8 @@ PipelineParams ParsePipelineParams(const std::string& json_text, const std::stri
     const std::map<std::string, int*> ints = {{"hole_fill_max_px_vga", &q.hole_fill_max_px_vga},
                                               {"min_segment_px_vga", &q.min_segment_px_vga},
                                               {"crease_band_px_vga", &q.crease_band_px_vga},
-                                              {"min_crease_px_vga", &q.min_crease_px_vga}};
+                                              {"min_crease_px_vga", &q.min_crease_px_vga},
+                                              {"min_boundary_px_vga", &q.min_boundary_px_vga}};
     if (auto it = doubles.find(key); it != doubles.end()) {
       *it->second = r.Number(v, path);
       if (*it->second < 0.0) r.Fail(path, "must be >= 0");

@@ -117,11 +117,12 @@ TEST(ExtractFeaturesTest, Wall120IsConcaveAt120Degrees) {
   EXPECT_TRUE(found);
 }
 
-// Edge precision and recall over the canonical scenes, against the renderer's ground truth,
-// and no detected edge on the occluded side of a depth jump (a shadow edge). This is the
-// perception issue's acceptance criterion (>= 0.9 each); it is NOT met yet (measured: precision
-// 0.92, recall 0.64, and two banana edges touch occluded pixels), so the test is disabled until
-// the segmentation is reworked. Run it with --gtest_also_run_disabled_tests.
+// Edge precision and recall over the canonical and 30 generated scenes, against the renderer's
+// ground truth, and no detected edge on the occluded side of a depth jump (a shadow edge). This
+// is the perception issue's acceptance criterion (>= 0.9 each); it is NOT met yet (measured:
+// precision 0.85, recall 0.70; canonical scenes alone 0.94 and 0.82; one crease and one
+// boundary edge of the generated scenes touch occluded pixels, neither gives an edge grasp), so
+// the test is disabled. Run it with --gtest_also_run_disabled_tests.
 TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
   int true_positive_detections = 0, detections = 0, recalled = 0, detectable = 0;
   std::vector<std::string> names = {"banana",   "table_open", "table_wall",

@@ -36,10 +36,14 @@ struct PerceptionParams {
   double max_plane_rms_at_1m_m = 0.012;
   /// Creases between two segments: pixels of both within this image distance of each other
   /// [px at VGA], each within crease_plane_distance of the other's plane [m], and at least
-  /// min_crease_px such pairs along at least min_edge_length.
+  /// min_crease_px such pairs along at least min_edge_length. A 10 cm crease 2 m away is about
+  /// 14 px long at QVGA: a higher vote count misses the short creases of cluttered scenes.
   int crease_band_px_vga = 32;
   double crease_plane_distance_m = 0.02;
-  int min_crease_px_vga = 40;
+  int min_crease_px_vga = 16;
+  /// Votes a one-segment boundary edge needs, and a rejected (shadow or depth-jump) crease
+  /// candidate to be reported [px at VGA].
+  int min_boundary_px_vga = 40;
   double min_edge_length_m = 0.05;
   /// An edge whose votes leave a gap longer than this [px at VGA, at the edge's depth] is
   /// split there (an edge seen on both sides of an occluder is two edges).
@@ -47,7 +51,7 @@ struct PerceptionParams {
   /// One-segment boundary edges: a boundary pixel votes convex when, within the crease band
   /// beyond it, the surface continues more than this far behind the segment's plane [m at 1 m,
   /// scaled with depth], or the depth jumps farther. Straight runs are found by RANSAC with
-  /// this inlier distance [m at 1 m, scaled with depth] and need min_crease_px votes.
+  /// this inlier distance [m at 1 m, scaled with depth] and need min_boundary_px votes.
   double boundary_behind_plane_at_1m_m = 0.01;
   double boundary_line_tolerance_at_1m_m = 0.008;
 };
