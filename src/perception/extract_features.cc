@@ -566,27 +566,39 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
         }
         if (static_cast<int>(best_inliers) < min_votes) break;
         std::vector<Eigen::Vector3d> rest;
-        std::vector<double> s;
+        std::vector<Eigen::Vector3d> inliers;
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
         for (const Eigen::Vector3d& q : points) {
           const Eigen::Vector3d w = q - best_a;
           const double tolerance =
               params.boundary_line_tolerance_at_1m_m * std::max(1.0, q.z() * q.z());
           if ((w - w.dot(best_d) * best_d).norm() <= tolerance) {
-            s.push_back(w.dot(best_d));
+            inliers.push_back(q);
             sum += q;
           } else {
             rest.push_back(q);
           }
         }
+        // The line refit to its inliers (their principal direction in the plane): the direction
+        // of two samples is off by several degrees on a noisy boundary.
+        const Eigen::Vector3d center = sum / static_cast<double>(inliers.size());
+        Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+        for (const Eigen::Vector3d& q : inliers) {
+          Eigen::Vector3d w = q - center;
+          w -= w.dot(A.normal_C) * A.normal_C;
+          scatter += w * w.transpose();
+        }
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
+        Eigen::Vector3d d = solver.eigenvectors().col(2);
+        d -= d.dot(A.normal_C) * A.normal_C;
+        d = d.norm() > 1e-9 ? d.normalized() : best_d;
+        std::vector<double> s;
+        s.reserve(inliers.size());
+        for (const Eigen::Vector3d& q : inliers) s.push_back((q - center).dot(d));
         std::sort(s.begin(), s.end());
-        const Eigen::Vector3d center = sum / static_cast<double>(s.size());
-        const double c = (center - best_a).dot(best_d);
-        const Eigen::Vector3d on_line = best_a + c * best_d;
         const double max_gap = params.max_edge_gap_px_vga * (width / 640.0) * center.z() / k.fx;
         for (const auto& [s0, s1] : Runs(s, std::max(max_gap, 0.02), min_votes / 2)) {
-          emit(on_line + (s0 - c) * best_d, on_line + (s1 - c) * best_d,
-               static_cast<int>(s.size()));
+          emit(center + s0 * d, center + s1 * d, static_cast<int>(s.size()));
         }
         points.swap(rest);
       }
