@@ -23,6 +23,8 @@ add_library(ecgrasp
   io/graphviz.cc
   io/plan_file.cc
   io/png_image.cc
+  perception/boundary_edges.cc
+  perception/creases.cc
   perception/depth_image.cc
   perception/extract_features.cc
   perception/organized.cc

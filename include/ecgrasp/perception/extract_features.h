@@ -15,7 +15,11 @@ namespace ecgrasp::perception {
 ///    a plane fit per segment;
 /// 4. pcl::OrganizedEdgeBase: NaN boundaries, occluding and occluded pixels;
 /// 5. creases between segments from the label image, classified convex or concave across the
-///    crease; candidates along missing data or the occluded side of a depth jump are rejected.
+///    crease; candidates along missing data or the occluded side of a depth jump are rejected;
+/// 6. one-segment boundary edges where a segment's surface visibly ends (convex), shadow
+///    boundaries rejected.
+/// The organized backend (the default) computes 2.–4. itself on the organized grid: the same
+/// quantities without PCL's per-pixel allocations (4. pixel for pixel as PCL's).
 /// @throws std::invalid_argument on inconsistent image sizes or invalid intrinsics.
 SceneFeatures ExtractFeatures(const DepthImage& depth,
                               const PerceptionParams& params = PerceptionParams());

@@ -1,0 +1,196 @@
+#include "boundary_edges.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include "edge_common.h"
+
+namespace ecgrasp::perception::internal {
+
+void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
+  SceneFeatures& features = *out;
+  const core::CameraIntrinsics& k = features.intrinsics;
+  const int width = k.width;
+  const int height = k.height;
+  const double jump = params.depth_discontinuity_factor;
+  const int band = Scaled(params.crease_band_px_vga, width);
+  const int min_votes = ScaledVotes(params.min_boundary_px_vga, width);
+  // One-segment boundary edges (the paper's "boundaries of planar segments"): where a
+  // segment's surface ends without a second segment. Walk outward from each boundary pixel
+  // across the band; the first valid pixel outside decides: another segment (a crease, found
+  // by AddCreases), missing data or the far side of a jump (a shadow edge: rejected), the near side
+  // of a jump or a surface bending behind the plane (convex).
+  const int steps_u[4] = {1, -1, 0, 0};
+  const int steps_v[4] = {0, 0, 1, -1};
+  std::vector<std::vector<Eigen::Vector3d>> convex_votes(features.segments.size());
+  std::vector<int> shadow_votes(features.segments.size(), 0);
+  std::vector<std::vector<Eigen::Vector3d>> shadow_points(features.segments.size());
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const size_t i = static_cast<size_t>(v) * width + u;
+      const int a = features.segment_of_pixel[i];
+      if (a < 0) continue;
+      const PlanarSegment& A = features.segments[static_cast<size_t>(a)];
+      const Eigen::Vector3d p = features.points_C[i].cast<double>();
+      for (int dir = 0; dir < 4; ++dir) {
+        const int un = u + steps_u[dir];
+        const int vn = v + steps_v[dir];
+        if (un < 0 || vn < 0 || un >= width || vn >= height) continue;
+        if (features.segment_of_pixel[static_cast<size_t>(vn) * width + un] == a) continue;
+        // i is a boundary pixel of a toward dir.
+        int verdict = 0;  // 1 convex, −1 shadow, 0 nothing
+        // The segment stops up to a normal window short of the real edge (normals blur
+        // there): the edge is at the last pixel beyond it still on the segment's plane.
+        Eigen::Vector3d last_on_plane = p;
+        for (int m = 1; m <= band && verdict == 0; ++m) {
+          const int uu = u + m * steps_u[dir];
+          const int vv = v + m * steps_v[dir];
+          if (uu < 0 || vv < 0 || uu >= width || vv >= height) break;
+          const size_t j = static_cast<size_t>(vv) * width + uu;
+          const int b = features.segment_of_pixel[j];
+          if (b == a) break;
+          if (b >= 0) break;  // a crease with another segment: handled by the pair votes
+          const auto e = static_cast<PixelEdge>(features.pixel_edges[j]);
+          if (std::isnan(features.points_C[j].z()) || e == PixelEdge::kNanBoundary ||
+              e == PixelEdge::kOccluded) {
+            verdict = -1;
+            break;
+          }
+          const Eigen::Vector3d q = features.points_C[j].cast<double>();
+          if (q.z() > p.z() * (1.0 + jump)) {
+            verdict = 1;  // near side of a jump: the surface ends here
+            break;
+          }
+          if (q.z() < p.z() * (1.0 - jump)) break;  // something in front occludes a
+          const double behind = -(A.normal_C.dot(q) + A.offset_m);
+          const double limit = params.boundary_behind_plane_at_1m_m * std::max(1.0, p.z() * p.z());
+          if (behind > limit) {
+            verdict = 1;
+          } else if (std::abs(behind) <= 0.5 * limit) {
+            last_on_plane = q;
+          }
+        }
+        if (verdict == 1) convex_votes[static_cast<size_t>(a)].push_back(last_on_plane);
+        if (verdict == -1) {
+          ++shadow_votes[static_cast<size_t>(a)];
+          shadow_points[static_cast<size_t>(a)].push_back(p);
+        }
+        break;  // one vote per boundary pixel
+      }
+    }
+  }
+  // Straight runs by deterministic RANSAC on the segment plane.
+  std::uint64_t state = 0x2545f4914f6cdd1dULL;
+  auto next_random = [&state](size_t bound) {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return static_cast<size_t>(state % bound);
+  };
+  auto fit_lines = [&](const PlanarSegment& A, std::vector<Eigen::Vector3d> points, auto&& emit) {
+    while (static_cast<int>(points.size()) >= min_votes) {
+      size_t best_inliers = 0;
+      Eigen::Vector3d best_a = Eigen::Vector3d::Zero();
+      Eigen::Vector3d best_d = Eigen::Vector3d::UnitX();
+      for (int iteration = 0; iteration < 100; ++iteration) {
+        const Eigen::Vector3d& p0 = points[next_random(points.size())];
+        const Eigen::Vector3d& p1 = points[next_random(points.size())];
+        Eigen::Vector3d d = p1 - p0;
+        d -= d.dot(A.normal_C) * A.normal_C;
+        if (d.norm() < 0.02) continue;
+        d.normalize();
+        size_t inliers = 0;
+        for (const Eigen::Vector3d& q : points) {
+          const Eigen::Vector3d w = q - p0;
+          const double tolerance =
+              params.boundary_line_tolerance_at_1m_m * std::max(1.0, q.z() * q.z());
+          inliers += (w - w.dot(d) * d).norm() <= tolerance;
+        }
+        if (inliers > best_inliers) {
+          best_inliers = inliers;
+          best_a = p0;
+          best_d = d;
+        }
+      }
+      if (static_cast<int>(best_inliers) < min_votes) break;
+      std::vector<Eigen::Vector3d> rest;
+      std::vector<Eigen::Vector3d> inliers;
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& q : points) {
+        const Eigen::Vector3d w = q - best_a;
+        const double tolerance =
+            params.boundary_line_tolerance_at_1m_m * std::max(1.0, q.z() * q.z());
+        if ((w - w.dot(best_d) * best_d).norm() <= tolerance) {
+          inliers.push_back(q);
+          sum += q;
+        } else {
+          rest.push_back(q);
+        }
+      }
+      // The line refit to its inliers (their principal direction in the plane): the direction
+      // of two samples is off by several degrees on a noisy boundary.
+      const Eigen::Vector3d center = sum / static_cast<double>(inliers.size());
+      Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+      for (const Eigen::Vector3d& q : inliers) {
+        Eigen::Vector3d w = q - center;
+        w -= w.dot(A.normal_C) * A.normal_C;
+        scatter += w * w.transpose();
+      }
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
+      Eigen::Vector3d d = solver.eigenvectors().col(2);
+      d -= d.dot(A.normal_C) * A.normal_C;
+      d = d.norm() > 1e-9 ? d.normalized() : best_d;
+      std::vector<double> s;
+      s.reserve(inliers.size());
+      for (const Eigen::Vector3d& q : inliers) s.push_back((q - center).dot(d));
+      std::sort(s.begin(), s.end());
+      const double max_gap = params.max_edge_gap_px_vga * (width / 640.0) * center.z() / k.fx;
+      for (const auto& [s0, s1] : Runs(s, std::max(max_gap, 0.02), min_votes / 2)) {
+        emit(center + s0 * d, center + s1 * d, static_cast<int>(s.size()));
+      }
+      points.swap(rest);
+    }
+  };
+  for (size_t a = 0; a < features.segments.size(); ++a) {
+    const PlanarSegment& A = features.segments[a];
+    fit_lines(A, convex_votes[a],
+              [&](const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, int votes_on_line) {
+                if ((p1 - p0).norm() < params.min_edge_length_m) return;
+                // A crease with another segment already covers this stretch: keep that one.
+                for (const SceneEdge& e : features.edges) {
+                  if (e.segment_a != static_cast<int>(a) && e.segment_b != static_cast<int>(a))
+                    continue;
+                  const Eigen::Vector3d d = (e.p1_C - e.p0_C).normalized();
+                  const Eigen::Vector3d mid = 0.5 * (p0 + p1) - e.p0_C;
+                  if ((mid - mid.dot(d) * d).norm() < 0.03) return;
+                }
+                SceneEdge edge;
+                edge.segment_a = static_cast<int>(a);
+                edge.segment_b = -1;
+                edge.kind = EdgeKind::kConvex;
+                edge.dihedral_rad = M_PI / 2;
+                edge.p0_C = p0;
+                edge.p1_C = p1;
+                edge.support_pixels = votes_on_line;
+                features.edges.push_back(edge);
+              });
+    fit_lines(A, shadow_points[a],
+              [&](const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, int votes_on_line) {
+                if ((p1 - p0).norm() < params.min_edge_length_m) return;
+                RejectedEdge r;
+                r.segment = static_cast<int>(a);
+                r.reason = RejectedEdgeReason::kShadow;
+                r.pixel_count = votes_on_line;
+                r.p0_C = p0;
+                r.p1_C = p1;
+                features.rejected_edges.push_back(r);
+              });
+  }
+}
+
+}  // namespace ecgrasp::perception::internal
