@@ -20,78 +20,119 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
   out.normal.assign(n, Eigen::Vector3f::Constant(kNaN));
   out.curvature.assign(n, kNaN);
 
-  // Chessboard distance (px) to the nearest discontinuity or invalid pixel, two passes.
-  const int big = std::numeric_limits<int>::max() / 4;
-  std::vector<int> distance(n, big);
+  // Chessboard distance (px) to the nearest discontinuity or invalid pixel, two passes; only
+  // distances up to radius_px + 1 matter (the window radius is min(radius_px, distance − 1)).
+  const auto cap = static_cast<std::int16_t>(std::clamp(radius_px + 1, 1, 32766));
+  std::vector<std::int16_t> distance(n, cap);
+  const float factor = static_cast<float>(jump_factor);
   for (int v = 0; v < height; ++v) {
+    const Eigen::Vector3f* row = &points[static_cast<size_t>(v) * width];
+    const Eigen::Vector3f* up = v > 0 ? row - width : nullptr;
+    const Eigen::Vector3f* down = v + 1 < height ? row + width : nullptr;
+    std::int16_t* d = &distance[static_cast<size_t>(v) * width];
     for (int u = 0; u < width; ++u) {
-      const size_t i = static_cast<size_t>(v) * width + u;
-      if (!Valid(points[i])) {
-        distance[i] = 0;
+      if (!Valid(row[u])) {
+        d[u] = 0;
         continue;
       }
-      const float z = points[i].z();
-      const float limit = static_cast<float>(jump_factor) * z;
-      auto jumps = [&](int du, int dv) {
-        const int uu = u + du;
-        const int vv = v + dv;
-        if (uu < 0 || vv < 0 || uu >= width || vv >= height) return false;
-        const Eigen::Vector3f& q = points[static_cast<size_t>(vv) * width + uu];
-        return !Valid(q) || std::abs(q.z() - z) > limit;
-      };
-      if (jumps(1, 0) || jumps(-1, 0) || jumps(0, 1) || jumps(0, -1)) distance[i] = 1;
+      const float z = row[u].z();
+      const float limit = factor * z;
+      // A missing neighbour (NaN) or a depth jump; neighbours outside the image do not count.
+      auto jumps = [&](const Eigen::Vector3f& q) { return !(std::abs(q.z() - z) <= limit); };
+      if ((u + 1 < width && jumps(row[u + 1])) || (u > 0 && jumps(row[u - 1])) ||
+          (down != nullptr && jumps(down[u])) || (up != nullptr && jumps(up[u]))) {
+        d[u] = 1;
+      }
     }
   }
+  auto relax = [](std::int16_t& d, std::int16_t neighbour) {
+    if (neighbour + 1 < d) d = static_cast<std::int16_t>(neighbour + 1);
+  };
   for (int v = 0; v < height; ++v) {
+    std::int16_t* d = &distance[static_cast<size_t>(v) * width];
+    const std::int16_t* above = v > 0 ? d - width : nullptr;
     for (int u = 0; u < width; ++u) {
-      const size_t i = static_cast<size_t>(v) * width + u;
-      if (u > 0) distance[i] = std::min(distance[i], distance[i - 1] + 1);
-      if (v > 0) distance[i] = std::min(distance[i], distance[i - width] + 1);
-      if (u > 0 && v > 0) distance[i] = std::min(distance[i], distance[i - width - 1] + 1);
-      if (u + 1 < width && v > 0) distance[i] = std::min(distance[i], distance[i - width + 1] + 1);
+      if (u > 0) relax(d[u], d[u - 1]);
+      if (above != nullptr) {
+        relax(d[u], above[u]);
+        if (u > 0) relax(d[u], above[u - 1]);
+        if (u + 1 < width) relax(d[u], above[u + 1]);
+      }
     }
   }
   for (int v = height - 1; v >= 0; --v) {
+    std::int16_t* d = &distance[static_cast<size_t>(v) * width];
+    const std::int16_t* below = v + 1 < height ? d + width : nullptr;
     for (int u = width - 1; u >= 0; --u) {
-      const size_t i = static_cast<size_t>(v) * width + u;
-      if (u + 1 < width) distance[i] = std::min(distance[i], distance[i + 1] + 1);
-      if (v + 1 < height) distance[i] = std::min(distance[i], distance[i + width] + 1);
-      if (u + 1 < width && v + 1 < height) {
-        distance[i] = std::min(distance[i], distance[i + width + 1] + 1);
+      if (u + 1 < width) relax(d[u], d[u + 1]);
+      if (below != nullptr) {
+        relax(d[u], below[u]);
+        if (u + 1 < width) relax(d[u], below[u + 1]);
+        if (u > 0) relax(d[u], below[u - 1]);
       }
-      if (u > 0 && v + 1 < height) distance[i] = std::min(distance[i], distance[i + width - 1] + 1);
     }
   }
 
-  // Integral images (width+1)×(height+1) of 1, x, y, z, xx, xy, xz, yy, yz, zz over valid pixels.
+  // Integral images of 1, x, y, z, xx, xy, xz, yy, yz, zz over valid pixels, one row of
+  // (width+1) cells per image row plus a zero row on top. Row v of the output reads integral rows
+  // v−r … v+r+1 (r <= radius_px) only, so a ring of 2·radius_px+2 rows suffices: it stays in
+  // cache, where a full VGA integral image (25 MB) does not. Same sums as the full image.
   constexpr int kChannels = 10;
   const size_t iw = static_cast<size_t>(width) + 1;
-  std::vector<double> integral(iw * (static_cast<size_t>(height) + 1) * kChannels, 0.0);
-  auto cell = [&](size_t row, size_t col) { return &integral[(row * iw + col) * kChannels]; };
-  for (int v = 0; v < height; ++v) {
-    double row_sum[kChannels] = {0};
+  const int ring_rows = std::min(height + 1, 2 * radius_px + 2);
+  std::vector<double> ring(static_cast<size_t>(ring_rows) * iw * kChannels, 0.0);
+  auto cell = [&](int row, size_t col) {
+    return &ring[(static_cast<size_t>(row % ring_rows) * iw + col) * kChannels];
+  };
+  int rows_done = 0;  // integral rows 0 … rows_done are in the ring (row 0 is the zero row)
+  auto integrate_row = [&](int row) {  // integral row `row` from image row row − 1
+    const int v = row - 1;
+    // Running row sums in named registers: an array written by scalars and read as pairs
+    // stalls on store forwarding.
+    double s1 = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+    double* here = cell(row, 0);
+    for (int c = 0; c < kChannels; ++c) here[c] = 0.0;
     for (int u = 0; u < width; ++u) {
       const Eigen::Vector3f& p = points[static_cast<size_t>(v) * width + u];
       if (Valid(p)) {
         const double x = p.x(), y = p.y(), z = p.z();
-        const double values[kChannels] = {1, x, y, z, x * x, x * y, x * z, y * y, y * z, z * z};
-        for (int c = 0; c < kChannels; ++c) row_sum[c] += values[c];
+        s1 += 1;
+        sx += x;
+        sy += y;
+        sz += z;
+        sxx += x * x;
+        sxy += x * y;
+        sxz += x * z;
+        syy += y * y;
+        syz += y * z;
+        szz += z * z;
       }
-      const double* above = cell(static_cast<size_t>(v), static_cast<size_t>(u) + 1);
-      double* here = cell(static_cast<size_t>(v) + 1, static_cast<size_t>(u) + 1);
-      for (int c = 0; c < kChannels; ++c) here[c] = above[c] + row_sum[c];
+      const double* above = cell(row - 1, static_cast<size_t>(u) + 1);
+      here = cell(row, static_cast<size_t>(u) + 1);
+      here[0] = above[0] + s1;
+      here[1] = above[1] + sx;
+      here[2] = above[2] + sy;
+      here[3] = above[3] + sz;
+      here[4] = above[4] + sxx;
+      here[5] = above[5] + sxy;
+      here[6] = above[6] + sxz;
+      here[7] = above[7] + syy;
+      here[8] = above[8] + syz;
+      here[9] = above[9] + szz;
     }
-  }
+  };
 
   for (int v = 0; v < height; ++v) {
+    const int needed = std::min(height, v + radius_px + 1);
+    while (rows_done < needed) integrate_row(++rows_done);
     for (int u = 0; u < width; ++u) {
       const size_t i = static_cast<size_t>(v) * width + u;
       const int r = std::min(radius_px, distance[i] - 1);
       if (r < 1) continue;
       const size_t u0 = static_cast<size_t>(std::max(0, u - r));
-      const size_t v0 = static_cast<size_t>(std::max(0, v - r));
+      const int v0 = std::max(0, v - r);
       const size_t u1 = static_cast<size_t>(std::min(width - 1, u + r)) + 1;
-      const size_t v1 = static_cast<size_t>(std::min(height - 1, v + r)) + 1;
+      const int v1 = std::min(height - 1, v + r) + 1;
       const double* a = cell(v0, u0);
       const double* b = cell(v0, u1);
       const double* c = cell(v1, u0);
@@ -100,26 +141,52 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
       for (int k = 0; k < kChannels; ++k) s[k] = d[k] - b[k] - c[k] + a[k];
       const double count = s[0];
       if (count < 5) continue;
-      const Eigen::Vector3d mean(s[1] / count, s[2] / count, s[3] / count);
-      Eigen::Matrix3d C;
-      C(0, 0) = s[4] / count - mean.x() * mean.x();
-      C(0, 1) = C(1, 0) = s[5] / count - mean.x() * mean.y();
-      C(0, 2) = C(2, 0) = s[6] / count - mean.x() * mean.z();
-      C(1, 1) = s[7] / count - mean.y() * mean.y();
-      C(1, 2) = C(2, 1) = s[8] / count - mean.y() * mean.z();
-      C(2, 2) = s[9] / count - mean.z() * mean.z();
-      const Eigen::Vector3d c01 = C.row(0).cross(C.row(1));
-      const Eigen::Vector3d c02 = C.row(0).cross(C.row(2));
-      const Eigen::Vector3d c12 = C.row(1).cross(C.row(2));
-      const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
-      Eigen::Vector3d normal = n01 >= n02 && n01 >= n12 ? c01 : (n02 >= n12 ? c02 : c12);
-      const double length = normal.norm();
-      const double trace = C.trace();
-      if (!(length > 0.0) || !(trace > 0.0)) continue;
-      normal /= length;
-      if (normal.dot(points[i].cast<double>()) > 0.0) normal = -normal;  // toward the camera
-      out.normal[i] = normal.cast<float>();
-      out.curvature[i] = static_cast<float>(std::max(0.0, normal.dot(C * normal)) / trace);
+      // The scatter matrix M = count·C: the normal and the curvature do not depend on its scale,
+      // and it takes one division instead of nine.
+      const double inv_count = 1.0 / count;
+      const double mx = s[1] * inv_count, my = s[2] * inv_count, mz = s[3] * inv_count;
+      const double mxx = s[4] - s[1] * mx, mxy = s[5] - s[1] * my, mxz = s[6] - s[1] * mz;
+      const double myy = s[7] - s[2] * my, myz = s[8] - s[2] * mz, mzz = s[9] - s[3] * mz;
+      // Cross products of rows 0×1, 0×2 and 1×2 of M (its adjugate's columns), in scalars:
+      // Eigen temporaries chosen by a ternary cost a third more here.
+      const double a0 = mxy * myz - mxz * myy, a1 = mxz * mxy - mxx * myz,
+                   a2 = mxx * myy - mxy * mxy;
+      const double b0 = mxy * mzz - mxz * myz, b1 = mxz * mxz - mxx * mzz,
+                   b2 = mxx * myz - mxy * mxz;
+      const double c0 = myy * mzz - myz * myz, c1 = myz * mxz - mxy * mzz,
+                   c2 = mxy * myz - myy * mxz;
+      const double n01 = a0 * a0 + a1 * a1 + a2 * a2;
+      const double n02 = b0 * b0 + b1 * b1 + b2 * b2;
+      const double n12 = c0 * c0 + c1 * c1 + c2 * c2;
+      // The longest one (ties go to 0×1, then 0×2).
+      double nx = c0, ny = c1, nz = c2, length2 = n12;
+      if (n02 >= n12) {
+        nx = b0;
+        ny = b1;
+        nz = b2;
+        length2 = n02;
+      }
+      if (n01 >= n02 && n01 >= n12) {
+        nx = a0;
+        ny = a1;
+        nz = a2;
+        length2 = n01;
+      }
+      const double trace = mxx + myy + mzz;
+      if (!(length2 > 0.0) || !(trace > 0.0)) continue;
+      // Unit length, toward the camera.
+      const Eigen::Vector3f& p = points[i];
+      const double scale =
+          (nx * p.x() + ny * p.y() + nz * p.z() > 0.0 ? -1.0 : 1.0) / std::sqrt(length2);
+      nx *= scale;
+      ny *= scale;
+      nz *= scale;
+      const double rayleigh = nx * (mxx * nx + mxy * ny + mxz * nz) +
+                              ny * (mxy * nx + myy * ny + myz * nz) +
+                              nz * (mxz * nx + myz * ny + mzz * nz);
+      out.normal[i] =
+          Eigen::Vector3f(static_cast<float>(nx), static_cast<float>(ny), static_cast<float>(nz));
+      out.curvature[i] = static_cast<float>(std::max(0.0, rayleigh) / trace);
     }
   }
   return out;
@@ -212,6 +279,69 @@ std::vector<std::int32_t> GrowOrganizedRegions(const std::vector<Eigen::Vector3f
     label[i] = id;
   }
   *segment_count = kept;
+  return label;
+}
+
+std::vector<std::uint8_t> ClassifyDepthEdges(const std::vector<Eigen::Vector3f>& points, int width,
+                                             int height, float jump_factor,
+                                             int max_search_neighbors) {
+  std::vector<std::uint8_t> label(points.size(), static_cast<std::uint8_t>(PixelEdge::kNone));
+  // PCL's neighbour order (it decides the search direction across missing data).
+  const int du[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
+  const int dv[8] = {0, -1, -1, -1, 0, 1, 1, 1};
+  int offset[8];
+  for (int k = 0; k < 8; ++k) offset[k] = dv[k] * width + du[k];
+  for (int v = 1; v < height - 1; ++v) {
+    for (int u = 1; u < width - 1; ++u) {
+      const int i = v * width + u;
+      const float z = points[static_cast<size_t>(i)].z();
+      if (!std::isfinite(z)) continue;
+      const float depth = std::abs(z);
+      float dist_min = std::numeric_limits<float>::infinity();
+      float dist_max = -std::numeric_limits<float>::infinity();
+      int dx = 0, dy = 0, invalid = 0;
+      for (int k = 0; k < 8; ++k) {
+        const float q = points[static_cast<size_t>(i + offset[k])].z();
+        if (!std::isfinite(q)) {
+          dx += du[k];
+          dy += dv[k];
+          ++invalid;
+          continue;
+        }
+        const float dist = depth - std::abs(q);
+        dist_min = std::min(dist_min, dist);
+        dist_max = std::max(dist_max, dist);
+      }
+      float dist = 0.0f;
+      if (invalid == 0) {
+        dist = std::abs(dist_min) > std::abs(dist_max) ? dist_min : dist_max;
+      } else {
+        // Across the missing data, in the mean direction of the invalid neighbours.
+        const float fx = static_cast<float>(dx) / static_cast<float>(invalid);
+        const float fy = static_cast<float>(dy) / static_cast<float>(invalid);
+        float across = std::numeric_limits<float>::quiet_NaN();
+        for (int s = 1; s < max_search_neighbors; ++s) {
+          const int vv = v + static_cast<int>(std::floor(fy * static_cast<float>(s)));
+          const int uu = u + static_cast<int>(std::floor(fx * static_cast<float>(s)));
+          if (vv < 0 || vv >= height || uu < 0 || uu >= width) break;
+          const float q = points[static_cast<size_t>(vv) * width + uu].z();
+          if (std::isfinite(q)) {
+            across = std::abs(q);
+            break;
+          }
+        }
+        if (std::isnan(across)) {
+          label[static_cast<size_t>(i)] = static_cast<std::uint8_t>(PixelEdge::kNanBoundary);
+          continue;
+        }
+        dist = depth - across;
+      }
+      if (std::abs(dist) > jump_factor * depth) {
+        label[static_cast<size_t>(i)] =
+            static_cast<std::uint8_t>(dist > 0.0f ? PixelEdge::kOccluded : PixelEdge::kOccluding);
+      }
+    }
+  }
   return label;
 }
 
