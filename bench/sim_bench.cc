@@ -48,7 +48,7 @@ void BM_GraspStep(benchmark::State& state) {
   state.counters["real_time_factor"] = benchmark::Counter(
       params.time_step_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_GraspStep)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GraspStep)->Arg(1000)->Arg(2000)->Arg(2500)->Arg(4000)->Unit(benchmark::kMicrosecond);
 
 void BM_GraspSweep(benchmark::State& state) {
   PhysicsParams params;
@@ -69,7 +69,7 @@ void BM_GraspSweep(benchmark::State& state) {
       100.0 * std::abs(-result.mean_force_W_N.z() - result.weight_N) / result.weight_N;
 }
 BENCHMARK(BM_GraspSweep)
-    ->ArgsProduct({{500, 1000, 2000, 4000}, {10, 20, 30, 50, 100}})
+    ->ArgsProduct({{500, 1000, 2000, 2500, 3000, 4000}, {10, 20, 30, 50, 100}})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 

@@ -10,11 +10,12 @@ namespace ecgrasp::sim {
 /// grasp experiments of bench/sim_bench.cc hold (README, "Simulator"): grasp stability is not
 /// monotonic in the step nor in the iteration count, so keep the sweep when changing them.
 struct PhysicsParams {
-  /// Fixed integration step [s]. With articulated warm starting and 30 iterations, 2 ms holds
-  /// 5 of the 6 test grasps, as many as 1 ms does, at 1.6x its speed; 4 ms loses grasps.
-  double time_step_s = 2e-3;
-  /// Sequential-impulse iterations per step (Bullet's default is 10; at 2 ms, 10 held 2 of
-  /// the 6 test grasps, 20 held 4, 30 held 5).
+  /// Fixed integration step [s]. With articulated warm starting and 30 iterations, 2.5 ms
+  /// holds 5 of the 6 test grasps (as 2 ms and 1 ms x 20 do; 1 ms x 30 holds 6) at 22x real
+  /// time; at 3-4 ms fewer than 30 iterations lose the grasp.
+  double time_step_s = 0.0025;
+  /// Sequential-impulse iterations per step (Bullet's default is 10, which loses the grasp at
+  /// 2.5 ms; at 2 ms, 10 held 2 of the 6 test grasps, 20 held 4, 30 held 5).
   int solver_iterations = 30;
   /// Warm-start the multibody contact rows from the last step's impulses (Bullet's
   /// SOLVER_USE_ARTICULATED_WARMSTARTING, off in Bullet by default). Without it 2 ms steps
