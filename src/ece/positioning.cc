@@ -16,14 +16,13 @@ bool VisiblyFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Ei
                  double margin_m) {
   const perception::SceneFeatures& f = *env.features;
   const Eigen::Vector3d p_C = X_CW * p_W;
-  const auto uv = f.intrinsics.Project(p_C);
-  if (!uv) return false;
-  const int u = static_cast<int>(std::lround((*uv)[0]));
-  const int v = static_cast<int>(std::lround((*uv)[1]));
+  const std::optional<Eigen::Vector2i> pixel = f.intrinsics.PixelOf(p_C);
+  if (!pixel) return false;
+  const int u = pixel->x();
+  const int v = pixel->y();
   const int width = f.intrinsics.width;
   const int height = f.intrinsics.height;
-  if (u < 0 || v < 0 || u >= width || v >= height) return false;
-  float z = f.points_C[static_cast<size_t>(v) * width + u].z();
+  float z = f.points_C[f.intrinsics.IndexOf(*pixel)].z();
   if (!std::isfinite(z)) {
     const int r = std::max(2, width / 40);
     for (int dv = -r; dv <= r; ++dv) {

@@ -372,14 +372,10 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
     const double aside =
         env.object_W.half_extents().maxCoeff() + 2.0 * params.eces.palm_half_size_m;
     const Eigen::Isometry3d X_CW = env.X_WC.inverse();
-    const int width = inputs.depth.width();
     auto seen_at = [&](const Eigen::Vector3d& p_W, int* index) {
-      const auto uv = inputs.depth.intrinsics.Project(X_CW * p_W);
-      if (!uv) return false;
-      const int u = static_cast<int>(std::lround((*uv)[0]));
-      const int v = static_cast<int>(std::lround((*uv)[1]));
-      if (u < 0 || v < 0 || u >= width || v >= inputs.depth.height()) return false;
-      *index = v * width + u;
+      const std::optional<Eigen::Vector2i> pixel = inputs.depth.intrinsics.PixelOf(X_CW * p_W);
+      if (!pixel) return false;
+      *index = static_cast<int>(inputs.depth.intrinsics.IndexOf(*pixel));
       return true;
     };
     // In front of the measured depth by 5 cm: in visible free space.

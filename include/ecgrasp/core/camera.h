@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+#include <cstddef>
 #include <optional>
 #include <string>
 
@@ -32,6 +34,21 @@ struct CameraIntrinsics {
   std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_C) const {
     if (!(p_C.z() > 1e-9)) return std::nullopt;
     return Eigen::Vector2d(fx * p_C.x() / p_C.z() + cx, fy * p_C.y() / p_C.z() + cy);
+  }
+  /// The pixel (column, row) whose centre is nearest to where p_C projects; nullopt when p_C
+  /// is not in front of the camera or the pixel is outside the image.
+  std::optional<Eigen::Vector2i> PixelOf(const Eigen::Vector3d& p_C) const {
+    const std::optional<Eigen::Vector2d> uv = Project(p_C);
+    if (!uv || !uv->allFinite()) return std::nullopt;
+    const double u = std::round((*uv)[0]);
+    const double v = std::round((*uv)[1]);
+    if (u < 0.0 || v < 0.0 || u >= width || v >= height) return std::nullopt;
+    return Eigen::Vector2i(static_cast<int>(u), static_cast<int>(v));
+  }
+  /// Row-major index of pixel (column, row) in a width x height image.
+  std::size_t IndexOf(const Eigen::Vector2i& pixel) const {
+    return static_cast<std::size_t>(pixel.y()) * static_cast<std::size_t>(width) +
+           static_cast<std::size_t>(pixel.x());
   }
 };
 
