@@ -1,8 +1,10 @@
 #include "sim/robot_builder.h"
 
-#include <Eigen/Eigenvalues>
-#include <limits>
 #include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
 
 #include <urdf_model/model.h>
 

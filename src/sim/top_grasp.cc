@@ -1,5 +1,6 @@
 #include "ecgrasp/sim/top_grasp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 

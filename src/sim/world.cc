@@ -1,11 +1,13 @@
 #include "ecgrasp/sim/world.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <map>
-#include <sstream>
+#include <memory>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
+#include <vector>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
