@@ -33,7 +33,7 @@ struct TopGraspOptions {
 
 /// What RunTopGrasp measured.
 struct TopGraspResult {
-  bool reachable = false;  ///< an IK solution for the grasp pose was found
+  bool reachable = false;  ///< IK found the grasp and approach poses, the approach is free
   std::string reason;      ///< why not held (empty when held)
   Eigen::Isometry3d X_WPalm_grasp = Eigen::Isometry3d::Identity();
   Eigen::VectorXd q_grasp;         ///< arm configuration of the grasp pose
