@@ -378,12 +378,23 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
       *index = static_cast<int>(inputs.depth.intrinsics.IndexOf(*pixel));
       return true;
     };
-    // In front of the measured depth by 5 cm: in visible free space.
-    auto free = [&](const Eigen::Vector3d& p_W) {
+    // In front of the measured depth by 5 cm: in visible free space. The corners of the
+    // positioning extractor's first box (+- one free-space step) must be too, or it grows no
+    // ECE: close to the camera a point near the image border has corners outside the image.
+    auto free_point = [&](const Eigen::Vector3d& p_W) {
       int i = 0;
       if (!seen_at(p_W, &i)) return false;
       const float z = features->points_C[static_cast<size_t>(i)].z();
       return std::isfinite(z) && (X_CW * p_W).z() < z - 0.05;
+    };
+    auto free = [&](const Eigen::Vector3d& p_W) {
+      if (!free_point(p_W)) return false;
+      const double s = params.eces.free_space_step_m;
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector3d offset(corner & 1 ? s : -s, corner & 2 ? s : -s, corner & 4 ? s : -s);
+        if (!free_point(p_W + offset)) return false;
+      }
+      return true;
     };
     Eigen::Vector3d chosen = toward_camera;
     double height = params.eces.default_hand_height_m;

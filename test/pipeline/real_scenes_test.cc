@@ -1,7 +1,8 @@
 // The real depth frames in ../shared/real-scenes (not part of the project; the test skips when
 // the folder is absent): every frame runs through ecgrasp-plan's pipeline without an error,
 // and the gravity estimated from the support under the object agrees with the plane the team
-// annotated in support.json (an independent fit) within 5°.
+// annotated in support.json (an independent fit) within 5°; the default hand pose starts a
+// plan search from a positioning ECE on all but the densest frame.
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -20,6 +21,7 @@ const fs::path kRealScenes = fs::path(ECGRASP_DATA_DIR) / ".." / ".." / "shared"
 TEST(RealScenesTest, EveryFrameIsProcessedAndGravityMatchesTheAnnotatedSupport) {
   if (!fs::exists(kRealScenes)) GTEST_SKIP() << kRealScenes << " is absent";
   int frames = 0;
+  int with_start = 0;
   for (const auto& source : fs::directory_iterator(kRealScenes)) {
     if (!source.is_directory()) continue;
     for (const auto& frame : fs::directory_iterator(source.path())) {
@@ -32,6 +34,14 @@ TEST(RealScenesTest, EveryFrameIsProcessedAndGravityMatchesTheAnnotatedSupport) 
       ASSERT_NO_THROW(result = PlanFromDepth(inputs));
       ++frames;
       EXPECT_FALSE(result.features->segments.empty());
+      // The default hand pose lies in a positioning ECE: visible free space, all of its first
+      // free-space box in the image (this failed on frames where the hand came close to the
+      // camera near the image border).
+      if (result.planner.start_vertex) {
+        ++with_start;
+        EXPECT_EQ(result.planner.graph.ece(*result.planner.start_vertex).kind,
+                  ece::EceKind::kPositioning);
+      }
       const auto support = nlohmann::json::parse(io::ReadTextFile(dir + "/support.json"));
       Eigen::Vector3d n_C(support["normal"][0].get<double>(), support["normal"][1].get<double>(),
                           support["normal"][2].get<double>());
@@ -43,6 +53,8 @@ TEST(RealScenesTest, EveryFrameIsProcessedAndGravityMatchesTheAnnotatedSupport) 
     }
   }
   EXPECT_EQ(frames, 7);
+  // sr300_suction_test_image (dense clutter in a tote) has no free direction around the object.
+  EXPECT_GE(with_start, 6);
 }
 
 }  // namespace
