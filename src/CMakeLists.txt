@@ -23,6 +23,7 @@ add_library(ecgrasp
   io/graphviz.cc
   io/plan_file.cc
   io/png_image.cc
+  io/text_file.cc
   perception/boundary_edges.cc
   perception/creases.cc
   perception/depth_image.cc

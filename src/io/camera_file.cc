@@ -1,7 +1,5 @@
 #include "ecgrasp/io/camera_file.h"
 
-#include <fstream>
-
 #include "json_reader.h"
 
 namespace ecgrasp::io {
@@ -50,14 +48,6 @@ ObjectFile ParseObjectFile(const std::string& json_text, const std::string& sour
   object.extents_m = r.NonNegativeVector3(r.Get(root, "", "extents_m"), "extents_m");
   if (!(object.extents_m.minCoeff() > 0.0)) r.Fail("extents_m", "every extent must be > 0");
   return object;
-}
-
-void WriteTextFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path + ": cannot open file for writing");
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(path + ": write error");
 }
 
 }  // namespace ecgrasp::io

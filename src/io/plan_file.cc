@@ -1,9 +1,7 @@
 #include "ecgrasp/io/plan_file.h"
 
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "json_reader.h"
@@ -363,23 +361,10 @@ std::string FormatPlanFile(const PlanFile& file) {
   return root.dump(2) + "\n";
 }
 
-std::string ReadTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path + ": read error");
-  return text.str();
-}
-
 PlanFile ReadPlanFile(const std::string& path) { return ParsePlanFile(ReadTextFile(path), path); }
 
 void WritePlanFile(const PlanFile& file, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path + ": cannot open file for writing");
-  out << FormatPlanFile(file);
-  out.close();
-  if (!out) throw std::runtime_error(path + ": write error");
+  WriteTextFile(path, FormatPlanFile(file));
 }
 
 void SetGraph(const planning::EceGraph& graph, std::optional<int> start_vertex, PlanFile* file) {

@@ -2,12 +2,11 @@
 
 #include <array>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "../io/json_reader.h"
 #include "ecgrasp/core/obb.h"
+#include "ecgrasp/io/text_file.h"
 
 namespace ecgrasp::scene {
 namespace {
@@ -282,13 +281,7 @@ Scene ParseScene(const std::string& json_text, const std::string& source) {
   return scene;
 }
 
-Scene ReadSceneFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseScene(text.str(), path);
-}
+Scene ReadSceneFile(const std::string& path) { return ParseScene(io::ReadTextFile(path), path); }
 
 std::string FormatScene(const Scene& scene) {
   ordered_json root;
@@ -313,11 +306,7 @@ std::string FormatScene(const Scene& scene) {
 }
 
 void WriteSceneFile(const Scene& scene, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path + ": cannot open file for writing");
-  out << FormatScene(scene);
-  out.close();
-  if (!out) throw std::runtime_error(path + ": write error");
+  io::WriteTextFile(path, FormatScene(scene));
 }
 
 std::string CheckStaticStability(const Scene& scene) {

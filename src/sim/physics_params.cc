@@ -1,10 +1,9 @@
 #include "ecgrasp/sim/physics_params.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
+#include "ecgrasp/io/text_file.h"
 #include "io/json_reader.h"
 
 namespace ecgrasp::sim {
@@ -107,11 +106,7 @@ PhysicsParams ParsePhysicsParams(const std::string& json_text, const std::string
 }
 
 PhysicsParams ReadPhysicsParamsFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the physics parameters file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParsePhysicsParams(text.str(), path);
+  return ParsePhysicsParams(io::ReadTextFile(path), path);
 }
 
 }  // namespace ecgrasp::sim

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "ecgrasp/core/camera.h"
+#include "ecgrasp/io/text_file.h"
 
 namespace ecgrasp::io {
 
@@ -31,8 +32,5 @@ struct ObjectFile {
 std::string FormatObjectFile(const ObjectFile& object);
 /// @throws std::runtime_error naming the source and the field.
 ObjectFile ParseObjectFile(const std::string& json_text, const std::string& source);
-
-/// Writes text to a file. @throws std::runtime_error naming the path.
-void WriteTextFile(const std::string& path, const std::string& text);
 
 }  // namespace ecgrasp::io

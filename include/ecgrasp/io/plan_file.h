@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "ecgrasp/ece/ece.h"
+#include "ecgrasp/io/text_file.h"
 #include "ecgrasp/planning/ece_graph.h"
 #include "ecgrasp/planning/find_plans.h"
 
@@ -70,8 +71,5 @@ void SetPlans(const planning::PlanSearchResult& search, PlanFile* file);
 /// @throws std::runtime_error naming the source and field.
 Eigen::Isometry3d ParsePose(const std::string& json_text, const std::string& source_name);
 Eigen::Isometry3d ReadPoseFile(const std::string& path);
-
-/// Reads a whole text file. @throws std::runtime_error naming the path if it cannot be read.
-std::string ReadTextFile(const std::string& path);
 
 }  // namespace ecgrasp::io
