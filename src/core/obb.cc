@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "ecgrasp/core/check.h"
 
@@ -33,6 +34,21 @@ Obb::Obb(const Eigen::Vector3d& p_WBo, const Eigen::Matrix3d& R_WB,
   ECGRASP_THROW_UNLESS(
       half_extents_m.allFinite() && half_extents_m.minCoeff() >= 0.0,
       "Obb: half extents must be finite and >= 0, got [" << half_extents_m.transpose() << "]");
+}
+
+UprightAxes UprightAxesOf(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& sizes,
+                          const Eigen::Vector3d& up) {
+  UprightAxes axes;
+  axes.vertical = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs(R_WB.col(k).dot(up)) > std::abs(R_WB.col(axes.vertical).dot(up))) {
+      axes.vertical = k;
+    }
+  }
+  axes.longer = (axes.vertical + 1) % 3;
+  axes.shorter = (axes.vertical + 2) % 3;
+  if (sizes[axes.longer] < sizes[axes.shorter]) std::swap(axes.longer, axes.shorter);
+  return axes;
 }
 
 Obb Obb::AxisAligned(const Eigen::Vector3d& p_WBo, const Eigen::Vector3d& half_extents_m) {

@@ -13,15 +13,10 @@ std::vector<Ece> ExtractCaging(const Environment& env, const EceParams& params) 
                                  ? env.surfaces[static_cast<size_t>(*env.object_support)].normal_W
                                  : Eigen::Vector3d::UnitZ();
   // The object's axis closest to up, and its two horizontal axes (longer first).
-  int vertical = 0;
-  for (int k = 1; k < 3; ++k) {
-    if (std::abs(box.rotation().col(k).dot(up)) > std::abs(box.rotation().col(vertical).dot(up))) {
-      vertical = k;
-    }
-  }
-  int a = (vertical + 1) % 3;
-  int b = (vertical + 2) % 3;
-  if (box.half_extents()[a] < box.half_extents()[b]) std::swap(a, b);
+  const core::UprightAxes axes = core::UprightAxesOf(box.rotation(), box.half_extents(), up);
+  const int vertical = axes.vertical;
+  const int a = axes.longer;
+  const int b = axes.shorter;
   // Palm positions from just above the top to half a finger's reach above it: the open fingers
   // then surround the object.
   // It reaches 1 cm into the box so that it overlaps the surface grasp's obb (the box itself).

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "ecgrasp/core/check.h"
+#include "ecgrasp/core/obb.h"
 #include "ecgrasp/sim/arm_controller.h"
 #include "ecgrasp/sim/control_loop.h"
 #include "ecgrasp/sim/hand_controller.h"
@@ -61,18 +62,8 @@ Eigen::Isometry3d GraspPose(World& world, double clearance_m, double* preshape_r
   const Eigen::Isometry3d X_WO = world.ObjectPose();
   const Eigen::Vector3d extents = world.object_extents_m();
   const Eigen::Vector3d down = world.params().gravity_W.normalized();
-  // The box axis closest to vertical; the other two are horizontal.
-  int vertical = 0;
-  for (int a = 1; a < 3; ++a) {
-    if (std::abs(X_WO.linear().col(a).dot(down)) >
-        std::abs(X_WO.linear().col(vertical).dot(down))) {
-      vertical = a;
-    }
-  }
-  const int h1 = (vertical + 1) % 3, h2 = (vertical + 2) % 3;
-  const int longer = extents[h1] >= extents[h2] ? h1 : h2;
-  const int shorter = longer == h1 ? h2 : h1;
-  Eigen::Vector3d x = X_WO.linear().col(longer);
+  const core::UprightAxes axes = core::UprightAxesOf(X_WO.linear(), extents, down);
+  Eigen::Vector3d x = X_WO.linear().col(axes.longer);
   x = (x - x.dot(down) * down).normalized();
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear().col(0) = x;
@@ -83,7 +74,7 @@ Eigen::Isometry3d GraspPose(World& world, double clearance_m, double* preshape_r
     half_height += 0.5 * extents[a] * std::abs(X_WO.linear().col(a).dot(down));
   }
   const double above_top = half_height + clearance_m + kPalmSurfaceZ;
-  const Preshape preshape = PreshapeFor(world, 0.5 * extents[shorter]);
+  const Preshape preshape = PreshapeFor(world, 0.5 * extents[axes.shorter]);
   *preshape_rad = preshape.proximal_rad;
   const double tips_above_bottom = -half_height + 0.01 + preshape.depth_m;
   X.translation() = X_WO.translation() - down * std::max(above_top, tips_above_bottom);

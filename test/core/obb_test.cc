@@ -217,3 +217,32 @@ TEST(ObbTest, IntersectionBoundsContainSampledIntersection) {
 
 }  // namespace
 }  // namespace ecgrasp::core
+
+namespace ecgrasp::core {
+namespace {
+
+// A box lying on its side: its y axis (tilted 10 degrees) stands up, so x and z are horizontal
+// and z, the larger of them, is the longer; the sign of `up` does not matter.
+TEST(UprightAxesTest, VerticalIsTheAxisAlongUpAndTheOthersAreOrderedBySize) {
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.17, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  ASSERT_GT(std::abs(R.col(1).z()), 0.98);
+  for (const Eigen::Vector3d& up : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -9.81)}) {
+    const UprightAxes axes = UprightAxesOf(R, Eigen::Vector3d(0.1, 0.2, 0.3), up);
+    EXPECT_EQ(axes.vertical, 1);
+    EXPECT_EQ(axes.longer, 2);
+    EXPECT_EQ(axes.shorter, 0);
+    const UprightAxes swapped = UprightAxesOf(R, Eigen::Vector3d(0.3, 0.2, 0.1), up);
+    EXPECT_EQ(swapped.longer, 0);
+    EXPECT_EQ(swapped.shorter, 2);
+  }
+  // Equal horizontal sizes: axis (vertical + 1) % 3 counts as the longer.
+  const UprightAxes tie =
+      UprightAxesOf(R, Eigen::Vector3d(0.2, 0.5, 0.2), Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(tie.longer, 2);
+  EXPECT_EQ(tie.shorter, 0);
+}
+
+}  // namespace
+}  // namespace ecgrasp::core

@@ -56,6 +56,17 @@ class Obb {
   Eigen::Vector3d half_extents_m_;
 };
 
+/// The axes (column indices of R_WB) of a box B standing on a support whose normal is `up`
+/// (any sign and length): `vertical` is the axis most nearly parallel to up; `longer` and
+/// `shorter` are the other two ordered by `sizes` (ties: axis (vertical + 1) % 3 is longer).
+struct UprightAxes {
+  int vertical = 2;
+  int longer = 0;
+  int shorter = 1;
+};
+UprightAxes UprightAxesOf(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& sizes,
+                          const Eigen::Vector3d& up);
+
 /// The intersection of two boxes, a convex polytope, summarized for the controllers that need a
 /// target inside it.
 struct ObbIntersection {
