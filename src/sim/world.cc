@@ -102,8 +102,11 @@ struct World::Impl {
   std::unordered_map<const btCollisionObject*, std::string> static_names;
   std::string robot_environment_pair;
 
-  // X_WI of every body, refreshed by UpdateKinematics() (all pose queries read it).
+  // X_WI of every body, and the unit axis and origin in W of every arm joint, refreshed by
+  // UpdateKinematics() (all pose, Jacobian, gravity and mass queries read them).
   std::vector<Eigen::Isometry3d> X_WI;
+  std::array<Eigen::Vector3d, kNumArmJoints> arm_axis_W;
+  std::array<Eigen::Vector3d, kNumArmJoints> arm_origin_W;
   // in_subtree[j][k]: body k is moved by arm joint j.
   std::array<std::vector<bool>, kNumArmJoints> in_subtree;
   // Joint limits, added to the solver only near a limit (each adds two rows to every solver
@@ -163,6 +166,11 @@ struct World::Impl {
     X_WI[0] = ToEigen(robot->getBaseWorldTransform());
     for (std::size_t k = 1; k < bodies.size(); ++k) {
       X_WI[k] = ToEigen(robot->getLink(static_cast<int>(k) - 1).m_cachedWorldTransform);
+    }
+    for (int j = 0; j < kNumArmJoints; ++j) {
+      const Eigen::Isometry3d X_WB = BodyPose(arm_body[j]);
+      arm_axis_W[j] = X_WB.linear() * bodies[arm_body[j]].axis_B;
+      arm_origin_W[j] = X_WB.translation();
     }
   }
 
@@ -576,18 +584,11 @@ void World::SetArmTorques(const Eigen::VectorXd& tau) {
 Eigen::VectorXd World::ArmGravityTorques() const {
   const Impl& s = *impl_;
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(kNumArmJoints);
-  std::vector<Eigen::Vector3d> p_WCm(s.bodies.size());
-  for (std::size_t k = 0; k < s.bodies.size(); ++k) {
-    p_WCm[k] = s.BodyInertialPose(static_cast<int>(k)).translation();
-  }
   for (int j = 0; j < kNumArmJoints; ++j) {
-    const int k_joint = s.arm_body[j];
-    const Eigen::Isometry3d X_WB = s.BodyPose(k_joint);
-    const Eigen::Vector3d axis_W = X_WB.linear() * s.bodies[k_joint].axis_B;
-    const Eigen::Vector3d& o_W = X_WB.translation();
     for (const int k : s.arm_subtree[j]) {
       const Eigen::Vector3d force = s.bodies[k].mass_kg * s.params.gravity_W;
-      tau[j] -= axis_W.dot((p_WCm[k] - o_W).cross(force));
+      tau[j] -= s.arm_axis_W[j].dot(
+          (s.BodyInertialPose(k).translation() - s.arm_origin_W[j]).cross(force));
     }
   }
   return tau;
@@ -595,12 +596,8 @@ Eigen::VectorXd World::ArmGravityTorques() const {
 
 Eigen::Matrix<double, 7, 7> World::ArmMassMatrix() const {
   const Impl& s = *impl_;
-  std::array<Eigen::Vector3d, kNumArmJoints> axis_W, o_W;
-  for (int j = 0; j < kNumArmJoints; ++j) {
-    const Eigen::Isometry3d X_WB = s.BodyPose(s.arm_body[j]);
-    axis_W[j] = X_WB.linear() * s.bodies[s.arm_body[j]].axis_B;
-    o_W[j] = X_WB.translation();
-  }
+  const auto& axis_W = s.arm_axis_W;
+  const auto& o_W = s.arm_origin_W;
   Eigen::Matrix<double, 7, 7> M = Eigen::Matrix<double, 7, 7>::Zero();
   // Every body moved by wam_j1 (the whole arm below the base).
   for (const int k : s.arm_subtree[0]) {
@@ -629,11 +626,8 @@ Eigen::Matrix<double, 6, 7> World::PalmJacobian() const {
   const Eigen::Vector3d p_WPalm = PalmPose().translation();
   Eigen::Matrix<double, 6, 7> J;
   for (int j = 0; j < kNumArmJoints; ++j) {
-    const int k = s.arm_body[j];
-    const Eigen::Isometry3d X_WB = s.BodyPose(k);
-    const Eigen::Vector3d axis_W = X_WB.linear() * s.bodies[k].axis_B;
-    J.block<3, 1>(0, j) = axis_W;
-    J.block<3, 1>(3, j) = axis_W.cross(p_WPalm - X_WB.translation());
+    J.block<3, 1>(0, j) = s.arm_axis_W[j];
+    J.block<3, 1>(3, j) = s.arm_axis_W[j].cross(p_WPalm - s.arm_origin_W[j]);
   }
   return J;
 }
