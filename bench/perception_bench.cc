@@ -97,6 +97,26 @@ void Ecgrasp(benchmark::State& state, const Frame& f) {
   }
 }
 
+// pcl::RegionGrowing with the same thresholds in both baselines; only the search, its
+// neighbour count and the input indices differ (null: every point).
+std::vector<pcl::PointIndices> GrowRegions(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud,
+                                           const pcl::PointCloud<pcl::Normal>::Ptr& normals,
+                                           const pcl::search::Search<pcl::PointXYZ>::Ptr& search,
+                                           int neighbours, const pcl::IndicesPtr& indices) {
+  pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
+  rg.setSearchMethod(search);
+  rg.setNumberOfNeighbours(static_cast<unsigned int>(neighbours));
+  rg.setInputCloud(cloud);
+  if (indices) rg.setIndices(indices);
+  rg.setInputNormals(normals);
+  rg.setMinClusterSize(100);
+  rg.setSmoothnessThreshold(static_cast<float>(5.0 * M_PI / 180.0));
+  rg.setCurvatureThreshold(0.08f);
+  std::vector<pcl::PointIndices> clusters;
+  rg.extract(clusters);
+  return clusters;
+}
+
 // (b) the best organized PCL pipeline.
 void BaselineOrganized(benchmark::State& state, const Frame& f) {
   for (auto _ : state) {
@@ -112,18 +132,10 @@ void BaselineOrganized(benchmark::State& state, const Frame& f) {
     for (std::size_t i = 0; i < normals->size(); ++i) {
       if (std::isfinite((*normals)[i].curvature)) finite->push_back(static_cast<int>(i));
     }
-    pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
-    rg.setSearchMethod(pcl::search::Search<pcl::PointXYZ>::Ptr(
-        new pcl::search::OrganizedNeighbor<pcl::PointXYZ>()));
-    rg.setNumberOfNeighbours(8);
-    rg.setInputCloud(f.cloud);
-    rg.setIndices(finite);
-    rg.setInputNormals(normals);
-    rg.setMinClusterSize(100);
-    rg.setSmoothnessThreshold(static_cast<float>(5.0 * M_PI / 180.0));
-    rg.setCurvatureThreshold(0.08f);
-    std::vector<pcl::PointIndices> clusters;
-    rg.extract(clusters);
+    const pcl::search::Search<pcl::PointXYZ>::Ptr organized(
+        new pcl::search::OrganizedNeighbor<pcl::PointXYZ>());
+    const std::vector<pcl::PointIndices> clusters =
+        GrowRegions(f.cloud, normals, organized, 8, finite);
     pcl::OrganizedEdgeBase<pcl::PointXYZ, pcl::Label> oed;
     oed.setInputCloud(f.cloud);
     oed.setDepthDisconThreshold(0.02f);
@@ -149,16 +161,7 @@ void BaselineTutorial(benchmark::State& state, const Frame& f) {
     ne.setInputCloud(dense);
     ne.setKSearch(30);
     ne.compute(*normals);
-    pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
-    rg.setSearchMethod(tree);
-    rg.setNumberOfNeighbours(30);
-    rg.setInputCloud(dense);
-    rg.setInputNormals(normals);
-    rg.setMinClusterSize(100);
-    rg.setSmoothnessThreshold(static_cast<float>(5.0 * M_PI / 180.0));
-    rg.setCurvatureThreshold(0.08f);
-    std::vector<pcl::PointIndices> clusters;
-    rg.extract(clusters);
+    const std::vector<pcl::PointIndices> clusters = GrowRegions(dense, normals, tree, 30, nullptr);
     for (const pcl::PointIndices& c : clusters) {
       pcl::PointIndices::Ptr indices(new pcl::PointIndices(c));
       pcl::PointCloud<pcl::Boundary> boundaries;
