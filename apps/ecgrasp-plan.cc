@@ -49,7 +49,9 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--depth-scale", "M", "metres per depth unit (default: camera.json, else 0.001)");
   args.AddOption(
       "--hand-pose", "FILE",
-      "current hand pose in the world frame (default: 0.3 m above the object, palm down)");
+      "current hand pose in the world frame (default: palm down at the highest free point up "
+      "to 0.3 m above the object's top, beside it over its support, or straight above it when "
+      "no plan starts beside it)");
   args.AddOption("--out", "FILE", "write plans.json");
   args.AddOption("--overlay", "FILE", "write an overlay PNG (segments, edges, ECE boxes, plans)");
   args.AddOption("--graph", "FILE", "write the ECE graph as Graphviz DOT");

@@ -58,14 +58,21 @@ bool BoxFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Eigen:
 
 }  // namespace
 
+bool PositioningStartsAt(const Environment& env, const Eigen::Vector3d& p_WH,
+                         const EceParams& params) {
+  const double step = params.free_space_step_m;
+  return BoxFree(env, env.X_WC.inverse(), p_WH - Eigen::Vector3d::Constant(step),
+                 p_WH + Eigen::Vector3d::Constant(step), step, params.free_space_margin_m);
+}
+
 std::vector<Ece> ExtractPositioning(const Environment& env, const Eigen::Vector3d& p_WH,
                                     const EceParams& params) {
+  if (!PositioningStartsAt(env, p_WH, params)) return {};
   const Eigen::Isometry3d X_CW = env.X_WC.inverse();
   const double step = params.free_space_step_m;
   const double margin = params.free_space_margin_m;
   Eigen::Vector3d lo = p_WH - Eigen::Vector3d::Constant(step);
   Eigen::Vector3d hi = p_WH + Eigen::Vector3d::Constant(step);
-  if (!BoxFree(env, X_CW, lo, hi, step, margin)) return {};
   // Grow the bottom face (−z: toward the support the hand must reach first) alone while it
   // stays free, then each face in turn by one step while the new layer stays free.
   bool grew = true;

@@ -13,6 +13,8 @@ std::vector<Ece> ExtractSliding(const Environment& env, const EceParams& params)
   std::vector<Ece> eces;
   const core::Obb& object = env.object_W;
   for (const Surface& s : env.surfaces) {
+    // The object's own faces are not environment: its top is added below, from the box.
+    if (s.on_object) continue;
     if (s.area_m2 < params.sliding_min_area_m2 || !s.inscribed_rectangle_W) continue;
     const core::Obb& rect = *s.inscribed_rectangle_W;
     const Eigen::Vector3d& n = s.normal_W;
@@ -32,6 +34,26 @@ std::vector<Ece> ExtractSliding(const Environment& env, const EceParams& params)
                                            params.slab_half_thickness_m));
       eces.push_back(internal::MakeEce(EceKind::kSliding, slab, palm_on_surface, push, {mode}));
     }
+  }
+  // The object's top face, known from its box: the palm comes down on it from free space
+  // (the contact is the switching event) before it backs off into the box pre-grasp. Without
+  // it an object taller than the support's slab (the open hand's fingertips sliding on the
+  // table) could not be caged from free space, since positioning and caging both have w = 0.
+  // Only {away}: with the palm on the object's top nothing is between palm and surface.
+  if (env.object_support) {
+    const Eigen::Vector3d up = env.surfaces[static_cast<size_t>(*env.object_support)].normal_W;
+    const core::UprightAxes axes =
+        core::UprightAxesOf(object.rotation(), object.half_extents(), up);
+    const double top = (object.rotation().transpose() * up).cwiseAbs().dot(object.half_extents());
+    const core::Obb slab(
+        object.center() + (top + params.slab_half_thickness_m) * up,
+        internal::Frame(object.rotation().col(axes.longer), up),
+        Eigen::Vector3d(object.half_extents()[axes.longer], object.half_extents()[axes.shorter],
+                        params.slab_half_thickness_m));
+    eces.push_back(internal::MakeEce(
+        EceKind::kSliding, slab,
+        core::OrientationSet::ApproachWithin(-up, params.sliding_tolerance_rad, params.so3_level),
+        core::Wrench::Force(params.contact_force_N * up), {core::ContactMode::kAway}));
   }
   return eces;
 }

@@ -99,6 +99,80 @@ io::CameraFile ParseCameraInfoYaml(const std::string& text, const std::string& s
   return camera;
 }
 
+// The default hand poses when none is given, palm down (hand z along −up), at the highest
+// point where the positioning extractor finds visible free space, up to default_hand_height above
+// the object's top (under a shelf board, lower):
+// 1. beside the object by its half size and a palm, over the support: straight above it the
+//    free-space box could not grow down past the object to the surface the hand slides on
+//    first. Of eight directions around the object (toward the camera first), the first whose
+//    foot point the camera sees on the support;
+// 2. straight above the object: the free-space box grows down to the object's top, the way to
+//    cage an object taller than the open hand sliding on the support.
+// Poses that are not free are left out; if neither is, the first candidate of 1. is returned
+// (it has no positioning ECE, and the planner says so).
+std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
+                                                const ece::EceParams& params) {
+  const perception::SceneFeatures& features = *env.features;
+  const Eigen::Vector3d up = env.object_support
+                                 ? env.surfaces[static_cast<size_t>(*env.object_support)].normal_W
+                                 : Eigen::Vector3d::UnitZ();
+  const core::Obb& object = env.object_W;
+  const double top = (object.rotation().transpose() * up).cwiseAbs().dot(object.half_extents());
+  const double bottom = top;  // symmetric box: as far below its centre as above
+  Eigen::Vector3d toward_camera = env.X_WC.translation() - object.center();
+  toward_camera -= toward_camera.dot(up) * up;
+  toward_camera = toward_camera.norm() > 1e-6 ? toward_camera.normalized() : up.unitOrthogonal();
+  const double aside = object.half_extents().maxCoeff() + 2.0 * params.palm_half_size_m;
+  const Eigen::Isometry3d X_CW = env.X_WC.inverse();
+  auto seen_at = [&](const Eigen::Vector3d& p_W, int* index) {
+    const std::optional<Eigen::Vector2i> pixel = features.intrinsics.PixelOf(X_CW * p_W);
+    if (!pixel) return false;
+    *index = static_cast<int>(features.intrinsics.IndexOf(*pixel));
+    return true;
+  };
+  // Free: the positioning extractor grows a free-space box there (its rule for visible free
+  // space, one definition for both).
+  auto free = [&](const Eigen::Vector3d& p_W) {
+    return ece::PositioningStartsAt(env, p_W, params);
+  };
+  // The highest free pose above `base` (a point at the object's top height).
+  auto highest_free = [&](const Eigen::Vector3d& base) -> std::optional<Eigen::Isometry3d> {
+    for (double h = params.default_hand_height_m; h >= 0.06; h -= 0.02) {
+      if (!free(base + h * up)) continue;
+      Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+      X_WH.translation() = base + h * up;
+      X_WH.linear() =
+          Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -up).toRotationMatrix();
+      return X_WH;
+    }
+    return std::nullopt;
+  };
+  std::vector<Eigen::Isometry3d> poses;
+  for (int k = 0; k < 8 && env.object_support; ++k) {
+    const Eigen::Vector3d direction = Eigen::AngleAxisd(k * M_PI / 4, up) * toward_camera;
+    const Eigen::Vector3d foot = object.center() + aside * direction - bottom * up;
+    int i = 0;
+    if (!seen_at(foot, &i) ||
+        features.segment_of_pixel[static_cast<size_t>(i)] != *env.object_support) {
+      continue;
+    }
+    if (auto X_WH = highest_free(object.center() + aside * direction + top * up)) {
+      poses.push_back(*X_WH);
+      break;
+    }
+  }
+  if (auto X_WH = highest_free(object.center() + top * up)) poses.push_back(*X_WH);
+  if (poses.empty()) {
+    Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+    X_WH.translation() =
+        object.center() + aside * toward_camera + (top + params.default_hand_height_m) * up;
+    X_WH.linear() =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -up).toRotationMatrix();
+    poses.push_back(X_WH);
+  }
+  return poses;
+}
+
 }  // namespace
 
 PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& camera_path,
@@ -353,79 +427,31 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
       ece::MakeEnvironment(*features, inputs.X_WC, inputs.object, inputs.object_in_camera_frame,
                            params.eces.support_max_tilt_rad, params.eces.rectangle_cell_m);
   const ece::Environment& env = result.environment;
-  if (inputs.X_WH) {
-    result.X_WH = *inputs.X_WH;
-  } else {
-    // Above the object's support, palm down (hand z along −up), beside the object by its half
-    // size and a palm: straight above it, the free-space box could not grow down past the
-    // object to the surface the hand must touch first. Of eight directions around the object
-    // (toward the camera first), the first whose foot point the camera sees on the support.
-    const Eigen::Vector3d up = env.object_support
-                                   ? env.surfaces[static_cast<size_t>(*env.object_support)].normal_W
-                                   : Eigen::Vector3d::UnitZ();
-    const double top =
-        (env.object_W.rotation().transpose() * up).cwiseAbs().dot(env.object_W.half_extents());
-    const double bottom = top;  // symmetric box: as far below its centre as above
-    Eigen::Vector3d toward_camera = env.X_WC.translation() - env.object_W.center();
-    toward_camera -= toward_camera.dot(up) * up;
-    toward_camera = toward_camera.norm() > 1e-6 ? toward_camera.normalized() : up.unitOrthogonal();
-    const double aside =
-        env.object_W.half_extents().maxCoeff() + 2.0 * params.eces.palm_half_size_m;
-    const Eigen::Isometry3d X_CW = env.X_WC.inverse();
-    auto seen_at = [&](const Eigen::Vector3d& p_W, int* index) {
-      const std::optional<Eigen::Vector2i> pixel = inputs.depth.intrinsics.PixelOf(X_CW * p_W);
-      if (!pixel) return false;
-      *index = static_cast<int>(inputs.depth.intrinsics.IndexOf(*pixel));
-      return true;
-    };
-    // In front of the measured depth by 5 cm: in visible free space. The corners of the
-    // positioning extractor's first box (+- one free-space step) must be too, or it grows no
-    // ECE: close to the camera a point near the image border has corners outside the image.
-    auto free_point = [&](const Eigen::Vector3d& p_W) {
-      int i = 0;
-      if (!seen_at(p_W, &i)) return false;
-      const float z = features->points_C[static_cast<size_t>(i)].z();
-      return std::isfinite(z) && (X_CW * p_W).z() < z - 0.05;
-    };
-    auto free = [&](const Eigen::Vector3d& p_W) {
-      if (!free_point(p_W)) return false;
-      const double s = params.eces.free_space_step_m;
-      for (int corner = 0; corner < 8; ++corner) {
-        const Eigen::Vector3d offset(corner & 1 ? s : -s, corner & 2 ? s : -s, corner & 4 ? s : -s);
-        if (!free_point(p_W + offset)) return false;
-      }
-      return true;
-    };
-    Eigen::Vector3d chosen = toward_camera;
-    double height = params.eces.default_hand_height_m;
-    bool found = false;
-    for (int k = 0; k < 8 && env.object_support && !found; ++k) {
-      const Eigen::Vector3d direction = Eigen::AngleAxisd(k * M_PI / 4, up) * toward_camera;
-      const Eigen::Vector3d foot = env.object_W.center() + aside * direction - bottom * up;
-      int i = 0;
-      if (!seen_at(foot, &i) ||
-          features->segment_of_pixel[static_cast<size_t>(i)] != *env.object_support) {
-        continue;
-      }
-      // The highest free point up to the default height (under a shelf board, lower).
-      for (double h = params.eces.default_hand_height_m; h >= 0.06 && !found; h -= 0.02) {
-        if (free(env.object_W.center() + aside * direction + (top + h) * up)) {
-          chosen = direction;
-          height = h;
-          found = true;
-        }
-      }
-    }
-    result.X_WH.translation() = env.object_W.center() + aside * chosen + (top + height) * up;
-    result.X_WH.linear() =
-        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -up).toRotationMatrix();
-  }
-  result.eces = ece::ExtractEces(env, result.X_WH.translation(), params.eces);
-  result.timings_s["extractors"] = Seconds(t0);
-
   planning::PlannerOptions options;
   options.search = params.search;
-  result.planner = planning::PlanGrasps(result.eces, result.X_WH, options);
+  if (inputs.X_WH) {
+    result.X_WH = *inputs.X_WH;
+    result.eces = ece::ExtractEces(env, result.X_WH.translation(), params.eces);
+    result.timings_s["extractors"] = Seconds(t0);
+    result.planner = planning::PlanGrasps(result.eces, result.X_WH, options);
+  } else {
+    // No hand pose given: the first default pre-position (beside the object over its support,
+    // then straight above it) from which a plan exists, else the first.
+    bool first = true;
+    for (const Eigen::Isometry3d& X_WH : DefaultHandPoses(env, params.eces)) {
+      std::vector<ece::Ece> eces = ece::ExtractEces(env, X_WH.translation(), params.eces);
+      planning::PlannerResult planner = planning::PlanGrasps(eces, X_WH, options);
+      if (first || !planner.search.plans.empty()) {
+        result.X_WH = X_WH;
+        result.eces = std::move(eces);
+        result.planner = std::move(planner);
+      }
+      first = false;
+      if (!result.planner.search.plans.empty()) break;
+    }
+    result.timings_s["extractors"] =
+        Seconds(t0) - result.planner.graph_time_s - result.planner.search_time_s;
+  }
   result.timings_s["graph"] = result.planner.graph_time_s;
   result.timings_s["plans"] = result.planner.search_time_s;
   return result;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "ecgrasp/ece/extractors.h"
+
 namespace ecgrasp::ece {
 namespace {
 
@@ -30,6 +32,52 @@ TEST(EceTest, ContainsPoseNeedsPositionAndOrientation) {
   EXPECT_FALSE(e.is_goal());
   e.modes = {core::ContactMode::kCaged, core::ContactMode::kGrasped};
   EXPECT_TRUE(e.is_goal());
+}
+
+// Sliding on a table (normal +z at z = 0) with a 20 cm tall box standing on it, yawed 30°, and a
+// segment on the box's side: the table gives its {away} and {caged} slabs, the box's own segment
+// none, and the box's top one {away} slab whose palm positions run from the top (z = 0.2) to two
+// slab half thicknesses above it over the top face, palm facing down.
+TEST(EceTest, SlidingAddsTheObjectsTopAndSkipsItsOwnSegments) {
+  Environment env;
+  const Eigen::Matrix3d yaw =
+      Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  env.object_W = core::Obb({0.3, 0.1, 0.1}, yaw, {0.05, 0.03, 0.1});
+  Surface table;
+  table.normal_W = Eigen::Vector3d::UnitZ();
+  table.area_m2 = 1.0;
+  table.inscribed_rectangle_W = core::Obb({0, 0, 0}, Eigen::Matrix3d::Identity(), {0.5, 0.5, 0});
+  Surface side = table;
+  side.on_object = true;
+  side.normal_W = yaw.col(0);
+  side.inscribed_rectangle_W = core::Obb({0.35, 0.1, 0.1}, yaw, {0.03, 0.1, 0});
+  env.surfaces = {table, side};
+  env.object_support = 0;
+  const EceParams params;
+  const std::vector<Ece> eces = ExtractSliding(env, params);
+  ASSERT_EQ(eces.size(), 3u);
+  const Ece& top = eces.back();
+  EXPECT_EQ(top.modes, core::ContactModes({core::ContactMode::kAway}));
+  const double h = params.slab_half_thickness_m;
+  const Eigen::Vector3d top_center(0.3, 0.1, 0.2);
+  EXPECT_TRUE(top.obb.Contains(top_center + Eigen::Vector3d(0, 0, 0.001)));
+  EXPECT_TRUE(top.obb.Contains(top_center + Eigen::Vector3d(0, 0, 2 * h - 0.001)));
+  EXPECT_FALSE(top.obb.Contains(top_center - Eigen::Vector3d(0, 0, 0.01)));
+  EXPECT_FALSE(top.obb.Contains(top_center + Eigen::Vector3d(0, 0, 2 * h + 0.01)));
+  // Over the top face: 4.9 cm along the box's x, 2.9 cm along its y, not 5.1 / 3.1 cm.
+  const Eigen::Vector3d above = top_center + Eigen::Vector3d(0, 0, h);
+  EXPECT_TRUE(top.obb.Contains(above + 0.049 * yaw.col(0) + 0.029 * yaw.col(1)));
+  EXPECT_FALSE(top.obb.Contains(above + 0.051 * yaw.col(0)));
+  EXPECT_FALSE(top.obb.Contains(above + 0.031 * yaw.col(1)));
+  const Eigen::Quaterniond palm_down(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  EXPECT_TRUE(top.orientations.ContainsRotation(palm_down));
+  EXPECT_TRUE(top.orientations.ContainsRotation(palm_down * Eigen::Quaterniond(yaw)));
+  EXPECT_NEAR((top.wrench.force_N - params.contact_force_N * Eigen::Vector3d::UnitZ()).norm(), 0.0,
+              1e-12);
+  // The table's slabs: palm on the table ({away}) and on the 20 cm box ({caged}).
+  EXPECT_TRUE(eces[0].obb.Contains({0.2, -0.2, 0.001}));
+  EXPECT_TRUE(eces[1].obb.Contains({0.2, -0.2, 0.2 + 0.001}));
+  EXPECT_EQ(eces[1].modes, core::ContactModes({core::ContactMode::kCaged}));
 }
 
 }  // namespace

@@ -69,6 +69,33 @@ TEST(PlanFromDepthTest, TableOpenGivesASurfaceGraspAndNoWallOrEdgeGrasp) {
                                          EceKind::kSurfaceGrasp}));
 }
 
+// An object taller than the slab of the open hand sliding on the table (a 15 cm carton on
+// table_open): it is caged from free space by coming down on its top, and every plan goes
+// through the caging ECE, whose palm positions all lie above the object's top (from the
+// scene file: table top 0.72 m, carton top 0.87 m).
+TEST(PlanFromDepthTest, ATallObjectIsCagedFromAboveAndGraspedOnTheTable) {
+  scene::Scene s = scene::ReadSceneFile(kScenes + "table_open/scene.json");
+  s.object.extents_m = Eigen::Vector3d(0.07, 0.09, 0.15);
+  s.object.X_WO.translation().z() = 0.72 + 0.075;
+  const PlanResult r = PlanFromDepth(InputsOf(s));
+  ExpectWellFormed(r);
+  EXPECT_EQ(PlanKinds(r), std::set<EceKind>{EceKind::kSurfaceGrasp});
+  const auto& g = r.planner.graph;
+  for (const planning::Plan& plan : r.planner.search.plans) {
+    bool caged = false;
+    for (int id : plan.ece_ids) {
+      const ece::Ece& e = g.ece(*g.VertexOfId(id));
+      if (e.kind != EceKind::kCaging) continue;
+      caged = true;
+      for (const Eigen::Vector3d& corner : e.obb.Corners()) {
+        EXPECT_GT(corner.z(), 0.87 - 0.011) << "palm below the carton's top";
+      }
+    }
+    EXPECT_TRUE(caged);
+  }
+  EXPECT_FALSE(r.planner.search.plans.empty());
+}
+
 // table_wall: a wall-grasp plan; its obb lies along the true concave edge (x = the wall's
 // front face, z = the table top, from the scene file).
 TEST(PlanFromDepthTest, TableWallGivesAWallGraspAlongTheTrueEdge) {

@@ -2,7 +2,8 @@
 // the folder is absent): every frame runs through ecgrasp-plan's pipeline without an error,
 // and the gravity estimated from the support under the object agrees with the plane the team
 // annotated in support.json (an independent fit) within 5°; the default hand pose starts a
-// plan search from a positioning ECE on all but the densest frame.
+// plan search from a positioning ECE on every frame, and at least five of the seven frames
+// (objects 3 to 17 cm tall) get a plan.
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -22,6 +23,7 @@ TEST(RealScenesTest, EveryFrameIsProcessedAndGravityMatchesTheAnnotatedSupport) 
   if (!fs::exists(kRealScenes)) GTEST_SKIP() << kRealScenes << " is absent";
   int frames = 0;
   int with_start = 0;
+  int with_plans = 0;
   for (const auto& source : fs::directory_iterator(kRealScenes)) {
     if (!source.is_directory()) continue;
     for (const auto& frame : fs::directory_iterator(source.path())) {
@@ -33,6 +35,7 @@ TEST(RealScenesTest, EveryFrameIsProcessedAndGravityMatchesTheAnnotatedSupport) 
       PlanResult result;
       ASSERT_NO_THROW(result = PlanFromDepth(inputs));
       ++frames;
+      with_plans += !result.planner.search.plans.empty();
       EXPECT_FALSE(result.features->segments.empty());
       // The default hand pose lies in a positioning ECE: visible free space, all of its first
       // free-space box in the image (this failed on frames where the hand came close to the
@@ -53,8 +56,9 @@ TEST(RealScenesTest, EveryFrameIsProcessedAndGravityMatchesTheAnnotatedSupport) 
     }
   }
   EXPECT_EQ(frames, 7);
-  // sr300_suction_test_image (dense clutter in a tote) has no free direction around the object.
-  EXPECT_GE(with_start, 6);
+  EXPECT_EQ(with_start, 7);
+  // Without plans: the 25 cm milk carton and the soap box in a dense tote (see the README).
+  EXPECT_GE(with_plans, 5);
 }
 
 }  // namespace

@@ -17,12 +17,17 @@ namespace ecgrasp::ece {
 /// until it touches a depth measurement; R = all, w = 0, C = {away}.
 std::vector<Ece> ExtractPositioning(const Environment& env, const Eigen::Vector3d& p_WH,
                                     const EceParams& params);
+/// Whether ExtractPositioning finds visible free space at p_WH (its first box, one growth step
+/// around p_WH, is free), without growing the box.
+bool PositioningStartsAt(const Environment& env, const Eigen::Vector3d& p_WH,
+                         const EceParams& params);
 /// Object-constrained caging: the box pre-grasp above the object's top; R = approaches from
 /// above closing across the object's shorter side; w = 0, C = {away, caged}.
 std::vector<Ece> ExtractCaging(const Environment& env, const EceParams& params);
 /// Surface-constrained sliding: per planar segment, the maximum inscribed rectangle offset by
 /// the palm ({away}) or by the object ({caged}); R = palm facing the surface, any yaw; w = the
-/// surface's push into the palm.
+/// surface's push into the palm. Plus the object's top face from its box, {away} only: the palm
+/// comes down on it from free space before caging an object too tall to cage from the support.
 std::vector<Ece> ExtractSliding(const Environment& env, const EceParams& params);
 /// Surface-constrained grasp: the object box on its flat support; R = normal to the support;
 /// w = push into the palm; C = {caged, grasped}.
