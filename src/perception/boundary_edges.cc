@@ -161,13 +161,20 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
     fit_lines(A, convex_votes[a],
               [&](const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, int votes_on_line) {
                 if ((p1 - p0).norm() < params.min_edge_length_m) return;
-                // A crease with another segment already covers this stretch: keep that one.
+                // A crease with another segment already covers this stretch (parallel within
+                // 10°, the middle within 3 cm of the crease segment): keep that one.
+                const Eigen::Vector3d direction = (p1 - p0).normalized();
                 for (const SceneEdge& e : features.edges) {
                   if (e.segment_a != static_cast<int>(a) && e.segment_b != static_cast<int>(a))
                     continue;
-                  const Eigen::Vector3d d = (e.p1_C - e.p0_C).normalized();
+                  const double length = (e.p1_C - e.p0_C).norm();
+                  const Eigen::Vector3d d = (e.p1_C - e.p0_C) / length;
                   const Eigen::Vector3d mid = 0.5 * (p0 + p1) - e.p0_C;
-                  if ((mid - mid.dot(d) * d).norm() < 0.03) return;
+                  const double along = mid.dot(d);
+                  if (std::abs(direction.dot(d)) > std::cos(10.0 * M_PI / 180.0) &&
+                      (mid - along * d).norm() < 0.03 && along > -0.03 && along < length + 0.03) {
+                    return;
+                  }
                 }
                 SceneEdge edge;
                 edge.segment_a = static_cast<int>(a);

@@ -52,6 +52,43 @@ void ExpectWellFormed(const PlanResult& r) {
   }
 }
 
+// banana (the paper's Fig. 7): plans end in all three grasp kinds, from a start in free space;
+// an edge-grasp plan's obb straddles the table's true front edge (from the scene file) and a
+// wall-grasp plan's lies along the amplifier's side.
+TEST(PlanFromDepthTest, BananaGivesSurfaceEdgeAndWallGrasps) {
+  const scene::Scene s = scene::ReadSceneFile(kScenes + "banana/scene.json");
+  const PlanResult r = PlanFromDepth(InputsOf(s));
+  ExpectWellFormed(r);
+  EXPECT_EQ(r.planner.graph.ece(*r.planner.start_vertex).kind, EceKind::kPositioning);
+  EXPECT_EQ(PlanKinds(r),
+            (std::set<EceKind>{EceKind::kSurfaceGrasp, EceKind::kEdgeGrasp, EceKind::kWallGrasp}));
+  double front_x = 0, top_z = 0;
+  core::Obb amplifier;
+  for (const scene::Primitive& p : s.primitives) {
+    if (p.name == "table") {
+      front_x = p.X_WP.translation().x() - 0.5 * p.extents_m.x();
+      top_z = p.X_WP.translation().z() + 0.5 * p.extents_m.z();
+    }
+    if (p.name == "amplifier") {
+      amplifier = core::Obb(p.X_WP.translation(), p.X_WP.linear(), 0.5 * p.extents_m);
+    }
+  }
+  const auto& g = r.planner.graph;
+  bool on_front_edge = false, at_amplifier = false;
+  for (const planning::Plan& plan : r.planner.search.plans) {
+    const core::Obb& obb = g.ece(*g.VertexOfId(plan.ece_ids.back())).obb;
+    if (plan.grasp_kind == EceKind::kEdgeGrasp) {
+      on_front_edge =
+          on_front_edge || obb.Contains(Eigen::Vector3d(front_x, obb.center().y(), top_z), 0.02);
+    }
+    if (plan.grasp_kind == EceKind::kWallGrasp) {
+      at_amplifier = at_amplifier || obb.Overlaps(amplifier);
+    }
+  }
+  EXPECT_TRUE(on_front_edge);
+  EXPECT_TRUE(at_amplifier);
+}
+
 TEST(PlanFromDepthTest, TableOpenGivesASurfaceGraspAndNoWallOrEdgeGrasp) {
   const PlanResult r =
       PlanFromDepth(InputsOf(scene::ReadSceneFile(kScenes + "table_open/scene.json")));
