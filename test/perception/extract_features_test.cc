@@ -62,15 +62,25 @@ bool Matches(const SceneEdge& e, const Eigen::Isometry3d& X_WC, const scene::Gro
 
 // The creases perception is expected to find: both faces seen, at least 10 cm of the crease
 // visible, and each face at least two normal windows (PerceptionParams::normal_smoothing_px,
-// scaled to the image) wide across the crease in the image, estimated as its visible pixels
-// over the crease's projected length. Narrower faces (the 2 cm front of a shelf board is ~5 px
-// tall at QVGA from 1.2 m) are below what the normal window can resolve.
+// scaled to the image) wide across the crease in the image, estimated as its pixels with a
+// measured depth over the crease's projected length. Narrower faces (the 2 cm front of a shelf
+// board is ~5 px tall at QVGA from 1.2 m) are below what the normal window can resolve, and
+// faces the sensor model does not measure (grazing incidence, projector shadows: one face of
+// generated:1 has 2966 visible pixels and not one with a depth) no depth-based method can see.
+// With measured_only false a face's visible pixels count, measured or not (the criterion until
+// the precision/recall test below was enabled; it reports the recall under both).
 std::vector<scene::GroundTruthEdge> Detectable(const scene::GroundTruth& truth,
-                                               const scene::RenderedFrame& frame) {
+                                               const scene::RenderedFrame& frame,
+                                               bool measured_only = true) {
   const double min_width_px =
       2.0 * PerceptionParams().normal_smoothing_px_vga * frame.width() / 640.0;
   std::map<int, int> face_pixels;
-  for (const scene::GroundTruthFace& f : truth.faces) face_pixels[f.face] = f.visible_pixels;
+  if (measured_only) {
+    for (size_t i = 0; i < frame.faces.size(); ++i)
+      face_pixels[frame.faces[i]] += frame.depth[i] != 0;
+  } else {
+    for (const scene::GroundTruthFace& f : truth.faces) face_pixels[f.face] = f.visible_pixels;
+  }
   const Eigen::Isometry3d X_CW = frame.X_WC.inverse();
   std::vector<scene::GroundTruthEdge> edges;
   for (const scene::GroundTruthEdge& g : truth.edges) {
@@ -125,6 +135,7 @@ TEST(ExtractFeaturesTest, Wall120IsConcaveAt120Degrees) {
 // the test is disabled. Run it with --gtest_also_run_disabled_tests.
 TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
   int true_positive_detections = 0, detections = 0, recalled = 0, detectable = 0;
+  int recalled_if_visible = 0, detectable_if_visible = 0;
   std::vector<std::string> names = {"banana",   "table_open", "table_wall",
                                     "wall_120", "table_edge", "shelf"};
   const std::vector<scene::Scene> generated = scene::GenerateClutterScenes(30, 1);
@@ -140,6 +151,13 @@ TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
       c = RenderAndPerceive(name);
     }
     const std::vector<scene::GroundTruthEdge> truth = Detectable(c.truth, c.frame);
+    for (const scene::GroundTruthEdge& g : Detectable(c.truth, c.frame, false)) {
+      ++detectable_if_visible;
+      bool found = false;
+      for (const SceneEdge& e : c.features.edges)
+        found = found || Matches(e, c.scene.camera.X_WC, g);
+      recalled_if_visible += found;
+    }
     for (const SceneEdge& e : c.features.edges) {
       ++detections;
       bool matched = false;
@@ -187,6 +205,10 @@ TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
   const double recall = detectable ? static_cast<double>(recalled) / detectable : 0;
   std::printf("edges: precision %.3f (%d/%d), recall %.3f (%d/%d)\n", precision,
               true_positive_detections, detections, recall, recalled, detectable);
+  std::printf(
+      "recall counting unmeasured face pixels too: %.3f (%d/%d)\n",
+      detectable_if_visible ? static_cast<double>(recalled_if_visible) / detectable_if_visible : 0,
+      recalled_if_visible, detectable_if_visible);
   EXPECT_GE(precision, 0.9);
   EXPECT_GE(recall, 0.9);
 }
