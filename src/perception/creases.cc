@@ -17,33 +17,28 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
   const core::CameraIntrinsics& k = features.intrinsics;
   const int width = k.width;
   const int height = k.height;
-  // From the label image: Pixel pairs of two segments at most `band` apart along a
-  // row or a column vote for an edge when each point lies near the other's plane and nothing
-  // between them is missing data or the far side of a depth jump.
+  // From the label image: pixel pairs of two segments at most `band` apart along a row or a
+  // column vote for a crease when the depths between them are those of the two planes meeting
+  // on the way: the planes' intersection line projects between the pair, and every measured
+  // pixel before it lies on the first plane and every one after it on the second. A depth jump
+  // fails that test wherever it is (the intersection line then lies beyond the pair, or the
+  // pixels across the jump lie on neither plane), so missing data and occluded labels in
+  // between need not block the vote: at a concave crease they are often a projector shadow or
+  // a grazing-angle band of the crease itself.
   const int band = Scaled(params.crease_band_px_vga, width);
   const int min_crease_votes = ScaledVotes(params.min_crease_px_vga, width);
   const int min_votes = ScaledVotes(params.min_boundary_px_vga, width);
   struct Votes {
     int count = 0;
-    int shadow = 0;
-    int jump = 0;
-    Eigen::Vector3d sum_a = Eigen::Vector3d::Zero();
-    Eigen::Vector3d sum_b = Eigen::Vector3d::Zero();
-    std::vector<Eigen::Vector3d> midpoints;
+    int shadow = 0;  // failed across missing data
+    int jump = 0;    // failed on measured depths
+    // Per EdgeKind (convex, concave): the points where the crossing pairs meet the crease.
+    std::vector<Eigen::Vector3d> crease_points[2];
   };
   std::map<std::pair<int, int>, Votes> votes;
-  auto blocked = [&](size_t from, size_t step, int count) {
-    for (int m = 1; m < count; ++m) {
-      const size_t j = from + step * static_cast<size_t>(m);
-      const auto e = static_cast<PixelEdge>(features.pixel_edges[j]);
-      if (std::isnan(features.points_C[j].z()) || e == PixelEdge::kOccluded ||
-          e == PixelEdge::kNanBoundary) {
-        return true;
-      }
-    }
-    return false;
-  };
-  auto vote = [&](size_t i, size_t step, int max_steps) {
+  auto vote = [&](int u, int v, int du, int dv, int max_steps) {
+    const size_t i = static_cast<size_t>(v) * width + u;
+    const auto step = static_cast<size_t>(dv * width + du);
     const int a = features.segment_of_pixel[i];
     if (a < 0) return;
     for (int m = 1; m <= max_steps; ++m) {
@@ -53,32 +48,53 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
       if (b < 0) continue;
       const PlanarSegment& A = features.segments[static_cast<size_t>(a)];
       const PlanarSegment& B = features.segments[static_cast<size_t>(b)];
-      const Eigen::Vector3d p = features.points_C[i].cast<double>();
-      const Eigen::Vector3d q = features.points_C[j].cast<double>();
       const auto key = std::minmax(a, b);
-      Votes& v = votes[{key.first, key.second}];
-      if (blocked(i, step, m)) {
-        ++v.shadow;
+      Votes& pair = votes[{key.first, key.second}];
+      // The ray through the pixel l steps on from i, and a plane's inverse depth along it, which
+      // is linear in l: the planes meet on the ray where their inverse depths agree.
+      auto ray = [&](double l) {
+        return Eigen::Vector3d((u + l * du - k.cx) / k.fx, (v + l * dv - k.cy) / k.fy, 1.0);
+      };
+      auto inverse_depth = [&](const PlanarSegment& S, double l) {
+        return -S.normal_C.dot(ray(l)) / S.offset_m;
+      };
+      const double h0 = inverse_depth(A, 0) - inverse_depth(B, 0);
+      const double hm = inverse_depth(A, m) - inverse_depth(B, m);
+      const double crossing = h0 != hm ? m * h0 / (h0 - hm) : -2.0;
+      bool missing = false;
+      auto fail = [&] { ++(missing ? pair.shadow : pair.jump); };
+      if (crossing < -1.0 || crossing > m + 1.0) {  // within a pixel of the pair
+        fail();
         return;
       }
-      const double tolerance = params.crease_plane_distance_m * std::max(1.0, p.z());
-      if (std::abs(B.normal_C.dot(p) + B.offset_m) > tolerance ||
-          std::abs(A.normal_C.dot(q) + A.offset_m) > tolerance) {
-        ++v.jump;
-        return;
+      auto on = [&](const PlanarSegment& S, double z, int l) {
+        const double tolerance = params.crease_depth_tolerance_at_1m_m * std::max(1.0, z * z);
+        return std::abs(z * inverse_depth(S, l) - 1.0) * z <= tolerance;
+      };
+      // Missing pixels are skipped; one within a pixel of the crossing may lie on either plane.
+      for (int l = 1; l < m; ++l) {
+        const double z = features.points_C[i + step * static_cast<size_t>(l)].z();
+        if (std::isnan(z)) {
+          missing = true;
+          continue;
+        }
+        if (!(l <= crossing + 1.0 && on(A, z, l)) && !(l >= crossing - 1.0 && on(B, z, l))) {
+          fail();
+          return;
+        }
       }
-      ++v.count;
-      (a == key.first ? v.sum_a : v.sum_b) += p;
-      (a == key.first ? v.sum_b : v.sum_a) += q;
-      v.midpoints.push_back(0.5 * (p + q));
+      ++pair.count;
+      // Concave when each plane is the nearer one on its own side of the crossing.
+      const EdgeKind kind = h0 > hm ? EdgeKind::kConcave : EdgeKind::kConvex;
+      const double l = std::clamp(crossing, 0.0, static_cast<double>(m));
+      pair.crease_points[static_cast<int>(kind)].push_back(ray(l) / inverse_depth(A, l));
       return;
     }
   };
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {
-      const size_t i = static_cast<size_t>(v) * width + u;
-      vote(i, 1, std::min(band, width - 1 - u));
-      vote(i, static_cast<size_t>(width), std::min(band, height - 1 - v));
+      vote(u, v, 1, 0, std::min(band, width - 1 - u));
+      vote(u, v, 0, 1, std::min(band, height - 1 - v));
     }
   }
   for (auto& [key, v] : votes) {
@@ -101,7 +117,7 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
       }
       continue;
     }
-    // The planes' intersection line, clipped to the voting midpoints (2 % trimmed).
+    // The planes' intersection line, clipped to the crease points of each kind (2 % trimmed).
     const Eigen::Vector3d d = cross.normalized();
     Eigen::Matrix3d N;
     N.row(0) = A.normal_C;
@@ -109,25 +125,28 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
     N.row(2) = d;
     const Eigen::Vector3d origin =
         N.partialPivLu().solve(Eigen::Vector3d(-A.offset_m, -B.offset_m, d.dot(A.centroid_C)));
-    std::vector<double> s;
-    s.reserve(v.midpoints.size());
-    for (const Eigen::Vector3d& m : v.midpoints) s.push_back((m - origin).dot(d));
-    std::sort(s.begin(), s.end());
-    const double max_gap = params.max_edge_gap_px_vga * (width / 640.0) * origin.z() / k.fx;
-    for (const auto& [s0, s1] : Runs(s, std::max(max_gap, 0.02), min_crease_votes / 2)) {
-      if (s1 - s0 < params.min_edge_length_m) continue;
-      SceneEdge edge;
-      edge.segment_a = key.first;
-      edge.segment_b = key.second;
-      const Eigen::Vector3d c_a = v.sum_a / v.count;
-      const Eigen::Vector3d c_b = v.sum_b / v.count;
-      // Across the crease: convex iff b's side lies behind a's surface.
-      edge.kind = (c_b - c_a).dot(A.normal_C) < 0.0 ? EdgeKind::kConvex : EdgeKind::kConcave;
-      edge.dihedral_rad = M_PI - std::acos(std::clamp(A.normal_C.dot(B.normal_C), -1.0, 1.0));
-      edge.p0_C = origin + s0 * d;
-      edge.p1_C = origin + s1 * d;
-      edge.support_pixels = v.count;
-      features.edges.push_back(edge);
+    for (const EdgeKind kind : {EdgeKind::kConvex, EdgeKind::kConcave}) {
+      const std::vector<Eigen::Vector3d>& points = v.crease_points[static_cast<int>(kind)];
+      if (static_cast<int>(points.size()) < min_crease_votes) continue;
+      std::vector<double> s;
+      s.reserve(points.size());
+      for (const Eigen::Vector3d& p : points) s.push_back((p - origin).dot(d));
+      std::sort(s.begin(), s.end());
+      const double max_gap = params.max_edge_gap_px_vga * (width / 640.0) * origin.z() / k.fx;
+      for (const auto& [s0, s1] : Runs(s, std::max(max_gap, 0.02), min_crease_votes / 2)) {
+        const Eigen::Vector3d p0 = origin + s0 * d;
+        const Eigen::Vector3d p1 = origin + s1 * d;
+        if ((p1 - p0).norm() < params.min_edge_length_m) continue;
+        SceneEdge edge;
+        edge.segment_a = key.first;
+        edge.segment_b = key.second;
+        edge.kind = kind;
+        edge.dihedral_rad = M_PI - std::acos(std::clamp(A.normal_C.dot(B.normal_C), -1.0, 1.0));
+        edge.p0_C = p0;
+        edge.p1_C = p1;
+        edge.support_pixels = static_cast<int>(points.size());
+        features.edges.push_back(edge);
+      }
     }
   }
 }

@@ -35,11 +35,13 @@ struct PerceptionParams {
   double max_seed_plane_distance_at_1m_m = 0.03;
   double max_plane_rms_at_1m_m = 0.012;
   /// Creases between two segments: pixels of both within this image distance of each other
-  /// [px at VGA], each within crease_plane_distance of the other's plane [m], and at least
-  /// min_crease_px such pairs along at least min_edge_length. A 10 cm crease 2 m away is about
-  /// 14 px long at QVGA: a higher vote count misses the short creases of cluttered scenes.
+  /// [px at VGA] whose planes meet between them, every measured pixel in between within
+  /// crease_depth_tolerance of the depth of the plane on its side [m at 1 m, scaled with depth
+  /// squared, as sensor noise is], and at least min_crease_px such pairs along at least
+  /// min_edge_length. A 10 cm crease 2 m away is about 14 px long at QVGA: a higher vote count
+  /// misses the short creases of cluttered scenes.
   int crease_band_px_vga = 32;
-  double crease_plane_distance_m = 0.02;
+  double crease_depth_tolerance_at_1m_m = 0.008;
   int min_crease_px_vga = 16;
   /// Votes a one-segment boundary edge needs, and a rejected (shadow or depth-jump) crease
   /// candidate to be reported [px at VGA].
