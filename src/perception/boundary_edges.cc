@@ -159,7 +159,10 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
   for (size_t a = 0; a < features.segments.size(); ++a) {
     const PlanarSegment& A = features.segments[a];
     fit_lines(A, convex_votes[a],
-              [&](const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, int votes_on_line) {
+              [&](const Eigen::Vector3d& end0, const Eigen::Vector3d& end1, int votes_on_line) {
+                Eigen::Vector3d p0 = end0;
+                Eigen::Vector3d p1 = end1;
+                TrimOccludedEnds(features, 3.0, &p0, &p1);
                 if ((p1 - p0).norm() < params.min_edge_length_m) return;
                 // A crease with another segment already covers this stretch: keep that one.
                 for (const SceneEdge& e : features.edges) {

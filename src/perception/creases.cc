@@ -134,8 +134,9 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
       std::sort(s.begin(), s.end());
       const double max_gap = params.max_edge_gap_px_vga * (width / 640.0) * origin.z() / k.fx;
       for (const auto& [s0, s1] : Runs(s, std::max(max_gap, 0.02), min_crease_votes / 2)) {
-        const Eigen::Vector3d p0 = origin + s0 * d;
-        const Eigen::Vector3d p1 = origin + s1 * d;
+        Eigen::Vector3d p0 = origin + s0 * d;
+        Eigen::Vector3d p1 = origin + s1 * d;
+        TrimOccludedEnds(features, 3.0, &p0, &p1);  // a crease passing behind an occluder
         if ((p1 - p0).norm() < params.min_edge_length_m) continue;
         SceneEdge edge;
         edge.segment_a = key.first;

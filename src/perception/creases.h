@@ -10,9 +10,10 @@ namespace ecgrasp::perception::internal {
 /// when the planes' intersection line projects between them and every measured pixel between
 /// them has the depth of the plane on its side of it (missing pixels are skipped: a depth jump
 /// fails the test on the pixels around it); the edge is the planes' intersection line clipped
-/// to the votes, convex or concave as the votes find it (one edge of each kind if both occur).
-/// Candidates voted down across missing data or on measured depths go to rejected_edges
-/// (kShadow, kDepthDiscontinuity). Reads segment_of_pixel, segments and points_C of *features.
+/// to the votes, convex or concave as the votes find it (one edge of each kind if both occur),
+/// its ends pulled back off the far side of a depth jump. Candidates voted down across missing
+/// data or on measured depths go to rejected_edges (kShadow, kDepthDiscontinuity). Reads
+/// segment_of_pixel, pixel_edges, segments and points_C of *features.
 void AddCreases(const PerceptionParams& params, SceneFeatures* features);
 
 }  // namespace ecgrasp::perception::internal

@@ -4,8 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Core>
+
+#include "ecgrasp/perception/scene_features.h"
 
 namespace ecgrasp::perception::internal {
 
@@ -36,6 +41,50 @@ inline std::vector<std::pair<double, double>> Runs(const std::vector<double>& so
     start = k;
   }
   return runs;
+}
+
+// Whether the pixel where x projects, or one of its 8 neighbours, is labelled the far side of a
+// depth jump at about x's depth.
+inline bool BesideOccluded(const SceneFeatures& features, const Eigen::Vector3d& x) {
+  const core::CameraIntrinsics& k = features.intrinsics;
+  const std::optional<Eigen::Vector2d> uv = k.Project(x);
+  if (!uv) return false;
+  const auto u0 = static_cast<int>(std::lround((*uv)[0]));
+  const auto v0 = static_cast<int>(std::lround((*uv)[1]));
+  for (int v = v0 - 1; v <= v0 + 1; ++v) {
+    for (int u = u0 - 1; u <= u0 + 1; ++u) {
+      if (u < 0 || v < 0 || u >= k.width || v >= k.height) continue;
+      const size_t i = static_cast<size_t>(v) * k.width + u;
+      if (static_cast<PixelEdge>(features.pixel_edges[i]) == PixelEdge::kOccluded &&
+          std::abs(features.points_C[i].z() - x.z()) < 0.05 * x.z()) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// Pulls the ends of the edge p0–p1 in, half a pixel at a time and at most max_px pixels each,
+// while they lie beside the far side of a depth jump (an edge running behind an occluder).
+inline void TrimOccludedEnds(const SceneFeatures& features, double max_px, Eigen::Vector3d* p0,
+                             Eigen::Vector3d* p1) {
+  const double length = (*p1 - *p0).norm();
+  if (length <= 0.0) return;
+  const Eigen::Vector3d d = (*p1 - *p0) / length;
+  double s0 = 0.0;
+  double s1 = length;
+  const int steps = static_cast<int>(2.0 * max_px);
+  const double half_pixel0 = 0.5 * p0->z() / features.intrinsics.fx;
+  const double half_pixel1 = 0.5 * p1->z() / features.intrinsics.fx;
+  for (int t = 0; t < steps && s0 < s1 && BesideOccluded(features, *p0 + s0 * d); ++t) {
+    s0 += half_pixel0;
+  }
+  for (int t = 0; t < steps && s1 > s0 && BesideOccluded(features, *p0 + s1 * d); ++t) {
+    s1 -= half_pixel1;
+  }
+  const Eigen::Vector3d start = *p0;
+  *p0 = start + s0 * d;
+  *p1 = start + std::max(s0, s1) * d;
 }
 
 }  // namespace ecgrasp::perception::internal
