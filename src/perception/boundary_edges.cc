@@ -47,6 +47,7 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
         // The segment stops up to a normal window short of the real edge (normals blur
         // there): the edge is at the last pixel beyond it still on the segment's plane.
         Eigen::Vector3d last_on_plane = p;
+        Eigen::Vector3d previous = p;
         for (int m = 1; m <= band && verdict == 0; ++m) {
           const int uu = u + m * steps_u[dir];
           const int vv = v + m * steps_v[dir];
@@ -62,11 +63,14 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
             break;
           }
           const Eigen::Vector3d q = features.points_C[j].cast<double>();
-          if (q.z() > p.z() * (1.0 + jump)) {
+          // Jumps between neighbours, not from p: a surface seen obliquely recedes by more than
+          // the jump factor over a few pixels without ending.
+          if (q.z() > previous.z() * (1.0 + jump)) {
             verdict = 1;  // near side of a jump: the surface ends here
             break;
           }
-          if (q.z() < p.z() * (1.0 - jump)) break;  // something in front occludes a
+          if (q.z() < previous.z() * (1.0 - jump)) break;  // something in front occludes a
+          previous = q;
           const double behind = -(A.normal_C.dot(q) + A.offset_m);
           const double limit = params.boundary_behind_plane_at_1m_m * std::max(1.0, p.z() * p.z());
           if (behind > limit) {
