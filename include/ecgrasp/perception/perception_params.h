@@ -25,8 +25,9 @@ struct PerceptionParams {
   double smoothness_deg = 12.0;
   double curvature_threshold = 0.15;
   /// Smallest planar segment [px at VGA] and the largest RMS distance of its pixels from its
-  /// fitted plane [m] at 1 m depth (scaled with depth squared, as sensor noise is).
-  int min_segment_px_vga = 600;
+  /// fitted plane [m] at 1 m depth (scaled with depth squared, as sensor noise is). Small enough
+  /// for the part of a 10 cm box face seen between occluders in clutter (600 dropped some).
+  int min_segment_px_vga = 300;
   /// Segments narrower than this in their thinnest in-plane direction (2σ of their pixels,
   /// expressed in pixels at their depth) are the blurred band of a crease, not a surface.
   double min_segment_width_px_vga = 12.0;
