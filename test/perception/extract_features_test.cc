@@ -127,15 +127,24 @@ TEST(ExtractFeaturesTest, Wall120IsConcaveAt120Degrees) {
   EXPECT_TRUE(found);
 }
 
-// Edge precision and recall over the canonical and 30 generated scenes, against the renderer's
-// ground truth, and no detected edge on the occluded side of a depth jump (a shadow edge). This
-// is the perception issue's acceptance criterion (>= 0.9 each); it is NOT met yet (measured:
-// precision 0.85, recall 0.70; canonical scenes alone 0.94 and 0.82; one crease and one
-// boundary edge of the generated scenes touch occluded pixels, neither gives an edge grasp), so
-// the test is disabled. Run it with --gtest_also_run_disabled_tests.
-TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
-  int true_positive_detections = 0, detections = 0, recalled = 0, detectable = 0;
-  int recalled_if_visible = 0, detectable_if_visible = 0;
+// Detected edges against the renderer's ground truth over the canonical and 30 generated
+// scenes: precision counts the detections that match any true crease, recall the detectable
+// creases some detection matches. Every detected edge is also checked (EXPECT) not to lie on the
+// occluded side of a depth jump (a shadow edge).
+struct EdgeScores {
+  int true_positive_detections = 0;
+  int detections = 0;
+  int recalled = 0;
+  int detectable = 0;
+  int recalled_if_visible = 0;  // under Detectable(..., measured_only = false)
+  int detectable_if_visible = 0;
+  double precision() const {
+    return detections ? static_cast<double>(true_positive_detections) / detections : 0;
+  }
+  double recall() const { return detectable ? static_cast<double>(recalled) / detectable : 0; }
+};
+
+void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
   std::vector<std::string> names = {"banana",   "table_open", "table_wall",
                                     "wall_120", "table_edge", "shelf"};
   const std::vector<scene::Scene> generated = scene::GenerateClutterScenes(30, 1);
@@ -152,19 +161,19 @@ TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
     }
     const std::vector<scene::GroundTruthEdge> truth = Detectable(c.truth, c.frame);
     for (const scene::GroundTruthEdge& g : Detectable(c.truth, c.frame, false)) {
-      ++detectable_if_visible;
+      ++out->detectable_if_visible;
       bool found = false;
       for (const SceneEdge& e : c.features.edges)
         found = found || Matches(e, c.scene.camera.X_WC, g);
-      recalled_if_visible += found;
+      out->recalled_if_visible += found;
     }
     for (const SceneEdge& e : c.features.edges) {
-      ++detections;
+      ++out->detections;
       bool matched = false;
       for (const scene::GroundTruthEdge& g : c.truth.edges) {
         matched = matched || Matches(e, c.scene.camera.X_WC, g);
       }
-      true_positive_detections += matched;
+      out->true_positive_detections += matched;
       if (!matched) {
         std::printf("%s: unmatched %s edge, %.0f deg, %d votes\n", name.c_str(),
                     e.kind == EdgeKind::kConvex ? "convex" : "concave", e.dihedral_rad * 180 / M_PI,
@@ -188,11 +197,11 @@ TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
       }
     }
     for (const scene::GroundTruthEdge& g : truth) {
-      ++detectable;
+      ++out->detectable;
       bool found = false;
       for (const SceneEdge& e : c.features.edges)
         found = found || Matches(e, c.scene.camera.X_WC, g);
-      recalled += found;
+      out->recalled += found;
       if (!found) {
         std::printf("%s: missed %s edge %.0f deg, %.2f m visible\n", name.c_str(),
                     g.type == EdgeType::kConvex ? "convex" : "concave", g.dihedral_rad * 180 / M_PI,
@@ -200,17 +209,34 @@ TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
       }
     }
   }
-  const double precision =
-      detections ? static_cast<double>(true_positive_detections) / detections : 0;
-  const double recall = detectable ? static_cast<double>(recalled) / detectable : 0;
-  std::printf("edges: precision %.3f (%d/%d), recall %.3f (%d/%d)\n", precision,
-              true_positive_detections, detections, recall, recalled, detectable);
-  std::printf(
-      "recall counting unmeasured face pixels too: %.3f (%d/%d)\n",
-      detectable_if_visible ? static_cast<double>(recalled_if_visible) / detectable_if_visible : 0,
-      recalled_if_visible, detectable_if_visible);
-  EXPECT_GE(precision, 0.9);
-  EXPECT_GE(recall, 0.9);
+  std::printf("edges: precision %.3f (%d/%d), recall %.3f (%d/%d)\n", out->precision(),
+              out->true_positive_detections, out->detections, out->recall(), out->recalled,
+              out->detectable);
+  std::printf("recall counting unmeasured face pixels too: %.3f (%d/%d)\n",
+              out->detectable_if_visible
+                  ? static_cast<double>(out->recalled_if_visible) / out->detectable_if_visible
+                  : 0,
+              out->recalled_if_visible, out->detectable_if_visible);
+}
+
+// No shadow edges, and edge precision >= 0.9 (measured: 0.915).
+TEST(ExtractFeaturesTest, EdgePrecisionAndNoShadowEdges) {
+  EdgeScores scores;
+  ScoreEdgesAndCheckNoShadowEdges(&scores);
+  EXPECT_GE(scores.precision(), 0.9);
+}
+
+// The perception issue's acceptance criterion: edge precision and recall >= 0.9 each, and no
+// shadow edges. Recall is NOT met yet (measured: precision 0.915, recall 0.803 of 132
+// detectable creases, 0.755 of 147 counting unmeasured face pixels too; 24 of the 26 missed
+// creases have a face whose measured pixels cover less than half of a band two normal windows
+// wide beside the visible crease, 12 a face next to no segment), so the test is disabled.
+// Run it with --gtest_also_run_disabled_tests.
+TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
+  EdgeScores scores;
+  ScoreEdgesAndCheckNoShadowEdges(&scores);
+  EXPECT_GE(scores.precision(), 0.9);
+  EXPECT_GE(scores.recall(), 0.9);
 }
 
 // The organized backend labels depth edges itself; PCL's OrganizedEdgeBase on the same cloud
