@@ -63,7 +63,7 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
       const double crossing = h0 != hm ? m * h0 / (h0 - hm) : -2.0;
       bool missing = false;
       auto fail = [&] { ++(missing ? pair.shadow : pair.jump); };
-      if (crossing < -1.0 || crossing > m + 1.0) {  // within a pixel of the pair
+      if (!(crossing >= -1.0 && crossing <= m + 1.0)) {  // within a pixel of the pair, not NaN
         fail();
         return;
       }
