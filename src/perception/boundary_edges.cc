@@ -63,6 +63,29 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
             break;
           }
           const Eigen::Vector3d q = features.points_C[j].cast<double>();
+          const double behind = -(A.normal_C.dot(q) + A.offset_m);
+          const double limit = params.boundary_behind_plane_at_1m_m * std::max(1.0, p.z() * p.z());
+          if (e == PixelEdge::kOccluding && std::abs(behind) <= limit) {
+            // Still on a's plane and the near side of a depth jump. When the jump is in this
+            // direction, across missing data too (the projector's shadow lies beyond an
+            // occluding contour), a's surface ends here.
+            for (int n = 1; n <= band; ++n) {
+              const int ur = uu + n * steps_u[dir];
+              const int vr = vv + n * steps_v[dir];
+              if (ur < 0 || vr < 0 || ur >= width || vr >= height) break;
+              const Eigen::Vector3f& r = features.points_C[static_cast<size_t>(vr) * width + ur];
+              if (std::isnan(r.z())) continue;
+              if (r.z() > q.z() * (1.0 + jump) &&
+                  -(A.normal_C.dot(r.cast<double>()) + A.offset_m) > limit) {
+                verdict = 1;
+              }
+              break;
+            }
+            if (verdict == 1) {
+              last_on_plane = q;
+              break;
+            }
+          }
           // Jumps between neighbours, not from p: a surface seen obliquely recedes by more than
           // the jump factor over a few pixels without ending.
           if (q.z() > previous.z() * (1.0 + jump)) {
@@ -71,8 +94,6 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
           }
           if (q.z() < previous.z() * (1.0 - jump)) break;  // something in front occludes a
           previous = q;
-          const double behind = -(A.normal_C.dot(q) + A.offset_m);
-          const double limit = params.boundary_behind_plane_at_1m_m * std::max(1.0, p.z() * p.z());
           if (behind > limit) {
             verdict = 1;
           } else if (std::abs(behind) <= 0.5 * limit) {
@@ -166,7 +187,7 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
               [&](const Eigen::Vector3d& end0, const Eigen::Vector3d& end1, int votes_on_line) {
                 Eigen::Vector3d p0 = end0;
                 Eigen::Vector3d p1 = end1;
-                TrimOccludedEnds(features, 3.0, &p0, &p1);
+                TrimOccludedEnds(features, 8.0, &p0, &p1);
                 if ((p1 - p0).norm() < params.min_edge_length_m) return;
                 // A crease with another segment already covers this stretch (parallel within
                 // 10°, the middle within 3 cm of the crease segment): keep that one.
