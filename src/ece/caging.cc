@@ -9,9 +9,7 @@ namespace ecgrasp::ece {
 
 std::vector<Ece> ExtractCaging(const Environment& env, const EceParams& params) {
   const core::Obb& box = env.object_W;
-  const Eigen::Vector3d up = env.object_support
-                                 ? env.surfaces[static_cast<size_t>(*env.object_support)].normal_W
-                                 : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up = env.object_up_W();
   // The object's axis closest to up, and its two horizontal axes (longer first).
   const core::UprightAxes axes = core::UprightAxesOf(box.rotation(), box.half_extents(), up);
   const int vertical = axes.vertical;

@@ -35,6 +35,12 @@ bool EceParams::IsValid(std::string* error) const {
   if (!positive(free_space_step_m) || !positive(free_space_max_half_extent_m)) {
     return fail("free_space_step_m and free_space_max_half_extent_m must be > 0");
   }
+  if (!(free_space_margin_m >= 0.0 && std::isfinite(free_space_margin_m))) {
+    return fail("free_space_margin_m must be >= 0");
+  }
+  if (!(default_hand_height_m >= 0.06 && default_hand_height_m <= 2.0)) {
+    return fail("default_hand_height_m must be in [0.06, 2] m");
+  }
   return true;
 }
 

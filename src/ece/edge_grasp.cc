@@ -22,8 +22,7 @@ std::vector<Ece> ExtractEdgeGrasps(const Environment& env, const EceParams& para
     const Eigen::Vector3d mid = 0.5 * (e.p0_W + e.p1_W);
     Eigen::Vector3d out = n.cross(along).normalized();  // off the support, past the edge
     if (out.dot(mid - support.centroid_W) < 0.0) out = -out;
-    const double object_height =
-        2.0 * (object.rotation().transpose() * n).cwiseAbs().dot(object.half_extents());
+    const double object_height = 2.0 * object.HalfExtentAlong(n);
     const double reach = object.half_extents().maxCoeff() + params.palm_half_size_m;
     const double lift = 0.5 * object_height + params.palm_half_size_m;
     const core::Obb obb(mid + lift * n, internal::Frame(along, n),

@@ -11,7 +11,7 @@ namespace {
 
 // The object's lowest point along "up" and its distance from a plane n·p + d = 0.
 double BottomDistance(const core::Obb& box, const Eigen::Vector3d& n, double offset) {
-  const double half_along_n = (box.rotation().transpose() * n).cwiseAbs().dot(box.half_extents());
+  const double half_along_n = box.HalfExtentAlong(n);
   return n.dot(box.center()) + offset - half_along_n;
 }
 

@@ -24,8 +24,7 @@ std::vector<Ece> ExtractSliding(const Environment& env, const EceParams& params)
     // "Off-setted by object size" (Sec. IV): the palm slab lies on the surface for {away} and
     // on top of the object for {caged}. The rectangle is not shrunk: perception's segments
     // already stop a normal window short of the real boundary.
-    const double object_height =
-        2.0 * (object.rotation().transpose() * n).cwiseAbs().dot(object.half_extents());
+    const double object_height = 2.0 * object.HalfExtentAlong(n);
     for (const auto& [mode, lift] :
          {std::pair{core::ContactMode::kAway, params.slab_half_thickness_m},
           std::pair{core::ContactMode::kCaged, object_height + params.slab_half_thickness_m}}) {
@@ -41,10 +40,10 @@ std::vector<Ece> ExtractSliding(const Environment& env, const EceParams& params)
   // table) could not be caged from free space, since positioning and caging both have w = 0.
   // Only {away}: with the palm on the object's top nothing is between palm and surface.
   if (env.object_support) {
-    const Eigen::Vector3d up = env.surfaces[static_cast<size_t>(*env.object_support)].normal_W;
+    const Eigen::Vector3d up = env.object_up_W();
     const core::UprightAxes axes =
         core::UprightAxesOf(object.rotation(), object.half_extents(), up);
-    const double top = (object.rotation().transpose() * up).cwiseAbs().dot(object.half_extents());
+    const double top = object.HalfExtentAlong(up);
     const core::Obb slab(
         object.center() + (top + params.slab_half_thickness_m) * up,
         internal::Frame(object.rotation().col(axes.longer), up),

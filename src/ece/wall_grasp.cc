@@ -22,8 +22,7 @@ std::vector<Ece> ExtractWallGrasps(const Environment& env, const EceParams& para
     const Eigen::Vector3d along = e.p1_W - e.p0_W;
     Eigen::Vector3d away = n_support.cross(along).normalized();  // on the support, off the wall
     if (away.dot(n_wall) < 0.0) away = -away;
-    const double object_height =
-        2.0 * (object.rotation().transpose() * n_support).cwiseAbs().dot(object.half_extents());
+    const double object_height = 2.0 * object.HalfExtentAlong(n_support);
     const double reach = object.half_extents().maxCoeff() + params.palm_half_size_m;
     const double lift = 0.5 * object_height + params.palm_half_size_m;
     const core::Obb obb(0.5 * (e.p0_W + e.p1_W) + reach * away + lift * n_support,

@@ -22,9 +22,11 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
   const int min_votes = ScaledVotes(params.min_boundary_px_vga, width);
   // One-segment boundary edges (the paper's "boundaries of planar segments"): where a
   // segment's surface ends without a second segment. Walk outward from each boundary pixel
-  // across the band; the first valid pixel outside decides: another segment (a crease, found
-  // by AddCreases), missing data or the far side of a jump (a shadow edge: rejected), the near side
-  // of a jump or a surface bending behind the plane (convex).
+  // across the band: another segment ends the walk (a crease, found by AddCreases); a pixel on
+  // the plane labelled occluding with a surface behind the plane beyond it (across missing
+  // data too) is the near side of a depth jump (convex); otherwise missing data or the far
+  // side of a jump first is a shadow edge (rejected), a jump between neighbours or a surface
+  // bending behind the plane convex.
   const int steps_u[4] = {1, -1, 0, 0};
   const int steps_v[4] = {0, 0, 1, -1};
   std::vector<std::vector<Eigen::Vector3d>> convex_votes(features.segments.size());
@@ -189,8 +191,9 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
                 Eigen::Vector3d p1 = end1;
                 TrimOccludedEnds(features, 8.0, &p0, &p1);
                 if ((p1 - p0).norm() < params.min_edge_length_m) return;
-                // A crease with another segment already covers this stretch (parallel within
-                // 10°, the middle within 3 cm of the crease segment): keep that one.
+                // A crease with another segment, or a boundary edge of this one found before,
+                // already covers this stretch (parallel within 10°, the middle within 3 cm of
+                // that edge's segment): keep that one.
                 const Eigen::Vector3d direction = (p1 - p0).normalized();
                 for (const SceneEdge& e : features.edges) {
                   if (e.segment_a != static_cast<int>(a) && e.segment_b != static_cast<int>(a))

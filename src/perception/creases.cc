@@ -23,8 +23,8 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
   // pixel before it lies on the first plane and every one after it on the second. A depth jump
   // fails that test wherever it is (the intersection line then lies beyond the pair, or the
   // pixels across the jump lie on neither plane), so missing data and occluded labels in
-  // between need not block the vote: at a concave crease they are often a projector shadow or
-  // a grazing-angle band of the crease itself.
+  // between need not block the vote (at a concave crease they are often a projector shadow or
+  // a grazing-angle band of the crease itself), as long as some pixel between has a depth.
   const int band = Scaled(params.crease_band_px_vga, width);
   const int min_crease_votes = ScaledVotes(params.min_crease_px_vga, width);
   const int min_votes = ScaledVotes(params.min_boundary_px_vga, width);
@@ -61,9 +61,16 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
       const double h0 = inverse_depth(A, 0) - inverse_depth(B, 0);
       const double hm = inverse_depth(A, m) - inverse_depth(B, m);
       const double crossing = h0 != hm ? m * h0 / (h0 - hm) : -2.0;
-      bool missing = false;
+      int measured = 0;  // pixels between the pair with a depth
+      for (int l = 1; l < m; ++l) {
+        measured += !std::isnan(features.points_C[i + step * static_cast<size_t>(l)].z());
+      }
+      const bool missing = measured < m - 1;
       auto fail = [&] { ++(missing ? pair.shadow : pair.jump); };
-      if (!(crossing >= -1.0 && crossing <= m + 1.0)) {  // within a pixel of the pair, not NaN
+      // Within a pixel of the pair (and not NaN); and some depth between a pair more than two
+      // pixels apart: across missing data alone (a box's side beside a wall, the projector
+      // shadow between them) two planes can meet without any measurement saying they do.
+      if (!(crossing >= -1.0 && crossing <= m + 1.0) || (m > 2 && measured == 0)) {
         fail();
         return;
       }
@@ -74,10 +81,7 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
       // Missing pixels are skipped; one within a pixel of the crossing may lie on either plane.
       for (int l = 1; l < m; ++l) {
         const double z = features.points_C[i + step * static_cast<size_t>(l)].z();
-        if (std::isnan(z)) {
-          missing = true;
-          continue;
-        }
+        if (std::isnan(z)) continue;
         if (!(l <= crossing + 1.0 && on(A, z, l)) && !(l >= crossing - 1.0 && on(B, z, l))) {
           fail();
           return;

@@ -48,7 +48,11 @@ inline std::vector<std::pair<double, double>> Runs(const std::vector<double>& so
 inline bool BesideOccluded(const SceneFeatures& features, const Eigen::Vector3d& x) {
   const core::CameraIntrinsics& k = features.intrinsics;
   const std::optional<Eigen::Vector2d> uv = k.Project(x);
-  if (!uv) return false;
+  // Not in front of the camera, or no neighbour inside the image (and no int overflow).
+  if (!uv || !((*uv)[0] > -2.0 && (*uv)[0] < k.width + 1.0 && (*uv)[1] > -2.0 &&
+               (*uv)[1] < k.height + 1.0)) {
+    return false;
+  }
   const auto u0 = static_cast<int>(std::lround((*uv)[0]));
   const auto v0 = static_cast<int>(std::lround((*uv)[1]));
   for (int v = v0 - 1; v <= v0 + 1; ++v) {

@@ -113,11 +113,9 @@ io::CameraFile ParseCameraInfoYaml(const std::string& text, const std::string& s
 std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
                                                 const ece::EceParams& params) {
   const perception::SceneFeatures& features = *env.features;
-  const Eigen::Vector3d up = env.object_support
-                                 ? env.surfaces[static_cast<size_t>(*env.object_support)].normal_W
-                                 : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up = env.object_up_W();
   const core::Obb& object = env.object_W;
-  const double top = (object.rotation().transpose() * up).cwiseAbs().dot(object.half_extents());
+  const double top = object.HalfExtentAlong(up);
   const double bottom = top;  // symmetric box: as far below its centre as above
   Eigen::Vector3d toward_camera = env.X_WC.translation() - object.center();
   toward_camera -= toward_camera.dot(up) * up;
@@ -135,15 +133,21 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
   auto free = [&](const Eigen::Vector3d& p_W) {
     return ece::PositioningStartsAt(env, p_W, params);
   };
-  // The highest free pose above `base` (a point at the object's top height).
+  auto palm_down_at = [&](const Eigen::Vector3d& p_W) {
+    Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+    X_WH.translation() = p_W;
+    X_WH.linear() =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -up).toRotationMatrix();
+    return X_WH;
+  };
+  // The highest free pose above `base` (a point at the object's top height), from
+  // default_hand_height down to 6 cm in steps of 2 cm.
   auto highest_free = [&](const Eigen::Vector3d& base) -> std::optional<Eigen::Isometry3d> {
-    for (double h = params.default_hand_height_m; h >= 0.06; h -= 0.02) {
-      if (!free(base + h * up)) continue;
-      Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
-      X_WH.translation() = base + h * up;
-      X_WH.linear() =
-          Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -up).toRotationMatrix();
-      return X_WH;
+    const int steps =
+        static_cast<int>(std::floor((params.default_hand_height_m - 0.06) / 0.02 + 1e-9));
+    for (int s = 0; s <= steps; ++s) {
+      const Eigen::Vector3d p_W = base + (params.default_hand_height_m - 0.02 * s) * up;
+      if (free(p_W)) return palm_down_at(p_W);
     }
     return std::nullopt;
   };
@@ -163,12 +167,8 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
   }
   if (auto X_WH = highest_free(object.center() + top * up)) poses.push_back(*X_WH);
   if (poses.empty()) {
-    Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
-    X_WH.translation() =
-        object.center() + aside * toward_camera + (top + params.default_hand_height_m) * up;
-    X_WH.linear() =
-        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -up).toRotationMatrix();
-    poses.push_back(X_WH);
+    poses.push_back(palm_down_at(object.center() + aside * toward_camera +
+                                 (top + params.default_hand_height_m) * up));
   }
   return poses;
 }

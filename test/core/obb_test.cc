@@ -104,6 +104,21 @@ TEST(ObbTest, OverlapsAgreesWithBruteForceOnRandomPairs) {
   EXPECT_GT(separated, 600);
 }
 
+// HalfExtentAlong is the support function of the box about its centre: the largest n·(c −
+// centre) over its eight corners c, for random boxes and unit directions.
+TEST(ObbTest, HalfExtentAlongIsTheFarthestCornerAlongTheDirection) {
+  std::mt19937_64 rng(42);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Obb box = RandomObb(rng, 1.0, 0.01, 0.5);
+    const Eigen::Vector3d n = RandomVector(rng, -1.0, 1.0).normalized();
+    double farthest = -1.0;
+    for (const Eigen::Vector3d& c : box.Corners()) {
+      farthest = std::max(farthest, n.dot(c - box.center()));
+    }
+    EXPECT_NEAR(box.HalfExtentAlong(n), farthest, 1e-12);
+  }
+}
+
 TEST(ObbTest, TouchingFacesOverlapAndAGapSeparates) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 500; ++trial) {

@@ -80,5 +80,37 @@ TEST(EceTest, SlidingAddsTheObjectsTopAndSkipsItsOwnSegments) {
   EXPECT_EQ(eces[1].modes, core::ContactModes({core::ContactMode::kCaged}));
 }
 
+// Visible free space for PositioningStartsAt: a 64 × 48 camera at the W origin looking along
+// +z at a wall 2 m away (every pixel measured at z = 2). A hand 1 m in front of the wall is in
+// free space; 1.995 m (closer to the wall than the 1 cm margin plus one growth step) and 2.5 m
+// (behind it) are not, nor is a point the camera does not see.
+TEST(EceTest, PositioningStartsWhereTheCameraSeesFreeSpace) {
+  perception::SceneFeatures features;
+  features.intrinsics.width = 64;
+  features.intrinsics.height = 48;
+  features.intrinsics.fx = features.intrinsics.fy = 50.0;
+  features.intrinsics.cx = 31.5;
+  features.intrinsics.cy = 23.5;
+  for (int v = 0; v < 48; ++v) {
+    for (int u = 0; u < 64; ++u) {
+      features.points_C.push_back(Eigen::Vector3f(static_cast<float>((u - 31.5) / 50.0 * 2.0),
+                                                  static_cast<float>((v - 23.5) / 50.0 * 2.0),
+                                                  2.0f));
+    }
+  }
+  Environment env;
+  env.features = &features;
+  const EceParams params;
+  EXPECT_TRUE(PositioningStartsAt(env, {0.1, -0.1, 1.0}, params));
+  EXPECT_TRUE(PositioningStartsAt(env, {0.0, 0.0, 2.0 - params.free_space_step_m - 0.02}, params));
+  EXPECT_FALSE(PositioningStartsAt(env, {0.0, 0.0, 1.995}, params));
+  EXPECT_FALSE(PositioningStartsAt(env, {0.0, 0.0, 2.5}, params));
+  EXPECT_FALSE(PositioningStartsAt(env, {3.0, 0.0, 1.0}, params));   // outside the image
+  EXPECT_FALSE(PositioningStartsAt(env, {0.0, 0.0, -1.0}, params));  // behind the camera
+  // ExtractPositioning grows its box from such a start, and none from the others.
+  EXPECT_EQ(ExtractPositioning(env, {0.1, -0.1, 1.0}, params).size(), 1u);
+  EXPECT_TRUE(ExtractPositioning(env, {0.0, 0.0, 2.5}, params).empty());
+}
+
 }  // namespace
 }  // namespace ecgrasp::ece

@@ -107,27 +107,36 @@ TEST(PlanFromDepthTest, TableOpenGivesASurfaceGraspAndNoWallOrEdgeGrasp) {
 }
 
 // An object taller than the slab of the open hand sliding on the table (a 15 cm carton on
-// table_open): it is caged from free space by coming down on its top, and every plan goes
-// through the caging ECE, whose palm positions all lie above the object's top (from the
-// scene file: table top 0.72 m, carton top 0.87 m).
+// table_open): every plan comes down from free space onto the carton's top (a sliding ECE
+// holding the point 1 cm above the top's centre, palm alone) and then goes through the caging
+// ECE, whose palm positions lie above the carton's top but for the 1 cm by which caging reaches
+// into the box to meet the surface grasp (from the scene file: table top 0.72 m, carton top
+// 0.87 m).
 TEST(PlanFromDepthTest, ATallObjectIsCagedFromAboveAndGraspedOnTheTable) {
   scene::Scene s = scene::ReadSceneFile(kScenes + "table_open/scene.json");
   s.object.extents_m = Eigen::Vector3d(0.07, 0.09, 0.15);
   s.object.X_WO.translation().z() = 0.72 + 0.075;
+  const Eigen::Vector3d above_top = s.object.X_WO.translation() + Eigen::Vector3d(0, 0, 0.085);
   const PlanResult r = PlanFromDepth(InputsOf(s));
   ExpectWellFormed(r);
   EXPECT_EQ(PlanKinds(r), std::set<EceKind>{EceKind::kSurfaceGrasp});
   const auto& g = r.planner.graph;
   for (const planning::Plan& plan : r.planner.search.plans) {
-    bool caged = false;
+    bool on_top = false, caged = false;
     for (int id : plan.ece_ids) {
       const ece::Ece& e = g.ece(*g.VertexOfId(id));
+      if (e.kind == EceKind::kSliding && e.obb.Contains(above_top) &&
+          e.modes == core::ContactModes({core::ContactMode::kAway})) {
+        on_top = true;
+        EXPECT_FALSE(caged) << "the palm touches the top before caging";
+      }
       if (e.kind != EceKind::kCaging) continue;
       caged = true;
       for (const Eigen::Vector3d& corner : e.obb.Corners()) {
         EXPECT_GT(corner.z(), 0.87 - 0.011) << "palm below the carton's top";
       }
     }
+    EXPECT_TRUE(on_top);
     EXPECT_TRUE(caged);
   }
   EXPECT_FALSE(r.planner.search.plans.empty());
@@ -257,6 +266,12 @@ TEST(PlanFromDepthTest, ParamsRoundTripAndRejectUnknownFields) {
   EXPECT_THROW(ParsePipelineParams(R"({"perception": {"backend": "gpu"}})", "p.json"),
                std::runtime_error);
   EXPECT_THROW(ParsePipelineParams(R"({"planner": {}})", "p.json"), std::runtime_error);
+  try {
+    ParsePipelineParams(R"({"eces": {"default_hand_height_m": 0.01}})", "p.json");
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("default_hand_height_m"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -37,6 +37,12 @@ class Obb {
   /// Radius of the sphere about center() that encloses the box [m].
   double bounding_radius() const { return half_extents_m_.norm(); }
 
+  /// How far the box reaches from its centre along the unit direction n_W [m]: max over the
+  /// box of n_W·(p − center()) (half its height above a support whose normal is n_W).
+  double HalfExtentAlong(const Eigen::Vector3d& n_W) const {
+    return (R_WB_.transpose() * n_W).cwiseAbs().dot(half_extents_m_);
+  }
+
   /// The eight corners in W, corner k has sign (-1)^bit for bits 0, 1, 2 of k.
   std::array<Eigen::Vector3d, 8> Corners() const;
 

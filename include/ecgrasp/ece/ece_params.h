@@ -43,7 +43,8 @@ struct EceParams {
   double edge_min_dihedral_rad = 1.05;  // 60°
   double edge_max_dihedral_rad = 2.10;  // 120°
   /// Visible free space: growth step, largest half extent, clearance to measurements [m], and
-  /// the default hand pose's height above the object's top [m].
+  /// the highest the default hand pose goes above the object's top (it takes the highest free
+  /// point up to there, in steps of 2 cm) [m].
   double free_space_step_m = 0.02;
   double free_space_max_half_extent_m = 0.6;
   double free_space_margin_m = 0.01;

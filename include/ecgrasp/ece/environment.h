@@ -48,6 +48,12 @@ struct Environment {
   const perception::SceneFeatures* features = nullptr;
   /// The support segment under the object (index into surfaces), if found.
   std::optional<int> object_support;
+
+  /// "Up" at the object: its support's normal, else W's z (gravity-aligned).
+  Eigen::Vector3d object_up_W() const {
+    return object_support ? surfaces[static_cast<size_t>(*object_support)].normal_W
+                          : Eigen::Vector3d::UnitZ();
+  }
 };
 
 /// Lifts perception's camera-frame features into W. With X_WC given it is used as is;

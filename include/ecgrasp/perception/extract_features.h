@@ -14,10 +14,15 @@ namespace ecgrasp::perception {
 /// 3. pcl::RegionGrowing over the organized 8-neighbourhood (no k-d tree), finite normals only;
 ///    a plane fit per segment;
 /// 4. pcl::OrganizedEdgeBase: NaN boundaries, occluding and occluded pixels;
-/// 5. creases between segments from the label image, classified convex or concave across the
-///    crease; candidates along missing data or the occluded side of a depth jump are rejected;
-/// 6. one-segment boundary edges where a segment's surface visibly ends (convex), shadow
-///    boundaries rejected.
+/// 5. creases between segments from the label image: pixel pairs of two segments vote where
+///    the two planes meet between them and the measured depths between lie on the planes (a
+///    depth jump fails; a pair with nothing measured between votes for no crease), convex or
+///    concave per vote from which plane is nearer on each side; crease ends beside the far
+///    side of a depth jump are trimmed;
+/// 6. one-segment boundary edges where a segment's surface visibly ends (convex): it bends
+///    away behind its plane, or it is the near side of a depth jump (PCL's occluding label,
+///    across missing data too); boundaries next to missing data or the far side of a jump are
+///    rejected as shadows.
 /// The organized backend (the default) computes 2.–4. itself on the organized grid: the same
 /// quantities without PCL's per-pixel allocations (4. pixel for pixel as PCL's).
 /// @throws std::invalid_argument on inconsistent image sizes or invalid intrinsics.

@@ -53,8 +53,10 @@ struct PerceptionParams {
   double max_edge_gap_px_vga = 20.0;
   /// One-segment boundary edges: a boundary pixel votes convex when, within the crease band
   /// beyond it, the surface continues more than this far behind the segment's plane [m at 1 m,
-  /// scaled with depth], or the depth jumps farther. Straight runs are found by RANSAC with
-  /// this inlier distance [m at 1 m, scaled with depth] and need min_boundary_px votes.
+  /// scaled with depth squared beyond 1 m], the depth jumps between neighbours, or a pixel
+  /// still on the plane is the near side of a depth jump (PCL's occluding label) with a
+  /// surface behind the plane beyond it. Straight runs are found by RANSAC with this inlier
+  /// distance [m at 1 m, scaled as above] and need min_boundary_px votes.
   double boundary_behind_plane_at_1m_m = 0.01;
   double boundary_line_tolerance_at_1m_m = 0.008;
 };
