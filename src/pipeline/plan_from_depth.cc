@@ -322,6 +322,11 @@ PipelineParams ParsePipelineParams(const std::string& json_text, const std::stri
   }
   section("perception", [&](const std::string& key, const json& v, const std::string& path) {
     perception::PerceptionParams& q = p.perception;
+    if (key == "crease_plane_distance_m") {
+      r.Fail(path,
+             "no longer a parameter: creases now test the depths between the two segments, "
+             "see crease_depth_tolerance_at_1m_m");
+    }
     if (key == "backend") {
       const std::string b = r.String(v, path);
       if (b != "organized" && b != "pcl") r.Fail(path, "expected \"organized\" or \"pcl\"");

@@ -267,6 +267,12 @@ TEST(PlanFromDepthTest, ParamsRoundTripAndRejectUnknownFields) {
                std::runtime_error);
   EXPECT_THROW(ParsePipelineParams(R"({"planner": {}})", "p.json"), std::runtime_error);
   try {
+    ParsePipelineParams(R"({"perception": {"crease_plane_distance_m": 0.02}})", "p.json");
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("crease_depth_tolerance_at_1m_m"), std::string::npos);
+  }
+  try {
     ParsePipelineParams(R"({"eces": {"default_hand_height_m": 0.01}})", "p.json");
     ADD_FAILURE();
   } catch (const std::runtime_error& e) {
