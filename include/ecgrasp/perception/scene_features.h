@@ -31,8 +31,8 @@ struct SceneEdge {
   EdgeKind kind = EdgeKind::kConvex;
   /// π − angle between the two normals: the angle through free space for a concave edge, and
   /// through the material for a convex one (90° for a wall on a table and for a table edge).
-  /// For a one-segment boundary edge, the angle of the continuing surface when it is seen, and
-  /// π/2 at a depth jump (the other face is not seen).
+  /// For a one-segment boundary edge π/2: the other face is not segmented (the surface bends
+  /// away or ends at a depth jump), and its angle is not measured.
   double dihedral_rad = 0.0;
   Eigen::Vector3d p0_C = Eigen::Vector3d::Zero();  ///< on the planes' intersection line
   Eigen::Vector3d p1_C = Eigen::Vector3d::Zero();
