@@ -65,6 +65,14 @@ void CheckVector(const Eigen::VectorXd& v, int size, const char* what) {
   ECGRASP_THROW_UNLESS(v.allFinite(), "sim::World::" << what << ": values must be finite");
 }
 
+// One value per joint, value(body) for each body index in `bodies` (arm_body or hand_body).
+template <size_t N, typename Value>
+Eigen::VectorXd PerJoint(const std::array<int, N>& bodies, Value value) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(N));
+  for (size_t j = 0; j < N; ++j) v[static_cast<Eigen::Index>(j)] = value(bodies[j]);
+  return v;
+}
+
 }  // namespace
 
 struct World::Impl {
@@ -541,29 +549,19 @@ void World::Step() {
 }
 
 Eigen::VectorXd World::ArmPositions() const {
-  Eigen::VectorXd q(kNumArmJoints);
-  for (int j = 0; j < kNumArmJoints; ++j) q[j] = impl_->robot->getJointPos(impl_->arm_body[j] - 1);
-  return q;
+  return PerJoint(impl_->arm_body, [this](int b) { return impl_->robot->getJointPos(b - 1); });
 }
 Eigen::VectorXd World::ArmVelocities() const {
-  Eigen::VectorXd v(kNumArmJoints);
-  for (int j = 0; j < kNumArmJoints; ++j) v[j] = impl_->robot->getJointVel(impl_->arm_body[j] - 1);
-  return v;
+  return PerJoint(impl_->arm_body, [this](int b) { return impl_->robot->getJointVel(b - 1); });
 }
 Eigen::VectorXd World::ArmLowerLimits() const {
-  Eigen::VectorXd v(kNumArmJoints);
-  for (int j = 0; j < kNumArmJoints; ++j) v[j] = impl_->bodies[impl_->arm_body[j]].lower;
-  return v;
+  return PerJoint(impl_->arm_body, [this](int b) { return impl_->bodies[b].lower; });
 }
 Eigen::VectorXd World::ArmUpperLimits() const {
-  Eigen::VectorXd v(kNumArmJoints);
-  for (int j = 0; j < kNumArmJoints; ++j) v[j] = impl_->bodies[impl_->arm_body[j]].upper;
-  return v;
+  return PerJoint(impl_->arm_body, [this](int b) { return impl_->bodies[b].upper; });
 }
 Eigen::VectorXd World::ArmEffortLimits() const {
-  Eigen::VectorXd v(kNumArmJoints);
-  for (int j = 0; j < kNumArmJoints; ++j) v[j] = impl_->bodies[impl_->arm_body[j]].effort;
-  return v;
+  return PerJoint(impl_->arm_body, [this](int b) { return impl_->bodies[b].effort; });
 }
 
 void World::ResetArm(const Eigen::VectorXd& q) {
@@ -635,28 +633,16 @@ Eigen::Matrix<double, 6, 7> World::PalmJacobian() const {
 Eigen::Matrix<double, 6, 1> World::PalmVelocity() const { return PalmJacobian() * ArmVelocities(); }
 
 Eigen::VectorXd World::HandPositions() const {
-  Eigen::VectorXd q(kNumHandJoints);
-  for (int j = 0; j < kNumHandJoints; ++j) {
-    q[j] = impl_->robot->getJointPos(impl_->hand_body[j] - 1);
-  }
-  return q;
+  return PerJoint(impl_->hand_body, [this](int b) { return impl_->robot->getJointPos(b - 1); });
 }
 Eigen::VectorXd World::HandVelocities() const {
-  Eigen::VectorXd v(kNumHandJoints);
-  for (int j = 0; j < kNumHandJoints; ++j) {
-    v[j] = impl_->robot->getJointVel(impl_->hand_body[j] - 1);
-  }
-  return v;
+  return PerJoint(impl_->hand_body, [this](int b) { return impl_->robot->getJointVel(b - 1); });
 }
 Eigen::VectorXd World::HandLowerLimits() const {
-  Eigen::VectorXd v(kNumHandJoints);
-  for (int j = 0; j < kNumHandJoints; ++j) v[j] = impl_->bodies[impl_->hand_body[j]].lower;
-  return v;
+  return PerJoint(impl_->hand_body, [this](int b) { return impl_->bodies[b].lower; });
 }
 Eigen::VectorXd World::HandUpperLimits() const {
-  Eigen::VectorXd v(kNumHandJoints);
-  for (int j = 0; j < kNumHandJoints; ++j) v[j] = impl_->bodies[impl_->hand_body[j]].upper;
-  return v;
+  return PerJoint(impl_->hand_body, [this](int b) { return impl_->bodies[b].upper; });
 }
 
 void World::SetHandMotor(HandJoint joint, double target_velocity, double max_torque) {
