@@ -50,6 +50,7 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
         // there): the edge is at the last pixel beyond it still on the segment's plane.
         Eigen::Vector3d last_on_plane = p;
         Eigen::Vector3d previous = p;
+        const double limit = ToleranceAtDepth(params.boundary_behind_plane_at_1m_m, p.z());
         for (int m = 1; m <= band && verdict == 0; ++m) {
           const int uu = u + m * steps_u[dir];
           const int vv = v + m * steps_v[dir];
@@ -66,7 +67,6 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
           }
           const Eigen::Vector3d q = features.points_C[j].cast<double>();
           const double behind = -(A.normal_C.dot(q) + A.offset_m);
-          const double limit = params.boundary_behind_plane_at_1m_m * std::max(1.0, p.z() * p.z());
           if (e == PixelEdge::kOccluding && std::abs(behind) <= limit) {
             // Still on a's plane and the near side of a depth jump. When the jump is in this
             // direction, across missing data too (the projector's shadow lies beyond an
@@ -119,6 +119,12 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
     state ^= state << 17;
     return static_cast<size_t>(state % bound);
   };
+  // Whether q lies within the line tolerance of the line through a along unit direction d.
+  auto on_line = [&](const Eigen::Vector3d& q, const Eigen::Vector3d& a, const Eigen::Vector3d& d) {
+    const Eigen::Vector3d w = q - a;
+    return (w - w.dot(d) * d).norm() <=
+           ToleranceAtDepth(params.boundary_line_tolerance_at_1m_m, q.z());
+  };
   auto fit_lines = [&](const PlanarSegment& A, std::vector<Eigen::Vector3d> points, auto&& emit) {
     while (static_cast<int>(points.size()) >= min_votes) {
       size_t best_inliers = 0;
@@ -132,12 +138,7 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
         if (d.norm() < 0.02) continue;
         d.normalize();
         size_t inliers = 0;
-        for (const Eigen::Vector3d& q : points) {
-          const Eigen::Vector3d w = q - p0;
-          const double tolerance =
-              params.boundary_line_tolerance_at_1m_m * std::max(1.0, q.z() * q.z());
-          inliers += (w - w.dot(d) * d).norm() <= tolerance;
-        }
+        for (const Eigen::Vector3d& q : points) inliers += on_line(q, p0, d);
         if (inliers > best_inliers) {
           best_inliers = inliers;
           best_a = p0;
@@ -149,10 +150,7 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
       std::vector<Eigen::Vector3d> inliers;
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
       for (const Eigen::Vector3d& q : points) {
-        const Eigen::Vector3d w = q - best_a;
-        const double tolerance =
-            params.boundary_line_tolerance_at_1m_m * std::max(1.0, q.z() * q.z());
-        if ((w - w.dot(best_d) * best_d).norm() <= tolerance) {
+        if (on_line(q, best_a, best_d)) {
           inliers.push_back(q);
           sum += q;
         } else {

@@ -75,7 +75,7 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
         return;
       }
       auto on = [&](const PlanarSegment& S, double z, int l) {
-        const double tolerance = params.crease_depth_tolerance_at_1m_m * std::max(1.0, z * z);
+        const double tolerance = ToleranceAtDepth(params.crease_depth_tolerance_at_1m_m, z);
         return std::abs(z * inverse_depth(S, l) - 1.0) * z <= tolerance;
       };
       // Missing pixels are skipped; one within a pixel of the crossing may lie on either plane.

@@ -19,6 +19,9 @@ inline int Scaled(int vga_px, int width) {
   return std::max(1, static_cast<int>(std::lround(vga_px * width / 640.0)));
 }
 
+/// A tolerance given at 1 m depth, grown with depth squared beyond 1 m (as depth noise is) [m].
+inline double ToleranceAtDepth(double at_1m_m, double z) { return at_1m_m * std::max(1.0, z * z); }
+
 /// A vote count given at VGA, scaled to the image width (at least 4).
 inline int ScaledVotes(int vga_votes, int width) {
   return std::max(4, static_cast<int>(vga_votes * static_cast<double>(width) / 640.0));
