@@ -16,6 +16,8 @@ using io::internal::Vector3Json;
 constexpr double kOnFaceTolerance_m = 0.002;
 constexpr double kMinEdgeLength_m = 0.005;
 constexpr double kSampleStep_m = 0.002;
+// How far from an edge each face must be seen for the edge to count as seen from both sides.
+constexpr double kBesideEdge_m = 0.01;
 
 bool IsRectangle(const SceneFace& f) { return f.planar && !f.disc; }
 
@@ -209,6 +211,19 @@ GroundTruth ComputeGroundTruth(const Scene& scene, const RenderedFrame& frame) {
         }
       }
       close_run(samples - 1);
+      // Seen from both sides: each face seen kBesideEdge_m from the edge on its side.
+      for (const auto& [s0, s1] : e.visible_segments_W) {
+        const double step = kSampleStep_m;
+        const double length = (s1 - s0).norm();
+        const int n = std::max(1, static_cast<int>(length / step));
+        for (int s = 0; s < n; ++s) {
+          const Eigen::Vector3d q = s0 + (s1 - s0) * ((s + 0.5) / n);
+          if (seen(q + kBesideEdge_m * u_a, static_cast<int>(a), static_cast<int>(a)) &&
+              seen(q + kBesideEdge_m * u_b, static_cast<int>(b), static_cast<int>(b))) {
+            e.both_sides_visible_length_m += length / n;
+          }
+        }
+      }
       if (e.visible_length_m > 0.0) truth.edges.push_back(std::move(e));
     }
   }
@@ -267,6 +282,7 @@ std::string FormatGroundTruth(const Scene& scene, const GroundTruth& truth) {
     }
     j["visible_segments"] = std::move(visible);
     j["visible_length_m"] = e.visible_length_m;
+    j["both_sides_visible_length_m"] = e.both_sides_visible_length_m;
     j["both_faces_front_facing"] = e.both_faces_front_facing;
     j["involves_object"] = e.involves_object;
     edge_list.push_back(std::move(j));

@@ -73,6 +73,44 @@ TEST(GroundTruthTest, TableWallHasExactlyOneConcaveEdgeAt90Degrees) {
   EXPECT_TRUE(CreasesBetween(r, "table", "wall", EdgeType::kConvex).empty());
 }
 
+// A plate hanging in front of the wall with its lower edge 2 mm above the camera's line of
+// sight to the table/wall crease hides the wall beside the crease over the plate's shadow on
+// it, while the crease itself stays in sight: visible, but not seen from both sides there.
+TEST(GroundTruthTest, ACreaseWithTheWallHiddenBesideItIsNotSeenFromBothSides) {
+  Rendered r = RenderScene("table_wall");
+  const std::vector<GroundTruthEdge> open = CreasesBetween(r, "table", "wall", EdgeType::kConcave);
+  ASSERT_EQ(open.size(), 1u);
+  EXPECT_NEAR(open[0].both_sides_visible_length_m, open[0].visible_length_m, 0.01);
+
+  const Eigen::Vector3d o = r.scene.camera.X_WC.translation();
+  ASSERT_FALSE(open[0].visible_segments_W.empty());
+  const auto& [v0, v1] = open[0].visible_segments_W.front();
+  const Eigen::Vector3d crease = 0.5 * (v0 + v1);
+  const double x_plate = crease.x() - 0.15;  // toward the camera (at x = 0.25)
+  const double t = (x_plate - o.x()) / (crease.x() - o.x());
+  // Along the line of sight to a crease point, at the plate: the same height for all of them.
+  const Eigen::Vector3d sight = o + t * (crease - o);
+  const double width = 0.2;
+  Primitive plate;
+  plate.name = "plate";
+  plate.label = "clutter";
+  plate.type = PrimitiveType::kBox;
+  plate.extents_m = Eigen::Vector3d(0.005, width, 0.3);
+  plate.X_WP.translation() = Eigen::Vector3d(x_plate, sight.y(), sight.z() + 0.002 + 0.15);
+  r.scene.primitives.push_back(plate);
+  r.frame = Render(r.scene);
+  r.truth = ComputeGroundTruth(r.scene, r.frame);
+  r.faces = SceneFaces(r.scene);
+  const std::vector<GroundTruthEdge> hidden =
+      CreasesBetween(r, "table", "wall", EdgeType::kConcave);
+  ASSERT_EQ(hidden.size(), 1u);
+  EXPECT_NEAR(hidden[0].visible_length_m, open[0].visible_length_m, 0.02);
+  // The plate's shadow on the crease line, seen from the camera: its width over t, centred on
+  // the visible part's middle.
+  ASSERT_GT((v1 - v0).norm(), width / t);
+  EXPECT_NEAR(open[0].visible_length_m - hidden[0].both_sides_visible_length_m, width / t, 0.03);
+}
+
 TEST(GroundTruthTest, Wall120HasAConcaveEdgeAt120Degrees) {
   const Rendered r = RenderScene("wall_120");
   const std::vector<GroundTruthEdge> concave =

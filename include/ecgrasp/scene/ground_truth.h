@@ -41,6 +41,11 @@ struct GroundTruthEdge {
   /// Parts of the segment the camera sees (sampled every 2 mm, runs of visible samples).
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> visible_segments_W;
   double visible_length_m = 0.0;
+  /// The visible length where each face is also seen 1 cm from the edge on its side: where it
+  /// appears between two seen surfaces. Where one face is hidden beside the edge (a table's
+  /// crease with a wall behind a monitor standing in front of it), the image shows only an
+  /// occlusion boundary of the other face there.
+  double both_sides_visible_length_m = 0.0;
   /// Both faces face the camera: the edge appears as a crease between two seen surfaces, not
   /// as an occluding contour.
   bool both_faces_front_facing = false;
