@@ -119,14 +119,21 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
     state ^= state << 17;
     return static_cast<size_t>(state % bound);
   };
-  // Whether q lies within the line tolerance of the line through a along unit direction d.
-  auto on_line = [&](const Eigen::Vector3d& q, const Eigen::Vector3d& a, const Eigen::Vector3d& d) {
+  // Whether q lies within its squared line tolerance of the line through a along unit direction
+  // d (squared: no square root in RANSAC's innermost loop).
+  auto on_line = [](const Eigen::Vector3d& q, double tolerance2, const Eigen::Vector3d& a,
+                    const Eigen::Vector3d& d) {
     const Eigen::Vector3d w = q - a;
-    return (w - w.dot(d) * d).norm() <=
-           ToleranceAtDepth(params.boundary_line_tolerance_at_1m_m, q.z());
+    return (w - w.dot(d) * d).squaredNorm() <= tolerance2;
   };
   auto fit_lines = [&](const PlanarSegment& A, std::vector<Eigen::Vector3d> points, auto&& emit) {
+    std::vector<double> tolerance2;
     while (static_cast<int>(points.size()) >= min_votes) {
+      tolerance2.resize(points.size());
+      for (size_t q = 0; q < points.size(); ++q) {
+        const double t = ToleranceAtDepth(params.boundary_line_tolerance_at_1m_m, points[q].z());
+        tolerance2[q] = t * t;
+      }
       size_t best_inliers = 0;
       Eigen::Vector3d best_a = Eigen::Vector3d::Zero();
       Eigen::Vector3d best_d = Eigen::Vector3d::UnitX();
@@ -138,7 +145,9 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
         if (d.norm() < 0.02) continue;
         d.normalize();
         size_t inliers = 0;
-        for (const Eigen::Vector3d& q : points) inliers += on_line(q, p0, d);
+        for (size_t q = 0; q < points.size(); ++q) {
+          inliers += on_line(points[q], tolerance2[q], p0, d);
+        }
         if (inliers > best_inliers) {
           best_inliers = inliers;
           best_a = p0;
@@ -149,12 +158,12 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
       std::vector<Eigen::Vector3d> rest;
       std::vector<Eigen::Vector3d> inliers;
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      for (const Eigen::Vector3d& q : points) {
-        if (on_line(q, best_a, best_d)) {
-          inliers.push_back(q);
-          sum += q;
+      for (size_t q = 0; q < points.size(); ++q) {
+        if (on_line(points[q], tolerance2[q], best_a, best_d)) {
+          inliers.push_back(points[q]);
+          sum += points[q];
         } else {
-          rest.push_back(q);
+          rest.push_back(points[q]);
         }
       }
       // The line refit to its inliers (their principal direction in the plane): the direction

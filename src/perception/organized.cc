@@ -90,8 +90,9 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
     // Running row sums in named registers: an array written by scalars and read as pairs
     // stalls on store forwarding.
     double s1 = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
-    double* here = cell(row, 0);
-    for (int c = 0; c < kChannels; ++c) here[c] = 0.0;
+    double* const row_here = cell(row, 0);
+    const double* const row_above = cell(row - 1, 0);
+    for (int c = 0; c < kChannels; ++c) row_here[c] = 0.0;
     for (int u = 0; u < width; ++u) {
       const Eigen::Vector3f& p = points[static_cast<size_t>(v) * width + u];
       if (Valid(p)) {
@@ -107,8 +108,8 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
         syz += y * z;
         szz += z * z;
       }
-      const double* above = cell(row - 1, static_cast<size_t>(u) + 1);
-      here = cell(row, static_cast<size_t>(u) + 1);
+      const double* above = row_above + (static_cast<size_t>(u) + 1) * kChannels;
+      double* here = row_here + (static_cast<size_t>(u) + 1) * kChannels;
       here[0] = above[0] + s1;
       here[1] = above[1] + sx;
       here[2] = above[2] + sy;
@@ -122,21 +123,26 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
     }
   };
 
+  // Per output row, the ring rows a window of each radius 1 … radius_px reads (top and bottom).
+  std::vector<const double*> top(static_cast<size_t>(radius_px) + 1);
+  std::vector<const double*> bottom(static_cast<size_t>(radius_px) + 1);
   for (int v = 0; v < height; ++v) {
     const int needed = std::min(height, v + radius_px + 1);
     while (rows_done < needed) integrate_row(++rows_done);
+    for (int r = 1; r <= radius_px; ++r) {
+      top[static_cast<size_t>(r)] = cell(std::max(0, v - r), 0);
+      bottom[static_cast<size_t>(r)] = cell(std::min(height - 1, v + r) + 1, 0);
+    }
     for (int u = 0; u < width; ++u) {
       const size_t i = static_cast<size_t>(v) * width + u;
       const int r = std::min(radius_px, distance[i] - 1);
       if (r < 1) continue;
-      const size_t u0 = static_cast<size_t>(std::max(0, u - r));
-      const int v0 = std::max(0, v - r);
-      const size_t u1 = static_cast<size_t>(std::min(width - 1, u + r)) + 1;
-      const int v1 = std::min(height - 1, v + r) + 1;
-      const double* a = cell(v0, u0);
-      const double* b = cell(v0, u1);
-      const double* c = cell(v1, u0);
-      const double* d = cell(v1, u1);
+      const size_t u0 = static_cast<size_t>(std::max(0, u - r)) * kChannels;
+      const size_t u1 = (static_cast<size_t>(std::min(width - 1, u + r)) + 1) * kChannels;
+      const double* a = top[static_cast<size_t>(r)] + u0;
+      const double* b = top[static_cast<size_t>(r)] + u1;
+      const double* c = bottom[static_cast<size_t>(r)] + u0;
+      const double* d = bottom[static_cast<size_t>(r)] + u1;
       double s[kChannels];
       for (int k = 0; k < kChannels; ++k) s[k] = d[k] - b[k] - c[k] + a[k];
       const double count = s[0];
@@ -227,6 +233,8 @@ std::vector<std::int32_t> GrowOrganizedRegions(const std::vector<Eigen::Vector3f
   int next_id = 0;
   const int du[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   const int dv[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  int offset[8];
+  for (int k = 0; k < 8; ++k) offset[k] = dv[k] * width + du[k];
   for (int seed : seeds) {
     if (label[static_cast<size_t>(seed)] != -1) continue;
     const Eigen::Vector3f seed_normal = normals.normal[static_cast<size_t>(seed)];
@@ -240,17 +248,21 @@ std::vector<std::int32_t> GrowOrganizedRegions(const std::vector<Eigen::Vector3f
       const int i = queue[head];
       members.push_back(i);
       const Eigen::Vector3f& p = points[static_cast<size_t>(i)];
+      const double jump_limit = jump_factor * p.z();
       const int u = i % width;
       const int v = i / width;
+      const bool interior = u > 0 && v > 0 && u + 1 < width && v + 1 < height;
       for (int k = 0; k < 8; ++k) {
-        const int uu = u + du[k];
-        const int vv = v + dv[k];
-        if (uu < 0 || vv < 0 || uu >= width || vv >= height) continue;
-        const int j = vv * width + uu;
+        const int j = i + offset[k];
+        if (!interior) {
+          const int uu = u + du[k];
+          const int vv = v + dv[k];
+          if (uu < 0 || vv < 0 || uu >= width || vv >= height) continue;
+        }
         if (label[static_cast<size_t>(j)] != -1) continue;
         const Eigen::Vector3f& nj = normals.normal[static_cast<size_t>(j)];
         const Eigen::Vector3f& q = points[static_cast<size_t>(j)];
-        if (!std::isfinite(nj.x()) || std::abs(q.z() - p.z()) > jump_factor * p.z()) continue;
+        if (!std::isfinite(nj.x()) || std::abs(q.z() - p.z()) > jump_limit) continue;
         if (nj.dot(seed_normal) < cos_max) continue;
         const double allowed = max_plane_distance_at_1m_m * std::max(1.0f, q.z() * q.z());
         if (std::abs(seed_normal.dot(q - seed_point)) > allowed) continue;
