@@ -40,15 +40,18 @@ bool VisiblyFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Ei
 // All of the axis-aligned box [lo, hi] is visibly free, checked on a grid of at most `step`.
 bool BoxFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Eigen::Vector3d& lo,
              const Eigen::Vector3d& hi, double step, double margin) {
+  // Grid intervals per axis; none along an axis where the box is flat (one slice).
   int n[3];
-  for (int k = 0; k < 3; ++k)
-    n[k] = std::max(1, static_cast<int>(std::ceil((hi[k] - lo[k]) / step)));
+  for (int k = 0; k < 3; ++k) {
+    n[k] = hi[k] > lo[k] ? std::max(1, static_cast<int>(std::ceil((hi[k] - lo[k]) / step))) : 0;
+  }
+  auto at = [&](int axis, int i) {
+    return n[axis] == 0 ? lo[axis] : lo[axis] + (hi[axis] - lo[axis]) * i / n[axis];
+  };
   for (int i = 0; i <= n[0]; ++i) {
     for (int j = 0; j <= n[1]; ++j) {
       for (int k = 0; k <= n[2]; ++k) {
-        const Eigen::Vector3d p(lo.x() + (hi.x() - lo.x()) * i / n[0],
-                                lo.y() + (hi.y() - lo.y()) * j / n[1],
-                                lo.z() + (hi.z() - lo.z()) * k / n[2]);
+        const Eigen::Vector3d p(at(0, i), at(1, j), at(2, k));
         if (!VisiblyFree(env, X_CW, p, margin)) return false;
       }
     }
@@ -83,19 +86,19 @@ std::vector<Ece> ExtractPositioning(const Environment& env, const Eigen::Vector3
       for (int face = down_only ? 5 : 0; face < 6; ++face) {
         const int k = face / 2;
         const double sign = face % 2 == 0 ? 1.0 : -1.0;
-        Eigen::Vector3d layer_lo = lo;
-        Eigen::Vector3d layer_hi = hi;
+        // The new slice one step beyond the face: the grid points of the box itself, its face
+        // included, were all checked when the box grew to them.
+        Eigen::Vector3d slice_lo = lo;
+        Eigen::Vector3d slice_hi = hi;
         if (sign > 0) {
           if (hi[k] - p_WH[k] >= params.free_space_max_half_extent_m) continue;
-          layer_lo[k] = hi[k];
-          layer_hi[k] = hi[k] + step;
+          slice_lo[k] = slice_hi[k] = hi[k] + step;
         } else {
           if (p_WH[k] - lo[k] >= params.free_space_max_half_extent_m) continue;
-          layer_hi[k] = lo[k];
-          layer_lo[k] = lo[k] - step;
+          slice_lo[k] = slice_hi[k] = lo[k] - step;
         }
-        if (!BoxFree(env, X_CW, layer_lo, layer_hi, step, margin)) continue;
-        (sign > 0 ? hi : lo)[k] = sign > 0 ? layer_hi[k] : layer_lo[k];
+        if (!BoxFree(env, X_CW, slice_lo, slice_hi, step, margin)) continue;
+        (sign > 0 ? hi : lo)[k] = slice_lo[k];
         grew = true;
       }
     }
