@@ -38,6 +38,7 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
       const int a = features.segment_of_pixel[i];
       if (a < 0) continue;
       const PlanarSegment& A = features.segments[static_cast<size_t>(a)];
+      if (A.fine) continue;  // a strip of a curved surface "bends away" at each of its sides
       const Eigen::Vector3d p = features.points_C[i].cast<double>();
       for (int dir = 0; dir < 4; ++dir) {
         const int un = u + steps_u[dir];

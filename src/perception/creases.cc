@@ -48,6 +48,9 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
       if (b < 0) continue;
       const PlanarSegment& A = features.segments[static_cast<size_t>(a)];
       const PlanarSegment& B = features.segments[static_cast<size_t>(b)];
+      // Two faces both narrower than the main normal window: what the fine window makes of a
+      // curved surface (a cylinder's side cut into strips), not a crease.
+      if (A.fine && B.fine) return;
       const auto key = std::minmax(a, b);
       Votes& pair = votes[{key.first, key.second}];
       // The ray through the pixel l steps on from i, and a plane's inverse depth along it, which

@@ -163,6 +163,83 @@ std::vector<PlaneFit> FitPlanes(const std::vector<Eigen::Vector3f>& points,
   return fits;
 }
 
+// Clusters of one region-growing pass with the normal window window_px wide: pixels with finite
+// normals and curvature, and (when taken is given) no segment yet, on the organized grid or
+// through PCL (params.backend). Adds the stages' wall-clock seconds to *normals_s and
+// *growing_s.
+std::vector<std::int32_t> Cluster(const std::vector<Eigen::Vector3f>& points,
+                                  const std::shared_ptr<Cloud>& cloud, int width, int height,
+                                  const PerceptionParams& params, double window_px,
+                                  const std::vector<std::int32_t>* taken, int min_segment,
+                                  int* count, double* normals_s, double* growing_s) {
+  const size_t n = points.size();
+  const double jump = params.depth_discontinuity_factor;
+  auto free = [&](size_t i) { return taken == nullptr || (*taken)[i] < 0; };
+  std::vector<std::int32_t> cluster_of_pixel;
+  *count = 0;
+  if (params.backend == PerceptionParams::Backend::kOrganized) {
+    auto t0 = std::chrono::steady_clock::now();
+    const internal::OrganizedNormals normals = internal::ComputeOrganizedNormals(
+        points, width, height, std::max(1, static_cast<int>(std::lround(window_px / 2))), jump,
+        taken);
+    *normals_s += Seconds(t0);
+    t0 = std::chrono::steady_clock::now();
+    cluster_of_pixel = internal::GrowOrganizedRegions(
+        points, normals, width, height, jump, params.smoothness_deg * M_PI / 180.0,
+        params.curvature_threshold, params.max_seed_plane_distance_at_1m_m, min_segment, count);
+    *growing_s += Seconds(t0);
+    return cluster_of_pixel;
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  auto normals = std::make_shared<Normals>();
+  pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
+  estimator.setNormalEstimationMethod(estimator.COVARIANCE_MATRIX);
+  estimator.setBorderPolicy(estimator.BORDER_POLICY_MIRROR);
+  estimator.setMaxDepthChangeFactor(static_cast<float>(jump));
+  estimator.setNormalSmoothingSize(static_cast<float>(window_px));
+  estimator.setInputCloud(cloud);
+  estimator.compute(*normals);
+  *normals_s += Seconds(t0);
+  t0 = std::chrono::steady_clock::now();
+  std::vector<char> usable(n, 0);
+  auto indices = std::make_shared<pcl::Indices>();
+  indices->reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const pcl::Normal& nm = (*normals)[i];
+    if (free(i) && std::isfinite(nm.normal_x) && std::isfinite(nm.curvature) &&
+        std::isfinite((*cloud)[i].z)) {
+      usable[i] = 1;
+      indices->push_back(static_cast<pcl::index_t>(i));
+    }
+  }
+  cluster_of_pixel.assign(n, -1);
+  if (!indices->empty()) {
+    OrganizedRegionGrowing growing(width, height, usable, jump);
+    growing.setInputCloud(cloud);
+    growing.setInputNormals(normals);
+    growing.setIndices(indices);
+    growing.setSearchMethod(std::make_shared<NoSearch>());
+    growing.setNumberOfNeighbours(8);
+    growing.setMinClusterSize(min_segment);
+    growing.setMaxClusterSize(std::numeric_limits<int>::max());
+    // Every pixel of a segment within smoothness_deg of its seed's normal: in PCL's smooth
+    // mode (neighbour to neighbour) segments leak across the blurred normals of a 120° crease.
+    growing.setSmoothModeFlag(false);
+    growing.setSmoothnessThreshold(static_cast<float>(params.smoothness_deg * M_PI / 180.0));
+    growing.setCurvatureTestFlag(true);
+    growing.setCurvatureThreshold(static_cast<float>(params.curvature_threshold));
+    growing.setResidualTestFlag(false);
+    std::vector<pcl::PointIndices> pcl_clusters;
+    growing.extract(pcl_clusters);
+    for (const pcl::PointIndices& cluster : pcl_clusters) {
+      for (pcl::index_t i : cluster.indices) cluster_of_pixel[static_cast<size_t>(i)] = *count;
+      ++*count;
+    }
+  }
+  *growing_s += Seconds(t0);
+  return cluster_of_pixel;
+}
+
 }  // namespace
 
 SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& params) {
@@ -214,99 +291,59 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   }
   features.hole_fill_s = Seconds(t0);
 
-  // 2.–3. Normals and region growing over pixels with finite normals and curvature.
-  const double smoothing_px = params.normal_smoothing_px_vga * width / 640.0;
+  // 2.–3. Normals and region growing over pixels with finite normals and curvature, then a
+  // finer pass over the pixels no segment took.
   const int min_segment = std::max(
       10, static_cast<int>(params.min_segment_px_vga * (static_cast<double>(n) / (640.0 * 480.0))));
-  std::vector<std::int32_t> cluster_of_pixel;
-  int cluster_count = 0;
-  if (params.backend == PerceptionParams::Backend::kOrganized) {
-    t0 = std::chrono::steady_clock::now();
-    const internal::OrganizedNormals normals = internal::ComputeOrganizedNormals(
-        features.points_C, width, height,
-        std::max(1, static_cast<int>(std::lround(smoothing_px / 2))), jump);
-    features.normals_s = Seconds(t0);
-    t0 = std::chrono::steady_clock::now();
-    cluster_of_pixel = internal::GrowOrganizedRegions(
-        features.points_C, normals, width, height, jump, params.smoothness_deg * M_PI / 180.0,
-        params.curvature_threshold, params.max_seed_plane_distance_at_1m_m, min_segment,
-        &cluster_count);
-  } else {
-    t0 = std::chrono::steady_clock::now();
-    auto normals = std::make_shared<Normals>();
-    pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
-    estimator.setNormalEstimationMethod(estimator.COVARIANCE_MATRIX);
-    estimator.setBorderPolicy(estimator.BORDER_POLICY_MIRROR);
-    estimator.setMaxDepthChangeFactor(static_cast<float>(jump));
-    estimator.setNormalSmoothingSize(static_cast<float>(smoothing_px));
-    estimator.setInputCloud(cloud);
-    estimator.compute(*normals);
-    features.normals_s = Seconds(t0);
-    t0 = std::chrono::steady_clock::now();
-    std::vector<char> usable(n, 0);
-    auto indices = std::make_shared<pcl::Indices>();
-    indices->reserve(n);
-    for (size_t i = 0; i < n; ++i) {
-      const pcl::Normal& nm = (*normals)[i];
-      if (std::isfinite(nm.normal_x) && std::isfinite(nm.curvature) &&
-          std::isfinite((*cloud)[i].z)) {
-        usable[i] = 1;
-        indices->push_back(static_cast<pcl::index_t>(i));
-      }
-    }
-    if (!indices->empty()) {
-      OrganizedRegionGrowing growing(width, height, usable, jump);
-      growing.setInputCloud(cloud);
-      growing.setInputNormals(normals);
-      growing.setIndices(indices);
-      growing.setSearchMethod(std::make_shared<NoSearch>());
-      growing.setNumberOfNeighbours(8);
-      growing.setMinClusterSize(min_segment);
-      growing.setMaxClusterSize(std::numeric_limits<int>::max());
-      // Every pixel of a segment within smoothness_deg of its seed's normal: in PCL's smooth
-      // mode (neighbour to neighbour) segments leak across the blurred normals of a 120° crease.
-      growing.setSmoothModeFlag(false);
-      growing.setSmoothnessThreshold(static_cast<float>(params.smoothness_deg * M_PI / 180.0));
-      growing.setCurvatureTestFlag(true);
-      growing.setCurvatureThreshold(static_cast<float>(params.curvature_threshold));
-      growing.setResidualTestFlag(false);
-      std::vector<pcl::PointIndices> pcl_clusters;
-      growing.extract(pcl_clusters);
-      cluster_of_pixel.assign(n, -1);
-      for (const pcl::PointIndices& cluster : pcl_clusters) {
-        for (pcl::index_t i : cluster.indices) {
-          cluster_of_pixel[static_cast<size_t>(i)] = cluster_count;
-        }
-        ++cluster_count;
-      }
-    }
-  }
   features.segment_of_pixel.assign(n, -1);
+  features.normals_s = 0.0;
+  features.segmentation_s = 0.0;
+  // Planar segments from the clusters of one pass: a plane fit each, kept when planar and wide
+  // enough.
+  auto add_segments = [&](const std::vector<std::int32_t>& clusters, int count, double min_width_px,
+                          bool fine) {
+    std::vector<int> sizes;
+    const std::vector<PlaneFit> fits = FitPlanes(features.points_C, clusters, count, &sizes);
+    std::vector<int> segment_of_cluster(static_cast<size_t>(count), -1);
+    for (size_t c = 0; c < fits.size(); ++c) {
+      const PlaneFit& fit = fits[c];
+      const double depth_scale2 = std::max(1.0, fit.centroid.z() * fit.centroid.z());
+      if (fit.rms > params.max_plane_rms_at_1m_m * depth_scale2) continue;
+      if (2.0 * fit.thinnest_m * k.fx / fit.centroid.z() < min_width_px) continue;
+      PlanarSegment segment;
+      segment.id = static_cast<int>(features.segments.size());
+      segment.normal_C = fit.normal;
+      segment.offset_m = fit.offset;
+      segment.centroid_C = fit.centroid;
+      segment.pixel_count = sizes[c];
+      segment.rms_m = fit.rms;
+      segment.fine = fine;
+      segment_of_cluster[c] = segment.id;
+      features.segments.push_back(segment);
+    }
+    for (size_t i = 0; i < n && count > 0; ++i) {
+      const int c = clusters[i];
+      if (c >= 0) features.segment_of_pixel[i] = segment_of_cluster[static_cast<size_t>(c)];
+    }
+  };
+  const double main_window_px = params.normal_smoothing_px_vga * width / 640.0;
   const double min_width_px = params.min_segment_width_px_vga * width / 640.0;
-  std::vector<int> cluster_sizes;
-  const std::vector<PlaneFit> fits =
-      FitPlanes(features.points_C, cluster_of_pixel, cluster_count, &cluster_sizes);
-  std::vector<int> segment_of_cluster(static_cast<size_t>(cluster_count), -1);
-  for (size_t c = 0; c < fits.size(); ++c) {
-    const PlaneFit& fit = fits[c];
-    const double depth_scale2 = std::max(1.0, fit.centroid.z() * fit.centroid.z());
-    if (fit.rms > params.max_plane_rms_at_1m_m * depth_scale2) continue;
-    if (2.0 * fit.thinnest_m * k.fx / fit.centroid.z() < min_width_px) continue;
-    PlanarSegment segment;
-    segment.id = static_cast<int>(features.segments.size());
-    segment.normal_C = fit.normal;
-    segment.offset_m = fit.offset;
-    segment.centroid_C = fit.centroid;
-    segment.pixel_count = cluster_sizes[c];
-    segment.rms_m = fit.rms;
-    segment_of_cluster[c] = segment.id;
-    features.segments.push_back(segment);
+  int count = 0;
+  std::vector<std::int32_t> clusters =
+      Cluster(features.points_C, cloud, width, height, params, main_window_px, nullptr, min_segment,
+              &count, &features.normals_s, &features.segmentation_s);
+  t0 = std::chrono::steady_clock::now();
+  add_segments(clusters, count, min_width_px, false);
+  features.segmentation_s += Seconds(t0);
+  if (params.fine_normal_smoothing_px_vga > 0.0) {
+    const double fine_window_px = params.fine_normal_smoothing_px_vga * width / 640.0;
+    clusters = Cluster(features.points_C, cloud, width, height, params, fine_window_px,
+                       &features.segment_of_pixel, min_segment, &count, &features.normals_s,
+                       &features.segmentation_s);
+    t0 = std::chrono::steady_clock::now();
+    add_segments(clusters, count, min_width_px * fine_window_px / main_window_px, true);
+    features.segmentation_s += Seconds(t0);
   }
-  for (size_t i = 0; i < n && cluster_count > 0; ++i) {
-    const int c = cluster_of_pixel[i];
-    if (c >= 0) features.segment_of_pixel[i] = segment_of_cluster[static_cast<size_t>(c)];
-  }
-  features.segmentation_s = Seconds(t0);
 
   // 4. PCL's organized edges: NaN boundaries, occluding and occluded pixels.
   t0 = std::chrono::steady_clock::now();

@@ -14,7 +14,8 @@ bool Valid(const Eigen::Vector3f& p) { return std::isfinite(p.z()); }
 }  // namespace
 
 OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& points, int width,
-                                         int height, int radius_px, double jump_factor) {
+                                         int height, int radius_px, double jump_factor,
+                                         const std::vector<std::int32_t>* taken) {
   const size_t n = points.size();
   OrganizedNormals out;
   out.normal.assign(n, Eigen::Vector3f::Constant(kNaN));
@@ -136,7 +137,7 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
     for (int u = 0; u < width; ++u) {
       const size_t i = static_cast<size_t>(v) * width + u;
       const int r = std::min(radius_px, distance[i] - 1);
-      if (r < 1) continue;
+      if (r < 1 || (taken != nullptr && (*taken)[i] >= 0)) continue;
       const size_t u0 = static_cast<size_t>(std::max(0, u - r)) * kChannels;
       const size_t u1 = (static_cast<size_t>(std::min(width - 1, u + r)) + 1) * kChannels;
       const double* a = top[static_cast<size_t>(r)] + u0;

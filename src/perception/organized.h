@@ -26,9 +26,10 @@ struct OrganizedNormals {
 /// (|Δz| > jump_factor·z between 4-neighbours) or an invalid pixel, and pixels closer than one
 /// pixel to one get no normal. The normal is the covariance's null direction, taken as the
 /// longest cross product of two of its rows (its adjugate), and the curvature its Rayleigh
-/// quotient over the trace.
+/// quotient over the trace. Pixels with taken[i] >= 0 (when given) get none.
 OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& points, int width,
-                                         int height, int radius_px, double jump_factor);
+                                         int height, int radius_px, double jump_factor,
+                                         const std::vector<std::int32_t>* taken = nullptr);
 
 /// Region growing over the 8-neighbourhood: seeds in increasing curvature; a neighbour joins
 /// when its depth does not jump, its normal is within max_angle of the seed's and it is within

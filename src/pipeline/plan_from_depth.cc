@@ -259,6 +259,7 @@ std::string FormatPipelineParams(const PipelineParams& p) {
       {"backend", q.backend == perception::PerceptionParams::Backend::kPcl ? "pcl" : "organized"},
       {"hole_fill_max_px_vga", q.hole_fill_max_px_vga},
       {"normal_smoothing_px_vga", q.normal_smoothing_px_vga},
+      {"fine_normal_smoothing_px_vga", q.fine_normal_smoothing_px_vga},
       {"depth_discontinuity_factor", q.depth_discontinuity_factor},
       {"smoothness_deg", q.smoothness_deg},
       {"curvature_threshold", q.curvature_threshold},
@@ -336,6 +337,7 @@ PipelineParams ParsePipelineParams(const std::string& json_text, const std::stri
     }
     const std::map<std::string, double*> doubles = {
         {"normal_smoothing_px_vga", &q.normal_smoothing_px_vga},
+        {"fine_normal_smoothing_px_vga", &q.fine_normal_smoothing_px_vga},
         {"depth_discontinuity_factor", &q.depth_discontinuity_factor},
         {"smoothness_deg", &q.smoothness_deg},
         {"curvature_threshold", &q.curvature_threshold},

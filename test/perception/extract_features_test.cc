@@ -60,18 +60,21 @@ bool Matches(const SceneEdge& e, const Eigen::Isometry3d& X_WC, const scene::Gro
   return s1 > 0.0 && s0 < (g.p1_W - g.p0_W).norm();
 }
 
-// The creases perception is expected to find: both faces seen, at least 10 cm of the crease
-// visible, and each face at least two normal windows (PerceptionParams::normal_smoothing_px,
-// scaled to the image) wide across the crease in the image, estimated as its pixels with a
-// measured depth over the crease's projected length. Narrower faces (the 2 cm front of a shelf
-// board is ~5 px tall at QVGA from 1.2 m) are below what the normal window can resolve, and
-// faces the sensor model does not measure (grazing incidence, projector shadows: one face of
-// generated:1 has 2966 visible pixels and not one with a depth) no depth-based method can see.
-// With measured_only false a face's visible pixels count, measured or not (the criterion until
-// this session; the precision/recall test reports the recall under both).
+// The creases perception is expected to find: both faces seen, and facing the camera, beside at
+// least 10 cm of the crease (ground truth's both_sides_visible_length_m: where one face is
+// hidden next to the crease, e.g. a wall behind a monitor standing in front of the desk's crease
+// with it, the image shows an occlusion boundary of the other face, not a crease), and each face
+// at least two normal windows (PerceptionParams::normal_smoothing_px, scaled to the image) wide
+// across the crease in the image, estimated as its pixels with a measured depth over the
+// crease's projected length. Narrower faces (the 2 cm front of a shelf board is ~5 px tall at
+// QVGA from 1.2 m) are below what the normal window can resolve, and faces the sensor model does
+// not measure (grazing incidence, projector shadows: one face of generated:1 has 2966 visible
+// pixels and not one with a depth) no depth-based method can see. The criteria of earlier
+// sessions, reported beside it: with both_sides false, 10 cm of the crease line itself visible;
+// with measured_only false as well, a face's visible pixels count, measured or not.
 std::vector<scene::GroundTruthEdge> Detectable(const scene::GroundTruth& truth,
                                                const scene::RenderedFrame& frame,
-                                               bool measured_only = true) {
+                                               bool both_sides = true, bool measured_only = true) {
   const double min_width_px =
       2.0 * PerceptionParams().normal_smoothing_px_vga * frame.width() / 640.0;
   std::map<int, int> face_pixels;
@@ -84,7 +87,8 @@ std::vector<scene::GroundTruthEdge> Detectable(const scene::GroundTruth& truth,
   const Eigen::Isometry3d X_CW = frame.X_WC.inverse();
   std::vector<scene::GroundTruthEdge> edges;
   for (const scene::GroundTruthEdge& g : truth.edges) {
-    if (!g.both_faces_front_facing || g.visible_length_m < 0.10) continue;
+    const double seen_m = both_sides ? g.both_sides_visible_length_m : g.visible_length_m;
+    if (!g.both_faces_front_facing || seen_m < 0.10) continue;
     double length_px = 0.0;
     for (const auto& [a, b] : g.visible_segments_W) {
       const auto pa = frame.intrinsics.Project(X_CW * a);
@@ -173,7 +177,11 @@ struct EdgeScores {
   int detections = 0;
   int recalled = 0;
   int detectable = 0;
-  int recalled_if_visible = 0;  // under Detectable(..., measured_only = false)
+  // Under the criteria of earlier sessions: the crease line visible (both_sides = false), and
+  // then also a face's unmeasured pixels counted (measured_only = false).
+  int recalled_if_line_visible = 0;
+  int detectable_if_line_visible = 0;
+  int recalled_if_visible = 0;
   int detectable_if_visible = 0;
   int missed_beside_unmeasured = 0;  // missed, a face covering < half the band beside it
   double precision() const {
@@ -197,12 +205,19 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
     } else {
       c = RenderAndPerceive(name);
     }
+    auto recalled = [&](const scene::GroundTruthEdge& g) {
+      for (const SceneEdge& e : c.features.edges) {
+        if (Matches(e, c.scene.camera.X_WC, g)) return true;
+      }
+      return false;
+    };
     for (const scene::GroundTruthEdge& g : Detectable(c.truth, c.frame, false)) {
+      ++out->detectable_if_line_visible;
+      out->recalled_if_line_visible += recalled(g);
+    }
+    for (const scene::GroundTruthEdge& g : Detectable(c.truth, c.frame, false, false)) {
       ++out->detectable_if_visible;
-      bool found = false;
-      for (const SceneEdge& e : c.features.edges)
-        found = found || Matches(e, c.scene.camera.X_WC, g);
-      out->recalled_if_visible += found;
+      out->recalled_if_visible += recalled(g);
     }
     const std::vector<scene::GroundTruthEdge> truth = Detectable(c.truth, c.frame);
     for (const SceneEdge& e : c.features.edges) {
@@ -236,47 +251,48 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
     }
     for (const scene::GroundTruthEdge& g : truth) {
       ++out->detectable;
-      bool found = false;
-      for (const SceneEdge& e : c.features.edges)
-        found = found || Matches(e, c.scene.camera.X_WC, g);
+      const bool found = recalled(g);
       out->recalled += found;
       if (!found) {
         const double coverage = BandCoverage(g, c.frame);
         out->missed_beside_unmeasured += coverage < 0.5;
-        std::printf("%s: missed %s edge %.0f deg, %.2f m visible, band coverage %.2f\n",
-                    name.c_str(), g.type == EdgeType::kConvex ? "convex" : "concave",
-                    g.dihedral_rad * 180 / M_PI, g.visible_length_m, coverage);
+        std::printf(
+            "%s: missed %s edge %.0f deg, %.2f m seen from both sides, band coverage %.2f\n",
+            name.c_str(), g.type == EdgeType::kConvex ? "convex" : "concave",
+            g.dihedral_rad * 180 / M_PI, g.both_sides_visible_length_m, coverage);
       }
     }
   }
   std::printf("edges: precision %.3f (%d/%d), recall %.3f (%d/%d)\n", out->precision(),
               out->true_positive_detections, out->detections, out->recall(), out->recalled,
               out->detectable);
-  std::printf("recall counting unmeasured face pixels too: %.3f (%d/%d)\n",
-              out->detectable_if_visible
-                  ? static_cast<double>(out->recalled_if_visible) / out->detectable_if_visible
-                  : 0,
-              out->recalled_if_visible, out->detectable_if_visible);
+  auto ratio = [](int a, int b) { return b ? static_cast<double>(a) / b : 0.0; };
+  std::printf("recall where the crease line is visible (earlier criterion): %.3f (%d/%d)\n",
+              ratio(out->recalled_if_line_visible, out->detectable_if_line_visible),
+              out->recalled_if_line_visible, out->detectable_if_line_visible);
+  std::printf("recall where the line is visible, counting unmeasured face pixels: %.3f (%d/%d)\n",
+              ratio(out->recalled_if_visible, out->detectable_if_visible), out->recalled_if_visible,
+              out->detectable_if_visible);
   std::printf("missed creases with a face measured on less than half of the band beside it: %d\n",
               out->missed_beside_unmeasured);
 }
 
 // What is met of the perception issue's acceptance criterion, and a floor under the rest: no
-// shadow edges, precision >= 0.9 (measured 0.922), and recall not below 0.8 (measured 0.811;
+// shadow edges, precision >= 0.9 (measured 0.911), and recall not below 0.85 (measured 0.893;
 // the target 0.9 is the disabled test below).
 TEST(ExtractFeaturesTest, EdgePrecisionAndNoShadowEdges) {
   EdgeScores scores;
   ScoreEdgesAndCheckNoShadowEdges(&scores);
   EXPECT_GE(scores.precision(), 0.9);
-  EXPECT_GE(scores.recall(), 0.8);
+  EXPECT_GE(scores.recall(), 0.85);
 }
 
 // The perception issue's acceptance criterion: edge precision and recall >= 0.9 each, and no
-// shadow edges. Recall is NOT met (measured: precision 0.922 (570/618), recall 0.811 (107/132)
-// of the detectable creases, 0.769 (113/147) counting unmeasured face pixels too; 23 of the 25
-// missed creases have a face measured on less than half of the band two normal windows wide
-// beside the crease, e.g. a floor in the projector shadow along a box), so the test is
-// disabled. Run it with --gtest_also_run_disabled_tests.
+// shadow edges. Recall is NOT met (measured: precision 0.911 (615/675), recall 0.893 (109/122)
+// of the creases seen from both sides; 0.841 (111/132) where the crease line is visible, the
+// criterion of earlier sessions; most of the 13 missed creases have a face measured on less than
+// half of the band two normal windows wide beside the crease, e.g. a floor in the projector
+// shadow along a box), so the test is disabled. Run it with --gtest_also_run_disabled_tests.
 TEST(ExtractFeaturesTest, DISABLED_EdgePrecisionRecallAndNoShadowEdges) {
   EdgeScores scores;
   ScoreEdgesAndCheckNoShadowEdges(&scores);
@@ -331,6 +347,73 @@ TEST(ExtractFeaturesTest, PixelEdgesAreThoseOfPclOrganizedEdgeBase) {
     int differing = 0;
     for (size_t i = 0; i < expected.size(); ++i) differing += expected[i] != f.pixel_edges[i];
     EXPECT_EQ(differing, 0) << name;
+  }
+}
+
+// A step 7 cm high on the floor, seen from 1.2 m: its front face is ~13 px tall at QVGA, so the
+// main normal window (10 px) blurs it across both of its creases and no main-pass segment takes
+// it; the finer pass segments it, and both creases (top/front convex, front/floor concave) are
+// found on the renderer's true edges.
+TEST(ExtractFeaturesTest, TheFinePassSegmentsAFaceNarrowerThanTheNormalWindow) {
+  scene::Scene s;
+  s.name = "step";
+  s.seed = 7;
+  s.camera.intrinsics = {320, 240, 285.2, 285.2, 159.5, 119.5, 0.001};
+  const Eigen::Vector3d eye(0.0, 0.0, 0.8);
+  const Eigen::Vector3d z_c = (Eigen::Vector3d(1.0, 0.0, 0.0) - eye).normalized();
+  const Eigen::Vector3d x_c = z_c.cross(Eigen::Vector3d::UnitZ()).normalized();
+  s.camera.X_WC.linear() << x_c, z_c.cross(x_c), z_c;
+  s.camera.X_WC.translation() = eye;
+  scene::Primitive floor;
+  floor.name = "floor";
+  floor.type = scene::PrimitiveType::kPlane;
+  scene::Primitive step;
+  step.name = "step";
+  step.type = scene::PrimitiveType::kBox;
+  step.extents_m = Eigen::Vector3d(0.4, 0.8, 0.07);
+  step.X_WP.translation() = Eigen::Vector3d(1.05, 0.0, 0.035);
+  s.primitives = {floor, step};
+  s.object.X_WO.translation() = Eigen::Vector3d(-5.0, 0.0, 0.05);  // out of view
+  s.object.extents_m = Eigen::Vector3d(0.05, 0.05, 0.05);
+  const scene::RenderedFrame frame = scene::Render(s);
+  const scene::GroundTruth truth = scene::ComputeGroundTruth(s, frame);
+  const DepthImage depth = DepthImage::FromUnits(frame.intrinsics, frame.depth);
+
+  // The step's front face (normal −x): face index 1 of the box (+x, −x, +y, −y, +z, −z), after
+  // the floor's one face.
+  const int front = 1 + 1;
+  std::vector<scene::GroundTruthEdge> creases;
+  for (const scene::GroundTruthEdge& g : truth.edges) {
+    if ((g.face_a == front || g.face_b == front) && g.both_faces_front_facing) creases.push_back(g);
+  }
+  ASSERT_EQ(creases.size(), 2u);  // with the top (convex) and with the floor (concave)
+  auto share_in_one_segment = [&](const SceneFeatures& f, bool* fine) {
+    std::map<int, int> count;
+    int measured = 0;
+    for (size_t i = 0; i < frame.faces.size(); ++i) {
+      if (frame.faces[i] != front || frame.depth[i] == 0) continue;
+      ++measured;
+      if (f.segment_of_pixel[i] >= 0) ++count[f.segment_of_pixel[i]];
+    }
+    int best = -1;
+    for (const auto& [segment, n] : count) {
+      if (best < 0 || n > count[best]) best = segment;
+    }
+    if (fine != nullptr) *fine = best >= 0 && f.segments[static_cast<size_t>(best)].fine;
+    return best < 0 ? 0.0 : static_cast<double>(count[best]) / measured;
+  };
+  PerceptionParams main_only;
+  main_only.fine_normal_smoothing_px_vga = 0.0;
+  EXPECT_LT(share_in_one_segment(ExtractFeatures(depth, main_only), nullptr), 0.2);
+
+  const SceneFeatures features = ExtractFeatures(depth);
+  bool fine = false;
+  EXPECT_GT(share_in_one_segment(features, &fine), 0.5);
+  EXPECT_TRUE(fine);
+  for (const scene::GroundTruthEdge& g : creases) {
+    bool found = false;
+    for (const SceneEdge& e : features.edges) found = found || Matches(e, s.camera.X_WC, g);
+    EXPECT_TRUE(found) << (g.type == EdgeType::kConvex ? "convex" : "concave");
   }
 }
 

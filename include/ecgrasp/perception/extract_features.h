@@ -12,7 +12,9 @@ namespace ecgrasp::perception {
 /// 2. pcl::IntegralImageNormalEstimation, covariance method (its default method leaves the
 ///    curvature NaN), mirrored borders, smoothing window scaled with resolution;
 /// 3. pcl::RegionGrowing over the organized 8-neighbourhood (no k-d tree), finite normals only;
-///    a plane fit per segment;
+///    a plane fit per segment; then 2.–3. once more with a finer window over the pixels left,
+///    for faces narrower than the main window (PlanarSegment::fine; they form creases only
+///    with main-window segments, and no one-segment boundary edges);
 /// 4. pcl::OrganizedEdgeBase: NaN boundaries, occluding and occluded pixels;
 /// 5. creases between segments from the label image: pixel pairs of two segments vote where
 ///    the two planes meet between them and the measured depths between lie on the planes (a

@@ -16,6 +16,13 @@ struct PerceptionParams {
   int hole_fill_max_px_vga = 4;
   /// Integral-image normal smoothing window [px at VGA].
   double normal_smoothing_px_vga = 20.0;
+  /// A second, finer pass [px at VGA; 0: none]: normals with this window and region growing
+  /// over the pixels no segment took, for faces narrower than the main window (whose normals it
+  /// blurs across both of their creases): a shelf board's front, a box side between occluders.
+  /// Its segments need min_segment_px as well and min_segment_width scaled by the ratio of the
+  /// windows; they form creases only with main-pass segments, and no one-segment boundary
+  /// edges (the fine window cuts a curved surface into strips that would give both).
+  double fine_normal_smoothing_px_vga = 10.0;
   /// Depth change between neighbours that counts as a discontinuity, relative to depth
   /// (normals, region growing and PCL's organized edges all use it).
   double depth_discontinuity_factor = 0.02;

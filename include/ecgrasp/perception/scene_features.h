@@ -18,6 +18,8 @@ struct PlanarSegment {
   Eigen::Vector3d centroid_C = Eigen::Vector3d::Zero();
   int pixel_count = 0;
   double rms_m = 0.0;  ///< RMS distance of its points from the plane
+  /// Found by the finer second pass (a face narrower than the main normal window).
+  bool fine = false;
 };
 
 enum class EdgeKind { kConvex, kConcave };
