@@ -443,11 +443,17 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
     result.planner = planning::PlanGrasps(result.eces, result.X_WH, options);
   } else {
     // No hand pose given: the first default pre-position (beside the object over its support,
-    // then straight above it) from which a plan exists, else the first.
+    // then straight above it) from which a plan exists, else the first. Only positioning
+    // depends on the pose; graph and search times are summed over the poses tried.
+    const std::vector<ece::Ece> rest = ece::ExtractHandIndependentEces(env, params.eces);
     bool first = true;
+    double graph_s = 0.0;
+    double search_s = 0.0;
     for (const Eigen::Isometry3d& X_WH : DefaultHandPoses(env, params.eces)) {
-      std::vector<ece::Ece> eces = ece::ExtractEces(env, X_WH.translation(), params.eces);
+      std::vector<ece::Ece> eces = ece::WithPositioning(env, X_WH.translation(), params.eces, rest);
       planning::PlannerResult planner = planning::PlanGrasps(eces, X_WH, options);
+      graph_s += planner.graph_time_s;
+      search_s += planner.search_time_s;
       if (first || !planner.search.plans.empty()) {
         result.X_WH = X_WH;
         result.eces = std::move(eces);
@@ -456,8 +462,10 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
       first = false;
       if (!result.planner.search.plans.empty()) break;
     }
-    result.timings_s["extractors"] =
-        Seconds(t0) - result.planner.graph_time_s - result.planner.search_time_s;
+    result.timings_s["extractors"] = Seconds(t0) - graph_s - search_s;
+    result.timings_s["graph"] = graph_s;
+    result.timings_s["plans"] = search_s;
+    return result;
   }
   result.timings_s["graph"] = result.planner.graph_time_s;
   result.timings_s["plans"] = result.planner.search_time_s;

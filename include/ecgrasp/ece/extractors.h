@@ -40,6 +40,17 @@ std::vector<Ece> ExtractWallGrasps(const Environment& env, const EceParams& para
 /// on the surface; C = {caged, grasped}.
 std::vector<Ece> ExtractEdgeGrasps(const Environment& env, const EceParams& params);
 
+/// The five whose ECEs do not depend on the hand pose (all but positioning), in the order
+/// caging, sliding, surface, wall, edge; ids left 0.
+/// @throws std::invalid_argument on invalid params.
+std::vector<Ece> ExtractHandIndependentEces(const Environment& env, const EceParams& params);
+
+/// The positioning ECE grown from p_WH (none if p_WH is not in visible free space) followed by
+/// `rest`, numbered 0, 1, …: ExtractEces for a second hand pose without rerunning the other
+/// five extractors.
+std::vector<Ece> WithPositioning(const Environment& env, const Eigen::Vector3d& p_WH,
+                                 const EceParams& params, const std::vector<Ece>& rest);
+
 /// All six, numbered 0, 1, … in the order positioning, caging, sliding, surface, wall, edge.
 /// @throws std::invalid_argument on invalid params.
 std::vector<Ece> ExtractEces(const Environment& env, const Eigen::Vector3d& p_WH,

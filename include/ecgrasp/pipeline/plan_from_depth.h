@@ -56,6 +56,8 @@ struct PlanResult {
   std::vector<ece::Ece> eces;
   planning::PlannerResult planner;
   Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< the hand pose used
+  /// Wall-clock seconds per stage: perception (and its parts), extractors (environment and
+  /// ECEs), graph, plans; with default hand poses, graph and plans summed over the poses tried.
   std::map<std::string, double> timings_s;
 };
 
