@@ -37,21 +37,17 @@ bool VisiblyFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Ei
   return std::isfinite(z) && p_C.z() < z - margin_m;
 }
 
-// All of the axis-aligned box [lo, hi] is visibly free, checked on a grid of at most `step`.
-bool BoxFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Eigen::Vector3d& lo,
-             const Eigen::Vector3d& hi, double step, double margin) {
-  // Grid intervals per axis; none along an axis where the box is flat (one slice).
-  int n[3];
-  for (int k = 0; k < 3; ++k) {
-    n[k] = hi[k] > lo[k] ? std::max(1, static_cast<int>(std::ceil((hi[k] - lo[k]) / step))) : 0;
-  }
-  auto at = [&](int axis, int i) {
-    return n[axis] == 0 ? lo[axis] : lo[axis] + (hi[axis] - lo[axis]) * i / n[axis];
-  };
-  for (int i = 0; i <= n[0]; ++i) {
-    for (int j = 0; j <= n[1]; ++j) {
-      for (int k = 0; k <= n[2]; ++k) {
-        const Eigen::Vector3d p(at(0, i), at(1, j), at(2, k));
+// Every grid point origin + step·(i, j, k), first <= (i, j, k) <= last, is visibly free. Points
+// from integer indices: the box grows by whole steps, and a grid rebuilt from accumulated
+// coordinates would round to extra intervals and test points between the slices.
+bool GridFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Eigen::Vector3d& origin,
+              double step, const Eigen::Vector3i& first, const Eigen::Vector3i& last,
+              double margin) {
+  for (int i = first.x(); i <= last.x(); ++i) {
+    for (int j = first.y(); j <= last.y(); ++j) {
+      for (int k = first.z(); k <= last.z(); ++k) {
+        const Eigen::Vector3d p(origin.x() + step * i, origin.y() + step * j,
+                                origin.z() + step * k);
         if (!VisiblyFree(env, X_CW, p, margin)) return false;
       }
     }
@@ -63,9 +59,8 @@ bool BoxFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Eigen:
 
 bool PositioningStartsAt(const Environment& env, const Eigen::Vector3d& p_WH,
                          const EceParams& params) {
-  const double step = params.free_space_step_m;
-  return BoxFree(env, env.X_WC.inverse(), p_WH - Eigen::Vector3d::Constant(step),
-                 p_WH + Eigen::Vector3d::Constant(step), step, params.free_space_margin_m);
+  return GridFree(env, env.X_WC.inverse(), p_WH, params.free_space_step_m, -Eigen::Vector3i::Ones(),
+                  Eigen::Vector3i::Ones(), params.free_space_margin_m);
 }
 
 std::vector<Ece> ExtractPositioning(const Environment& env, const Eigen::Vector3d& p_WH,
@@ -74,35 +69,32 @@ std::vector<Ece> ExtractPositioning(const Environment& env, const Eigen::Vector3
   const Eigen::Isometry3d X_CW = env.X_WC.inverse();
   const double step = params.free_space_step_m;
   const double margin = params.free_space_margin_m;
-  Eigen::Vector3d lo = p_WH - Eigen::Vector3d::Constant(step);
-  Eigen::Vector3d hi = p_WH + Eigen::Vector3d::Constant(step);
+  // The box in grid steps from the hand: [first, last].
+  Eigen::Vector3i first = -Eigen::Vector3i::Ones();
+  Eigen::Vector3i last = Eigen::Vector3i::Ones();
   // Grow the bottom face (−z: toward the support the hand must reach first) alone while it
-  // stays free, then each face in turn by one step while the new layer stays free.
-  bool grew = true;
+  // stays free, then each face in turn by one step while the new slice beyond it stays free
+  // (every grid point of the box itself was checked when the box grew to it).
   for (bool down_only : {true, false}) {
-    grew = true;
+    bool grew = true;
     while (grew) {
       grew = false;
       for (int face = down_only ? 5 : 0; face < 6; ++face) {
         const int k = face / 2;
-        const double sign = face % 2 == 0 ? 1.0 : -1.0;
-        // The new slice one step beyond the face: the grid points of the box itself, its face
-        // included, were all checked when the box grew to them.
-        Eigen::Vector3d slice_lo = lo;
-        Eigen::Vector3d slice_hi = hi;
-        if (sign > 0) {
-          if (hi[k] - p_WH[k] >= params.free_space_max_half_extent_m) continue;
-          slice_lo[k] = slice_hi[k] = hi[k] + step;
-        } else {
-          if (p_WH[k] - lo[k] >= params.free_space_max_half_extent_m) continue;
-          slice_lo[k] = slice_hi[k] = lo[k] - step;
-        }
-        if (!BoxFree(env, X_CW, slice_lo, slice_hi, step, margin)) continue;
-        (sign > 0 ? hi : lo)[k] = slice_lo[k];
+        const bool up = face % 2 == 0;
+        const int at = up ? last[k] : first[k];
+        if (std::abs(at) * step >= params.free_space_max_half_extent_m) continue;
+        Eigen::Vector3i slice_first = first;
+        Eigen::Vector3i slice_last = last;
+        slice_first[k] = slice_last[k] = up ? at + 1 : at - 1;
+        if (!GridFree(env, X_CW, p_WH, step, slice_first, slice_last, margin)) continue;
+        (up ? last : first)[k] = slice_first[k];
         grew = true;
       }
     }
   }
+  const Eigen::Vector3d lo = p_WH + step * first.cast<double>();
+  const Eigen::Vector3d hi = p_WH + step * last.cast<double>();
   return {internal::MakeEce(EceKind::kPositioning,
                             core::Obb::AxisAligned(0.5 * (lo + hi), 0.5 * (hi - lo)),
                             core::OrientationSet::All(params.so3_level), core::Wrench::Zero(),

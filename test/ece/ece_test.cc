@@ -116,8 +116,9 @@ TEST(EceTest, PositioningStartsWhereTheCameraSeesFreeSpace) {
 // brute-force check of every grid point (the start plus multiples of the step) with the
 // definition itself (in front of the depth the camera measures there by the margin), all grid
 // points in the box are free, and each face that stopped short of the size limit has a point in
-// the next slice that is not. The scene: a wall 2 m away, and a pillar 1.2 m away seen in image
-// columns 44-53.
+// the next slice that is not; from 144 starts. The scene: a wall 2 m away, and a pillar 1.2 m
+// away seen in image columns 44-53 (the box first grows toward the camera, down to 0.2 m where
+// the view is 25 cm wide, so the image border bounds it sideways before the pillar can).
 TEST(EceTest, PositioningGrowsUntilEachFaceMeetsADepthMeasurement) {
   perception::SceneFeatures features;
   features.intrinsics.width = 64;
@@ -136,53 +137,61 @@ TEST(EceTest, PositioningGrowsUntilEachFaceMeetsADepthMeasurement) {
   env.features = &features;
   EceParams params;
   params.free_space_max_half_extent_m = 1.0;
-  const Eigen::Vector3d start(-0.1, 0.05, 1.1);
-  const std::vector<Ece> eces = ExtractPositioning(env, start, params);
-  ASSERT_EQ(eces.size(), 1u);
-  const Eigen::Vector3d lo = eces[0].obb.center() - eces[0].obb.half_extents();
-  const Eigen::Vector3d hi = eces[0].obb.center() + eces[0].obb.half_extents();
   const double step = params.free_space_step_m;
   auto free = [&](const Eigen::Vector3d& p) {
     const std::optional<Eigen::Vector2i> pixel = features.intrinsics.PixelOf(p);
     return pixel && p.z() < features.points_C[features.intrinsics.IndexOf(*pixel)].z() -
                                 params.free_space_margin_m;
   };
-  Eigen::Vector3i first = Eigen::Vector3i::Zero();  // grid indices of lo and hi
-  Eigen::Vector3i last = Eigen::Vector3i::Zero();
-  for (int k = 0; k < 3; ++k) {
-    first[k] = static_cast<int>(std::lround((lo[k] - start[k]) / step));
-    last[k] = static_cast<int>(std::lround((hi[k] - start[k]) / step));
-    EXPECT_NEAR(lo[k], start[k] + first[k] * step, 1e-9);
-    EXPECT_NEAR(hi[k], start[k] + last[k] * step, 1e-9);
-  }
-  auto grid = [&](int i, int j, int k) {
-    return Eigen::Vector3d(start.x() + step * i, start.y() + step * j, start.z() + step * k);
-  };
-  for (int i = first[0]; i <= last[0]; ++i)
-    for (int j = first[1]; j <= last[1]; ++j)
-      for (int k = first[2]; k <= last[2]; ++k) EXPECT_TRUE(free(grid(i, j, k))) << i << j << k;
-  // Each face: the next slice out holds a point that is not free, unless the face is at the
-  // size limit.
   const int limit = static_cast<int>(std::lround(params.free_space_max_half_extent_m / step));
-  int stopped_by_depth = 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int side : {-1, 1}) {
-      const int at = side > 0 ? last[axis] : first[axis];
-      if (std::abs(at) >= limit) continue;
-      bool blocked = false;
-      Eigen::Vector3i from = first, to = last;
-      from[axis] = to[axis] = at + side;
-      for (int i = from[0]; i <= to[0]; ++i)
-        for (int j = from[1]; j <= to[1]; ++j)
-          for (int k = from[2]; k <= to[2]; ++k) blocked = blocked || !free(grid(i, j, k));
-      EXPECT_TRUE(blocked) << "axis " << axis << " side " << side;
-      ++stopped_by_depth;
+  int boxes = 0;
+  // 144 starts off the 2 cm grid and each other's grids.
+  for (int a = 0; a < 12; ++a) {
+    for (int b = 0; b < 12; ++b) {
+      const Eigen::Vector3d start(-0.13 + 0.0213 * a, -0.11 + 0.0187 * b, 1.1);
+      const std::vector<Ece> eces = ExtractPositioning(env, start, params);
+      if (eces.empty()) continue;
+      ++boxes;
+      const Eigen::Vector3d lo = eces[0].obb.center() - eces[0].obb.half_extents();
+      const Eigen::Vector3d hi = eces[0].obb.center() + eces[0].obb.half_extents();
+      Eigen::Vector3i first = Eigen::Vector3i::Zero();  // grid indices of lo and hi
+      Eigen::Vector3i last = Eigen::Vector3i::Zero();
+      for (int k = 0; k < 3; ++k) {
+        first[k] = static_cast<int>(std::lround((lo[k] - start[k]) / step));
+        last[k] = static_cast<int>(std::lround((hi[k] - start[k]) / step));
+        ASSERT_NEAR(lo[k], start[k] + first[k] * step, 1e-9);
+        ASSERT_NEAR(hi[k], start[k] + last[k] * step, 1e-9);
+      }
+      auto grid = [&](int i, int j, int k) {
+        return Eigen::Vector3d(start.x() + step * i, start.y() + step * j, start.z() + step * k);
+      };
+      bool all_free = true;
+      for (int i = first[0]; i <= last[0]; ++i)
+        for (int j = first[1]; j <= last[1]; ++j)
+          for (int k = first[2]; k <= last[2]; ++k) all_free = all_free && free(grid(i, j, k));
+      EXPECT_TRUE(all_free) << "start " << start.transpose();
+      // Each face: the next slice out holds a point that is not free, unless the face is at
+      // the size limit.
+      for (int axis = 0; axis < 3; ++axis) {
+        for (int side : {-1, 1}) {
+          const int at = side > 0 ? last[axis] : first[axis];
+          if (std::abs(at) >= limit) continue;
+          bool blocked = false;
+          Eigen::Vector3i from = first, to = last;
+          from[axis] = to[axis] = at + side;
+          for (int i = from[0]; i <= to[0]; ++i)
+            for (int j = from[1]; j <= to[1]; ++j)
+              for (int k = from[2]; k <= to[2]; ++k) blocked = blocked || !free(grid(i, j, k));
+          EXPECT_TRUE(blocked) << "start " << start.transpose() << " axis " << axis << " side "
+                               << side;
+        }
+      }
+      // The wall stops +z, 1 cm (the margin) in front of it.
+      EXPECT_LT(hi.z(), 2.0 - params.free_space_margin_m);
+      EXPECT_GT(hi.z(), 2.0 - params.free_space_margin_m - 2 * step);
     }
   }
-  // The wall stops +z, 1 cm (the margin) in front of it.
-  EXPECT_LT(hi.z(), 2.0 - params.free_space_margin_m);
-  EXPECT_GT(hi.z(), 2.0 - params.free_space_margin_m - 2 * step);
-  EXPECT_EQ(stopped_by_depth, 6);
+  EXPECT_GT(boxes, 100);
 }
 
 }  // namespace
