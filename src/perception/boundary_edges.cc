@@ -59,7 +59,9 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
           const size_t j = static_cast<size_t>(vv) * width + uu;
           const int b = features.segment_of_pixel[j];
           if (b == a) break;
-          if (b >= 0) break;  // a crease with another segment: handled by the pair votes
+          // A crease with another main-pass segment: handled by the pair votes. Fine segments
+          // (which form no creases among themselves) are walked over like unsegmented pixels.
+          if (b >= 0 && !features.segments[static_cast<size_t>(b)].fine) break;
           const auto e = static_cast<PixelEdge>(features.pixel_edges[j]);
           if (std::isnan(features.points_C[j].z()) || e == PixelEdge::kNanBoundary ||
               e == PixelEdge::kOccluded) {
