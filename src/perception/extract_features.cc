@@ -246,6 +246,7 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   const core::CameraIntrinsics& k = depth.intrinsics;
   std::string error;
   ECGRASP_THROW_UNLESS(k.IsValid(&error), "ExtractFeatures: " << error);
+  ECGRASP_THROW_UNLESS(params.IsValid(&error), "ExtractFeatures: PerceptionParams: " << error);
   ECGRASP_THROW_UNLESS(depth.depth_m.size() == static_cast<size_t>(k.width) * k.height,
                        "ExtractFeatures: depth has " << depth.depth_m.size() << " pixels for "
                                                      << k.width << "x" << k.height);

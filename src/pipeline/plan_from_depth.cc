@@ -414,6 +414,7 @@ PipelineParams ParsePipelineParams(const std::string& json_text, const std::stri
     return true;
   });
   std::string error;
+  if (!p.perception.IsValid(&error)) r.Fail("perception", error);
   if (!p.eces.IsValid(&error)) r.Fail("eces", error);
   return p;
 }

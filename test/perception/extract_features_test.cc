@@ -64,19 +64,20 @@ bool Matches(const SceneEdge& e, const Eigen::Isometry3d& X_WC, const scene::Gro
 // least 10 cm of the crease (ground truth's both_sides_visible_length_m: where one face is
 // hidden next to the crease, e.g. a wall behind a monitor standing in front of the desk's crease
 // with it, the image shows an occlusion boundary of the other face, not a crease), and each face
-// at least two normal windows (PerceptionParams::normal_smoothing_px, scaled to the image) wide
-// across the crease in the image, estimated as its pixels with a measured depth over the
-// crease's projected length. Narrower faces (the 2 cm front of a shelf board is ~5 px tall at
-// QVGA from 1.2 m) are below what the normal window can resolve, and faces the sensor model does
-// not measure (grazing incidence, projector shadows: one face of generated:1 has 2966 visible
-// pixels and not one with a depth) no depth-based method can see. The criteria of earlier
-// sessions, reported beside it: with both_sides false, 10 cm of the crease line itself visible;
-// with measured_only false as well, a face's visible pixels count, measured or not.
-std::vector<scene::GroundTruthEdge> Detectable(const scene::GroundTruth& truth,
-                                               const scene::RenderedFrame& frame,
-                                               bool both_sides = true, bool measured_only = true) {
-  const double min_width_px =
-      2.0 * PerceptionParams().normal_smoothing_px_vga * frame.width() / 640.0;
+// at least two normal windows (window_px_vga: PerceptionParams::normal_smoothing_px, scaled to
+// the image) wide across the crease in the image, estimated as its pixels with a measured depth
+// over the crease's projected length. Narrower faces (the 2 cm front of a shelf board is ~5 px
+// tall at QVGA from 1.2 m) are below what the main normal window can resolve (the finer pass's
+// share is scored apart: creases with faces two fine windows wide but not two main ones), and
+// faces the sensor model does not measure (grazing incidence, projector shadows: one face of
+// generated:1 has 2966 visible pixels and not one with a depth) no depth-based method can see.
+// The criteria of earlier sessions, reported beside it: with both_sides false, 10 cm of the
+// crease line itself visible; with measured_only false as well, a face's visible pixels count,
+// measured or not.
+std::vector<scene::GroundTruthEdge> Detectable(
+    const scene::GroundTruth& truth, const scene::RenderedFrame& frame, bool both_sides = true,
+    bool measured_only = true, double window_px_vga = PerceptionParams().normal_smoothing_px_vga) {
+  const double min_width_px = 2.0 * window_px_vga * frame.width() / 640.0;
   std::map<int, int> face_pixels;
   if (measured_only) {
     for (size_t i = 0; i < frame.faces.size(); ++i)
@@ -183,6 +184,9 @@ struct EdgeScores {
   int detectable_if_line_visible = 0;
   int recalled_if_visible = 0;
   int detectable_if_visible = 0;
+  // Creases whose faces are two fine-pass windows wide but not two main ones.
+  int recalled_thin = 0;
+  int detectable_thin = 0;
   int missed_beside_unmeasured = 0;  // missed, a face covering < half the band beside it
   double precision() const {
     return detections ? static_cast<double>(true_positive_detections) / detections : 0;
@@ -220,6 +224,15 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
       out->recalled_if_visible += recalled(g);
     }
     const std::vector<scene::GroundTruthEdge> truth = Detectable(c.truth, c.frame);
+    for (const scene::GroundTruthEdge& g : Detectable(
+             c.truth, c.frame, true, true, PerceptionParams().fine_normal_smoothing_px_vga)) {
+      bool wide = false;
+      for (const scene::GroundTruthEdge& w : truth)
+        wide = wide || (w.face_a == g.face_a && w.face_b == g.face_b);
+      if (wide) continue;
+      ++out->detectable_thin;
+      out->recalled_thin += recalled(g);
+    }
     for (const SceneEdge& e : c.features.edges) {
       ++out->detections;
       bool matched = false;
@@ -270,6 +283,10 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
   std::printf("recall where the crease line is visible (earlier criterion): %.3f (%d/%d)\n",
               ratio(out->recalled_if_line_visible, out->detectable_if_line_visible),
               out->recalled_if_line_visible, out->detectable_if_line_visible);
+  std::printf(
+      "recall of creases between faces two fine windows wide but not two main ones: "
+      "%.3f (%d/%d)\n",
+      ratio(out->recalled_thin, out->detectable_thin), out->recalled_thin, out->detectable_thin);
   std::printf("recall where the line is visible, counting unmeasured face pixels: %.3f (%d/%d)\n",
               ratio(out->recalled_if_visible, out->detectable_if_visible), out->recalled_if_visible,
               out->detectable_if_visible);
@@ -278,7 +295,7 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
 }
 
 // What is met of the perception issue's acceptance criterion, and a floor under the rest: no
-// shadow edges, precision >= 0.9 (measured 0.911), and recall not below 0.85 (measured 0.893;
+// shadow edges, precision >= 0.9 (measured 0.910), and recall not below 0.85 (measured 0.893;
 // the target 0.9 is the disabled test below).
 TEST(ExtractFeaturesTest, EdgePrecisionAndNoShadowEdges) {
   EdgeScores scores;
@@ -288,7 +305,7 @@ TEST(ExtractFeaturesTest, EdgePrecisionAndNoShadowEdges) {
 }
 
 // The perception issue's acceptance criterion: edge precision and recall >= 0.9 each, and no
-// shadow edges. Recall is NOT met (measured: precision 0.911 (615/675), recall 0.893 (109/122)
+// shadow edges. Recall is NOT met (measured: precision 0.910 (624/686), recall 0.893 (109/122)
 // of the creases seen from both sides; 0.841 (111/132) where the crease line is visible, the
 // criterion of earlier sessions; most of the 13 missed creases have a face measured on less than
 // half of the band two normal windows wide beside the crease, e.g. a floor in the projector
@@ -431,6 +448,19 @@ TEST(ExtractFeaturesTest, RejectsBadInput) {
   const SceneFeatures f = ExtractFeatures(depth);
   EXPECT_TRUE(f.segments.empty());
   EXPECT_TRUE(f.edges.empty());
+  // Parameters out of range.
+  PerceptionParams bad;
+  bad.fine_normal_smoothing_px_vga = bad.normal_smoothing_px_vga;
+  EXPECT_THROW(ExtractFeatures(depth, bad), std::invalid_argument);
+  bad = PerceptionParams();
+  bad.normal_smoothing_px_vga = 0.0;
+  EXPECT_THROW(ExtractFeatures(depth, bad), std::invalid_argument);
+  bad = PerceptionParams();
+  bad.crease_depth_tolerance_at_1m_m = -0.01;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("tolerances"), std::string::npos) << error;
+  EXPECT_TRUE(PerceptionParams().IsValid());
 }
 
 }  // namespace

@@ -273,6 +273,13 @@ TEST(PlanFromDepthTest, ParamsRoundTripAndRejectUnknownFields) {
     EXPECT_NE(std::string(e.what()).find("crease_depth_tolerance_at_1m_m"), std::string::npos);
   }
   try {
+    ParsePipelineParams(R"({"perception": {"fine_normal_smoothing_px_vga": 30}})", "p.json");
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("fine_normal_smoothing_px_vga"), std::string::npos)
+        << e.what();
+  }
+  try {
     ParsePipelineParams(R"({"eces": {"default_hand_height_m": 0.01}})", "p.json");
     ADD_FAILURE();
   } catch (const std::runtime_error& e) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 namespace ecgrasp::perception {
 
 /// Parameters of the perception pipeline. Pixel sizes are given for a 640-pixel-wide image
@@ -19,8 +21,9 @@ struct PerceptionParams {
   /// A second, finer pass [px at VGA; 0: none]: normals with this window and region growing
   /// over the pixels no segment took, for faces narrower than the main window (whose normals it
   /// blurs across both of their creases): a shelf board's front, a box side between occluders.
-  /// Its segments need min_segment_px as well and min_segment_width scaled by the ratio of the
-  /// windows; they form creases only with main-pass segments, and no one-segment boundary
+  /// Windows are applied as a radius of half the window, rounded (at QVGA 5 and 3 px). Its
+  /// segments need min_segment_px as well and min_segment_width scaled by the ratio of the
+  /// windows as given; they form creases only with main-pass segments, and no one-segment boundary
   /// edges (the fine window cuts a curved surface into strips that would give both).
   double fine_normal_smoothing_px_vga = 10.0;
   /// Depth change between neighbours that counts as a discontinuity, relative to depth
@@ -66,6 +69,10 @@ struct PerceptionParams {
   /// distance [m at 1 m, scaled as above] and need min_boundary_px votes.
   double boundary_behind_plane_at_1m_m = 0.01;
   double boundary_line_tolerance_at_1m_m = 0.008;
+
+  /// Whether every parameter is in range (positive sizes and tolerances, the fine window
+  /// narrower than the main one); *error says which is not.
+  bool IsValid(std::string* error = nullptr) const;
 };
 
 }  // namespace ecgrasp::perception

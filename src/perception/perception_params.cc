@@ -1,0 +1,43 @@
+#include "ecgrasp/perception/perception_params.h"
+
+#include <cmath>
+
+namespace ecgrasp::perception {
+
+bool PerceptionParams::IsValid(std::string* error) const {
+  auto fail = [error](const char* what) {
+    if (error != nullptr) *error = what;
+    return false;
+  };
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (hole_fill_max_px_vga < 0) return fail("hole_fill_max_px_vga must be >= 0");
+  if (!positive(normal_smoothing_px_vga)) return fail("normal_smoothing_px_vga must be > 0");
+  if (!(fine_normal_smoothing_px_vga >= 0.0 &&
+        fine_normal_smoothing_px_vga < normal_smoothing_px_vga)) {
+    return fail("fine_normal_smoothing_px_vga must be >= 0 and < normal_smoothing_px_vga");
+  }
+  if (!positive(depth_discontinuity_factor)) return fail("depth_discontinuity_factor must be > 0");
+  if (!(smoothness_deg > 0.0 && smoothness_deg <= 90.0)) {
+    return fail("smoothness_deg must be in (0, 90]");
+  }
+  if (!(curvature_threshold > 0.0 && curvature_threshold <= 1.0)) {
+    return fail("curvature_threshold must be in (0, 1]");
+  }
+  if (min_segment_px_vga < 1 || crease_band_px_vga < 1 || min_crease_px_vga < 1 ||
+      min_boundary_px_vga < 1) {
+    return fail(
+        "min_segment_px_vga, crease_band_px_vga, min_crease_px_vga and "
+        "min_boundary_px_vga must be >= 1");
+  }
+  if (!(min_segment_width_px_vga >= 0.0) || !(max_edge_gap_px_vga >= 0.0)) {
+    return fail("min_segment_width_px_vga and max_edge_gap_px_vga must be >= 0");
+  }
+  for (double v :
+       {max_seed_plane_distance_at_1m_m, max_plane_rms_at_1m_m, crease_depth_tolerance_at_1m_m,
+        min_edge_length_m, boundary_behind_plane_at_1m_m, boundary_line_tolerance_at_1m_m}) {
+    if (!positive(v)) return fail("distances and tolerances [m] must be > 0");
+  }
+  return true;
+}
+
+}  // namespace ecgrasp::perception
