@@ -1,0 +1,106 @@
+#include "ecgrasp/ece/extractors.h"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ecgrasp/perception/extract_features.h"
+#include "ecgrasp/scene/renderer.h"
+#include "ecgrasp/scene/scene.h"
+
+namespace ecgrasp::ece {
+namespace {
+
+// The banana scene, perceived: features and the environment built on them.
+struct Perceived {
+  perception::SceneFeatures features;
+  Environment env;
+  Eigen::Vector3d above_object_W = Eigen::Vector3d::Zero();
+};
+
+const Perceived& Banana() {
+  static const Perceived* perceived = [] {
+    auto* p = new Perceived;
+    const scene::Scene s =
+        scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/banana/scene.json");
+    const scene::RenderedFrame frame = scene::Render(s);
+    p->features = perception::ExtractFeatures(
+        perception::DepthImage::FromUnits(frame.intrinsics, frame.depth));
+    const EceParams params;
+    p->env = MakeEnvironment(
+        p->features, s.camera.X_WC,
+        core::Obb(s.object.X_WO.translation(), s.object.X_WO.linear(), 0.5 * s.object.extents_m),
+        false, params.support_max_tilt_rad, params.rectangle_cell_m);
+    p->above_object_W = s.object.X_WO.translation() + Eigen::Vector3d(0.0, 0.0, 0.25);
+    return p;
+  }();
+  return *perceived;
+}
+
+// The same ECE (ids aside): kind, box, orientations, wrench and modes.
+void ExpectSame(const Ece& a, const Ece& b) {
+  EXPECT_EQ(a.kind, b.kind);
+  EXPECT_TRUE(a.obb.center().isApprox(b.obb.center()));
+  EXPECT_TRUE(a.obb.half_extents().isApprox(b.obb.half_extents()));
+  EXPECT_TRUE(a.obb.rotation().isApprox(b.obb.rotation()));
+  EXPECT_TRUE(a.orientations == b.orientations);
+  EXPECT_EQ(a.wrench.AsVector(), b.wrench.AsVector());
+  EXPECT_TRUE(a.modes == b.modes);
+}
+
+// ExtractEces and WithPositioning against the six extractors called one by one and joined:
+// positioning, caging, sliding, surface, wall, edge, numbered 0, 1, ….
+TEST(ExtractorsTest, ExtractEcesIsTheSixExtractorsInOrderNumberedFromZero) {
+  const Perceived& b = Banana();
+  const EceParams params;
+  std::vector<Ece> expected;
+  for (const std::vector<Ece>& part :
+       {ExtractPositioning(b.env, b.above_object_W, params), ExtractCaging(b.env, params),
+        ExtractSliding(b.env, params), ExtractSurfaceGrasps(b.env, params),
+        ExtractWallGrasps(b.env, params), ExtractEdgeGrasps(b.env, params)}) {
+    expected.insert(expected.end(), part.begin(), part.end());
+  }
+  ASSERT_GT(expected.size(), 10u);
+  ASSERT_EQ(expected.front().kind, EceKind::kPositioning);  // the pose is in free space
+  const std::vector<Ece> all = ExtractEces(b.env, b.above_object_W, params);
+  ASSERT_EQ(all.size(), expected.size());
+  for (size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(all[i].id, static_cast<int>(i));
+    ExpectSame(all[i], expected[i]);
+  }
+  // Another pose: the hand-independent five reused, the positioning ECE grown from it.
+  const std::vector<Ece> rest = ExtractHandIndependentEces(b.env, params);
+  ASSERT_EQ(rest.size(), expected.size() - 1);
+  const Eigen::Vector3d higher = b.above_object_W + Eigen::Vector3d(0.0, 0.0, 0.1);
+  const std::vector<Ece> moved = WithPositioning(b.env, higher, params, rest);
+  const std::vector<Ece> positioning = ExtractPositioning(b.env, higher, params);
+  ASSERT_EQ(positioning.size(), 1u);
+  ASSERT_EQ(moved.size(), expected.size());
+  ExpectSame(moved[0], positioning[0]);
+  for (size_t i = 0; i < moved.size(); ++i) {
+    EXPECT_EQ(moved[i].id, static_cast<int>(i));
+    if (i > 0) ExpectSame(moved[i], expected[i]);
+  }
+  // A pose not in visible free space (inside the table): no positioning ECE, the rest from 0.
+  const Eigen::Vector3d in_table = b.above_object_W - Eigen::Vector3d(0.0, 0.0, 0.6);
+  const std::vector<Ece> blocked = WithPositioning(b.env, in_table, params, rest);
+  ASSERT_EQ(blocked.size(), rest.size());
+  EXPECT_EQ(blocked.front().id, 0);
+  EXPECT_NE(blocked.front().kind, EceKind::kPositioning);
+}
+
+TEST(ExtractorsTest, InvalidParamsOrNoFeaturesThrow) {
+  const Perceived& b = Banana();
+  EceParams bad;
+  bad.palm_half_size_m = -1.0;
+  EXPECT_THROW(ExtractEces(b.env, b.above_object_W, bad), std::invalid_argument);
+  EXPECT_THROW(ExtractHandIndependentEces(b.env, bad), std::invalid_argument);
+  EXPECT_THROW(WithPositioning(b.env, b.above_object_W, bad, {}), std::invalid_argument);
+  Environment empty;
+  EXPECT_THROW(ExtractHandIndependentEces(empty, EceParams()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ecgrasp::ece
