@@ -80,11 +80,10 @@ TEST(EceTest, SlidingAddsTheObjectsTopAndSkipsItsOwnSegments) {
   EXPECT_EQ(eces[1].modes, core::ContactModes({core::ContactMode::kCaged}));
 }
 
-// Visible free space for PositioningStartsAt: a 64 × 48 camera at the W origin looking along
-// +z at a wall 2 m away (every pixel measured at z = 2). A hand 1 m in front of the wall is in
-// free space; 1.995 m (closer to the wall than the 1 cm margin plus one growth step) and 2.5 m
-// (behind it) are not, nor is a point the camera does not see.
-TEST(EceTest, PositioningStartsWhereTheCameraSeesFreeSpace) {
+// Features of a 64 × 48 camera at the W origin (fx = fy = 50 px) looking along +z: every pixel
+// measured, at the depth depth_of_column(u) [m].
+template <typename DepthOfColumn>
+perception::SceneFeatures WallFeatures(DepthOfColumn depth_of_column) {
   perception::SceneFeatures features;
   features.intrinsics.width = 64;
   features.intrinsics.height = 48;
@@ -93,11 +92,20 @@ TEST(EceTest, PositioningStartsWhereTheCameraSeesFreeSpace) {
   features.intrinsics.cy = 23.5;
   for (int v = 0; v < 48; ++v) {
     for (int u = 0; u < 64; ++u) {
-      features.points_C.push_back(Eigen::Vector3f(static_cast<float>((u - 31.5) / 50.0 * 2.0),
-                                                  static_cast<float>((v - 23.5) / 50.0 * 2.0),
-                                                  2.0f));
+      const float z = depth_of_column(u);
+      features.points_C.push_back(Eigen::Vector3f(static_cast<float>((u - 31.5) / 50.0 * z),
+                                                  static_cast<float>((v - 23.5) / 50.0 * z), z));
     }
   }
+  return features;
+}
+
+// Visible free space for PositioningStartsAt: a 64 × 48 camera at the W origin looking along
+// +z at a wall 2 m away (every pixel measured at z = 2). A hand 1 m in front of the wall is in
+// free space; 1.995 m (closer to the wall than the 1 cm margin plus one growth step) and 2.5 m
+// (behind it) are not, nor is a point the camera does not see.
+TEST(EceTest, PositioningStartsWhereTheCameraSeesFreeSpace) {
+  const perception::SceneFeatures features = WallFeatures([](int) { return 2.0f; });
   Environment env;
   env.features = &features;
   const EceParams params;
@@ -120,19 +128,8 @@ TEST(EceTest, PositioningStartsWhereTheCameraSeesFreeSpace) {
 // away seen in image columns 44-53 (the box first grows toward the camera, down to 0.2 m where
 // the view is 25 cm wide, so the image border bounds it sideways before the pillar can).
 TEST(EceTest, PositioningGrowsUntilEachFaceMeetsADepthMeasurement) {
-  perception::SceneFeatures features;
-  features.intrinsics.width = 64;
-  features.intrinsics.height = 48;
-  features.intrinsics.fx = features.intrinsics.fy = 50.0;
-  features.intrinsics.cx = 31.5;
-  features.intrinsics.cy = 23.5;
-  for (int v = 0; v < 48; ++v) {
-    for (int u = 0; u < 64; ++u) {
-      const float z = u >= 44 && u < 54 ? 1.2f : 2.0f;
-      features.points_C.push_back(Eigen::Vector3f(static_cast<float>((u - 31.5) / 50.0 * z),
-                                                  static_cast<float>((v - 23.5) / 50.0 * z), z));
-    }
-  }
+  const perception::SceneFeatures features =
+      WallFeatures([](int u) { return u >= 44 && u < 54 ? 1.2f : 2.0f; });
   Environment env;
   env.features = &features;
   EceParams params;
