@@ -437,19 +437,21 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
   const ece::Environment& env = result.environment;
   planning::PlannerOptions options;
   options.search = params.search;
+  // Graph and search times, summed over the hand poses tried; the rest is extraction.
+  double graph_s = 0.0;
+  double search_s = 0.0;
   if (inputs.X_WH) {
     result.X_WH = *inputs.X_WH;
     result.eces = ece::ExtractEces(env, result.X_WH.translation(), params.eces);
-    result.timings_s["extractors"] = Seconds(t0);
     result.planner = planning::PlanGrasps(result.eces, result.X_WH, options);
+    graph_s = result.planner.graph_time_s;
+    search_s = result.planner.search_time_s;
   } else {
     // No hand pose given: the first default pre-position (beside the object over its support,
     // then straight above it) from which a plan exists, else the first. Only positioning
-    // depends on the pose; graph and search times are summed over the poses tried.
+    // depends on the pose.
     const std::vector<ece::Ece> rest = ece::ExtractHandIndependentEces(env, params.eces);
     bool first = true;
-    double graph_s = 0.0;
-    double search_s = 0.0;
     for (const Eigen::Isometry3d& X_WH : DefaultHandPoses(env, params.eces)) {
       std::vector<ece::Ece> eces = ece::WithPositioning(env, X_WH.translation(), params.eces, rest);
       planning::PlannerResult planner = planning::PlanGrasps(eces, X_WH, options);
@@ -463,13 +465,10 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
       first = false;
       if (!result.planner.search.plans.empty()) break;
     }
-    result.timings_s["extractors"] = Seconds(t0) - graph_s - search_s;
-    result.timings_s["graph"] = graph_s;
-    result.timings_s["plans"] = search_s;
-    return result;
   }
-  result.timings_s["graph"] = result.planner.graph_time_s;
-  result.timings_s["plans"] = result.planner.search_time_s;
+  result.timings_s["extractors"] = Seconds(t0) - graph_s - search_s;
+  result.timings_s["graph"] = graph_s;
+  result.timings_s["plans"] = search_s;
   return result;
 }
 
