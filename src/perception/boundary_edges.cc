@@ -182,13 +182,9 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
       Eigen::Vector3d d = solver.eigenvectors().col(2);
       d -= d.dot(A.normal_C) * A.normal_C;
       d = d.norm() > 1e-9 ? d.normalized() : best_d;
-      std::vector<double> s;
-      s.reserve(inliers.size());
-      for (const Eigen::Vector3d& q : inliers) s.push_back((q - center).dot(d));
-      std::sort(s.begin(), s.end());
-      const double max_gap = params.max_edge_gap_px_vga * (width / 640.0) * center.z() / k.fx;
-      for (const auto& [s0, s1] : Runs(s, std::max(max_gap, 0.02), min_votes / 2)) {
-        emit(center + s0 * d, center + s1 * d, static_cast<int>(s.size()));
+      for (const auto& [s0, s1] :
+           RunsAlongLine(inliers, center, d, params.max_edge_gap_px_vga, k, min_votes / 2)) {
+        emit(center + s0 * d, center + s1 * d, static_cast<int>(inliers.size()));
       }
       points.swap(rest);
     }

@@ -135,12 +135,8 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
     for (const EdgeKind kind : {EdgeKind::kConvex, EdgeKind::kConcave}) {
       const std::vector<Eigen::Vector3d>& points = v.crease_points[static_cast<int>(kind)];
       if (static_cast<int>(points.size()) < min_crease_votes) continue;
-      std::vector<double> s;
-      s.reserve(points.size());
-      for (const Eigen::Vector3d& p : points) s.push_back((p - origin).dot(d));
-      std::sort(s.begin(), s.end());
-      const double max_gap = params.max_edge_gap_px_vga * (width / 640.0) * origin.z() / k.fx;
-      for (const auto& [s0, s1] : Runs(s, std::max(max_gap, 0.02), min_crease_votes / 2)) {
+      for (const auto& [s0, s1] :
+           RunsAlongLine(points, origin, d, params.max_edge_gap_px_vga, k, min_crease_votes / 2)) {
         Eigen::Vector3d p0 = origin + s0 * d;
         Eigen::Vector3d p1 = origin + s1 * d;
         TrimOccludedEnds(features, 3.0, &p0, &p1);  // a crease passing behind an occluder

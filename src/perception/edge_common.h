@@ -46,6 +46,21 @@ inline std::vector<std::pair<double, double>> Runs(const std::vector<double>& so
   return runs;
 }
 
+// The runs of `points` along the line through `origin` with unit direction d: their positions
+// along it, sorted and split where a gap exceeds max_gap_px_vga pixels at VGA (seen at origin's
+// depth, at least 2 cm), as Runs does.
+inline std::vector<std::pair<double, double>> RunsAlongLine(
+    const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin,
+    const Eigen::Vector3d& d, double max_gap_px_vga, const core::CameraIntrinsics& k,
+    int min_votes) {
+  std::vector<double> s;
+  s.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) s.push_back((p - origin).dot(d));
+  std::sort(s.begin(), s.end());
+  const double max_gap = max_gap_px_vga * (k.width / 640.0) * origin.z() / k.fx;
+  return Runs(s, std::max(max_gap, 0.02), min_votes);
+}
+
 // Whether the pixel where x projects, or one of its 8 neighbours, is labelled the far side of a
 // depth jump at about x's depth.
 inline bool BesideOccluded(const SceneFeatures& features, const Eigen::Vector3d& x) {
