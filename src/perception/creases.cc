@@ -108,7 +108,17 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
     const PlanarSegment& A = features.segments[static_cast<size_t>(key.first)];
     const PlanarSegment& B = features.segments[static_cast<size_t>(key.second)];
     const Eigen::Vector3d cross = A.normal_C.cross(B.normal_C);
-    if (v.count < min_crease_votes || cross.norm() < std::sin(5.0 * M_PI / 180.0)) {
+    // One surface by region growing's own rule (normals within smoothness_deg), split by a
+    // blurred band or by the fine pass taking a piece of it: the smaller segment's centroid lies
+    // on the larger one's plane (the better fitted of the two). A bend that shallow of a face
+    // large enough to matter moves its centroid off its neighbour's plane.
+    const PlanarSegment& smaller = A.pixel_count < B.pixel_count ? A : B;
+    const PlanarSegment& larger = A.pixel_count < B.pixel_count ? B : A;
+    const bool one_surface =
+        A.normal_C.dot(B.normal_C) >= std::cos(params.smoothness_deg * M_PI / 180.0) &&
+        std::abs(larger.normal_C.dot(smaller.centroid_C) + larger.offset_m) <=
+            ToleranceAtDepth(params.crease_depth_tolerance_at_1m_m, smaller.centroid_C.z());
+    if (v.count < min_crease_votes || cross.norm() < std::sin(5.0 * M_PI / 180.0) || one_surface) {
       if (v.shadow >= min_votes && v.shadow > v.count) {
         RejectedEdge r;
         r.segment = key.first;

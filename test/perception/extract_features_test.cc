@@ -189,7 +189,9 @@ TEST(ExtractFeaturesTest, Wall120IsConcaveAt120Degrees) {
 // Detected edges against the renderer's ground truth over the canonical and 30 generated
 // scenes: precision counts the detections that match any true crease, recall the detectable
 // creases some detection matches. Every detected edge is also checked (EXPECT) not to lie on the
-// occluded side of a depth jump (a shadow edge).
+// occluded side of a depth jump (a shadow edge), and no crease to join two segments of one true
+// face (a surface split by a blurred band or by the fine pass, its pieces' normals a few degrees
+// apart).
 struct EdgeScores {
   int true_positive_detections = 0;
   int detections = 0;
@@ -246,8 +248,30 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
       ++out->detectable_thin;
       out->recalled_thin += recalled(g);
     }
+    // The true face most of each segment's pixels see, and its share of them.
+    std::map<int, std::map<int, int>> faces_of_segment;
+    for (size_t i = 0; i < c.frame.faces.size(); ++i) {
+      const int segment = c.features.segment_of_pixel[i];
+      if (segment >= 0) ++faces_of_segment[segment][c.frame.faces[i]];
+    }
+    auto main_face = [&](int segment) {
+      std::pair<int, double> best{-1, 0.0};
+      int total = 0;
+      for (const auto& [face, n] : faces_of_segment[segment]) total += n;
+      for (const auto& [face, n] : faces_of_segment[segment]) {
+        if (n > best.second * total) best = {face, static_cast<double>(n) / total};
+      }
+      return best;
+    };
     for (const SceneEdge& e : c.features.edges) {
       ++out->detections;
+      if (!e.boundary_edge()) {
+        const auto [face_a, share_a] = main_face(e.segment_a);
+        const auto [face_b, share_b] = main_face(e.segment_b);
+        EXPECT_FALSE(face_a == face_b && share_a > 0.9 && share_b > 0.9)
+            << name << ": a crease between two segments of one face (" << face_a << "), "
+            << e.dihedral_rad * 180 / M_PI << " deg";
+      }
       bool matched = false;
       for (const scene::GroundTruthEdge& g : c.truth.edges) {
         matched = matched || Matches(e, c.scene.camera.X_WC, g);
@@ -307,7 +331,7 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
 }
 
 // The perception issue's acceptance criterion: edge precision and recall >= 0.9 each, and no
-// shadow edges. Measured: precision 0.910 (624/686); recall 1.000 (128/128) of the creases with
+// shadow edges. Measured: precision 0.924 (623/674); recall 1.000 (128/128) of the creases with
 // both faces locally a normal window wide beside them (Criterion::kLocallyWide); of those seen
 // by the criterion of session 4 (faces wide over the whole face, seen 1 cm beside the crease)
 // 0.893 (109/122), kept from falling below 0.85 so a loss the local criterion does not count
