@@ -182,9 +182,9 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
       Eigen::Vector3d d = solver.eigenvectors().col(2);
       d -= d.dot(A.normal_C) * A.normal_C;
       d = d.norm() > 1e-9 ? d.normalized() : best_d;
-      for (const auto& [s0, s1] :
+      for (const Run& run :
            RunsAlongLine(inliers, center, d, params.max_edge_gap_px_vga, k, min_votes / 2)) {
-        emit(center + s0 * d, center + s1 * d, static_cast<int>(inliers.size()));
+        emit(center + run.first * d, center + run.last * d, run.votes);
       }
       points.swap(rest);
     }

@@ -145,10 +145,10 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
     for (const EdgeKind kind : {EdgeKind::kConvex, EdgeKind::kConcave}) {
       const std::vector<Eigen::Vector3d>& points = v.crease_points[static_cast<int>(kind)];
       if (static_cast<int>(points.size()) < min_crease_votes) continue;
-      for (const auto& [s0, s1] :
+      for (const Run& run :
            RunsAlongLine(points, origin, d, params.max_edge_gap_px_vga, k, min_crease_votes / 2)) {
-        Eigen::Vector3d p0 = origin + s0 * d;
-        Eigen::Vector3d p1 = origin + s1 * d;
+        Eigen::Vector3d p0 = origin + run.first * d;
+        Eigen::Vector3d p1 = origin + run.last * d;
         TrimOccludedEnds(features, 3.0, &p0, &p1);  // a crease passing behind an occluder
         if ((p1 - p0).norm() < params.min_edge_length_m) continue;
         SceneEdge edge;
@@ -158,7 +158,7 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
         edge.dihedral_rad = M_PI - std::acos(std::clamp(A.normal_C.dot(B.normal_C), -1.0, 1.0));
         edge.p0_C = p0;
         edge.p1_C = p1;
-        edge.support_pixels = static_cast<int>(points.size());
+        edge.support_pixels = run.votes;
         features.edges.push_back(edge);
       }
     }

@@ -27,19 +27,25 @@ inline int ScaledVotes(int vga_votes, int width) {
   return std::max(4, static_cast<int>(vga_votes * static_cast<double>(width) / 640.0));
 }
 
+// A run of votes along a line: its first and last positions, and how many votes it has.
+struct Run {
+  double first = 0.0;
+  double last = 0.0;
+  int votes = 0;
+};
+
 // Splits sorted positions along a line into runs without gaps longer than max_gap, each
 // trimmed by 2 % of its votes at both ends: an edge seen on both sides of an occluder is two
-// edges, not one drawn behind it. Returns (first, last) position pairs.
-inline std::vector<std::pair<double, double>> Runs(const std::vector<double>& sorted,
-                                                   double max_gap, int min_votes) {
-  std::vector<std::pair<double, double>> runs;
+// edges, not one drawn behind it.
+inline std::vector<Run> Runs(const std::vector<double>& sorted, double max_gap, int min_votes) {
+  std::vector<Run> runs;
   size_t start = 0;
   for (size_t k = 1; k <= sorted.size(); ++k) {
     if (k < sorted.size() && sorted[k] - sorted[k - 1] <= max_gap) continue;
     const size_t count = k - start;
     if (static_cast<int>(count) >= min_votes) {
       const size_t trim = count / 50;
-      runs.emplace_back(sorted[start + trim], sorted[k - 1 - trim]);
+      runs.push_back({sorted[start + trim], sorted[k - 1 - trim], static_cast<int>(count)});
     }
     start = k;
   }
@@ -49,10 +55,10 @@ inline std::vector<std::pair<double, double>> Runs(const std::vector<double>& so
 // The runs of `points` along the line through `origin` with unit direction d: their positions
 // along it, sorted and split where a gap exceeds max_gap_px_vga pixels at VGA (seen at origin's
 // depth, at least 2 cm), as Runs does.
-inline std::vector<std::pair<double, double>> RunsAlongLine(
-    const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin,
-    const Eigen::Vector3d& d, double max_gap_px_vga, const core::CameraIntrinsics& k,
-    int min_votes) {
+inline std::vector<Run> RunsAlongLine(const std::vector<Eigen::Vector3d>& points,
+                                      const Eigen::Vector3d& origin, const Eigen::Vector3d& d,
+                                      double max_gap_px_vga, const core::CameraIntrinsics& k,
+                                      int min_votes) {
   std::vector<double> s;
   s.reserve(points.size());
   for (const Eigen::Vector3d& p : points) s.push_back((p - origin).dot(d));
