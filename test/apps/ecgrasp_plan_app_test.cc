@@ -52,6 +52,37 @@ TEST(EcgraspPlanAppTest, PlansARenderedSceneAndWritesItsFiles) {
   EXPECT_EQ(ecgrasp::io::ReadTextFile(out + "/graph.dot").rfind("digraph", 0), 0u);
 }
 
+// The README's quick start shows what scripts/demo prints for the banana scene; it must not go
+// stale (the timings and the "wrote" lines left out).
+TEST(EcgraspPlanAppTest, TheReadmeShowsWhatTheDemoPrints) {
+  const std::string readme =
+      ecgrasp::io::ReadTextFile(std::string(ECGRASP_DATA_DIR) + "/../README.md");
+  const std::string marker = "It prints:\n\n```\n";
+  const size_t begin = readme.find(marker);
+  ASSERT_NE(begin, std::string::npos);
+  const size_t end = readme.find("```", begin + marker.size());
+  ASSERT_NE(end, std::string::npos);
+  const std::string shown = readme.substr(begin + marker.size(), end - begin - marker.size());
+
+  const std::string dir = ::testing::TempDir() + "/plan_app_banana_" + std::to_string(getpid());
+  ecgrasp::scene::RenderToDirectory(ecgrasp::scene::ReadSceneFile(kScenes + "banana/scene.json"),
+                                    dir);
+  const auto run = Plan(dir + " --out " + dir + "/plans.json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::string printed;
+  size_t start = 0;
+  while (start < run.output.size()) {
+    size_t stop = run.output.find('\n', start);
+    if (stop == std::string::npos) stop = run.output.size();
+    const std::string line = run.output.substr(start, stop - start);
+    if (!line.empty() && line.rfind("time [ms]:", 0) != 0 && line.rfind("wrote ", 0) != 0) {
+      printed += line + "\n";
+    }
+    start = stop + 1;
+  }
+  EXPECT_EQ(printed, shown);
+}
+
 TEST(EcgraspPlanAppTest, PrintParamsAndParamsFile) {
   auto run = Plan("--print-params");
   ASSERT_EQ(run.exit_code, 0);
