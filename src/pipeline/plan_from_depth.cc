@@ -6,6 +6,7 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <variant>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -252,51 +253,110 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
   return inputs;
 }
 
+namespace {
+
+// The numeric fields of a parameter struct by their names in a params file, in the order
+// --print-params prints them: one table read by both the printer and the parser, so the two
+// cannot disagree on a field.
+template <typename Params>
+struct NumericField {
+  const char* name;
+  std::variant<double Params::*, int Params::*> member;
+};
+
+using PerceptionField = NumericField<perception::PerceptionParams>;
+using EceField = NumericField<ece::EceParams>;
+
+const std::vector<PerceptionField>& PerceptionFields() {
+  using P = perception::PerceptionParams;
+  static const std::vector<PerceptionField> fields = {
+      {"hole_fill_max_px_vga", &P::hole_fill_max_px_vga},
+      {"normal_smoothing_px_vga", &P::normal_smoothing_px_vga},
+      {"fine_normal_smoothing_px_vga", &P::fine_normal_smoothing_px_vga},
+      {"depth_discontinuity_factor", &P::depth_discontinuity_factor},
+      {"smoothness_deg", &P::smoothness_deg},
+      {"curvature_threshold", &P::curvature_threshold},
+      {"min_segment_px_vga", &P::min_segment_px_vga},
+      {"min_segment_width_px_vga", &P::min_segment_width_px_vga},
+      {"max_seed_plane_distance_at_1m_m", &P::max_seed_plane_distance_at_1m_m},
+      {"max_plane_rms_at_1m_m", &P::max_plane_rms_at_1m_m},
+      {"crease_band_px_vga", &P::crease_band_px_vga},
+      {"crease_depth_tolerance_at_1m_m", &P::crease_depth_tolerance_at_1m_m},
+      {"min_crease_px_vga", &P::min_crease_px_vga},
+      {"min_boundary_px_vga", &P::min_boundary_px_vga},
+      {"min_edge_length_m", &P::min_edge_length_m},
+      {"max_edge_gap_px_vga", &P::max_edge_gap_px_vga},
+      {"boundary_behind_plane_at_1m_m", &P::boundary_behind_plane_at_1m_m},
+      {"boundary_line_tolerance_at_1m_m", &P::boundary_line_tolerance_at_1m_m}};
+  return fields;
+}
+
+const std::vector<EceField>& EceFields() {
+  using E = ece::EceParams;
+  static const std::vector<EceField> fields = {
+      {"so3_level", &E::so3_level},
+      {"palm_half_size_m", &E::palm_half_size_m},
+      {"finger_reach_m", &E::finger_reach_m},
+      {"contact_force_N", &E::contact_force_N},
+      {"edge_torque_Nm", &E::edge_torque_Nm},
+      {"sliding_tolerance_rad", &E::sliding_tolerance_rad},
+      {"grasp_tolerance_rad", &E::grasp_tolerance_rad},
+      {"wall_approach_tilt_rad", &E::wall_approach_tilt_rad},
+      {"edge_approach_tilt_rad", &E::edge_approach_tilt_rad},
+      {"support_max_tilt_rad", &E::support_max_tilt_rad},
+      {"sliding_min_area_m2", &E::sliding_min_area_m2},
+      {"slab_half_thickness_m", &E::slab_half_thickness_m},
+      {"rectangle_cell_m", &E::rectangle_cell_m},
+      {"wall_min_dihedral_rad", &E::wall_min_dihedral_rad},
+      {"wall_max_dihedral_rad", &E::wall_max_dihedral_rad},
+      {"edge_min_dihedral_rad", &E::edge_min_dihedral_rad},
+      {"edge_max_dihedral_rad", &E::edge_max_dihedral_rad},
+      {"free_space_step_m", &E::free_space_step_m},
+      {"free_space_max_half_extent_m", &E::free_space_max_half_extent_m},
+      {"free_space_margin_m", &E::free_space_margin_m},
+      {"default_hand_height_m", &E::default_hand_height_m}};
+  return fields;
+}
+
+template <typename Params>
+void PrintFields(const Params& params, const std::vector<NumericField<Params>>& fields,
+                 ordered_json* section) {
+  for (const NumericField<Params>& f : fields) {
+    std::visit([&](auto member) { (*section)[f.name] = params.*member; }, f.member);
+  }
+}
+
+// Reads `key` into params if it names one of the fields (false if none); a number for a double
+// field, an integer for an int one, and not negative when non_negative.
+template <typename Params>
+bool ReadField(const Reader& r, const std::string& key, const json& value, const std::string& path,
+               const std::vector<NumericField<Params>>& fields, bool non_negative, Params* params) {
+  for (const NumericField<Params>& f : fields) {
+    if (key != f.name) continue;
+    if (std::holds_alternative<double Params::*>(f.member)) {
+      double& field = params->*std::get<double Params::*>(f.member);
+      field = r.Number(value, path);
+      if (non_negative && field < 0.0) r.Fail(path, "must be >= 0");
+    } else {
+      int& field = params->*std::get<int Params::*>(f.member);
+      field = r.Integer(value, path);
+      if (non_negative && field < 0) r.Fail(path, "must be >= 0");
+    }
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 std::string FormatPipelineParams(const PipelineParams& p) {
   ordered_json j;
   const perception::PerceptionParams& q = p.perception;
   j["perception"] = {
-      {"backend", q.backend == perception::PerceptionParams::Backend::kPcl ? "pcl" : "organized"},
-      {"hole_fill_max_px_vga", q.hole_fill_max_px_vga},
-      {"normal_smoothing_px_vga", q.normal_smoothing_px_vga},
-      {"fine_normal_smoothing_px_vga", q.fine_normal_smoothing_px_vga},
-      {"depth_discontinuity_factor", q.depth_discontinuity_factor},
-      {"smoothness_deg", q.smoothness_deg},
-      {"curvature_threshold", q.curvature_threshold},
-      {"min_segment_px_vga", q.min_segment_px_vga},
-      {"min_segment_width_px_vga", q.min_segment_width_px_vga},
-      {"max_seed_plane_distance_at_1m_m", q.max_seed_plane_distance_at_1m_m},
-      {"max_plane_rms_at_1m_m", q.max_plane_rms_at_1m_m},
-      {"crease_band_px_vga", q.crease_band_px_vga},
-      {"crease_depth_tolerance_at_1m_m", q.crease_depth_tolerance_at_1m_m},
-      {"min_crease_px_vga", q.min_crease_px_vga},
-      {"min_boundary_px_vga", q.min_boundary_px_vga},
-      {"min_edge_length_m", q.min_edge_length_m},
-      {"max_edge_gap_px_vga", q.max_edge_gap_px_vga},
-      {"boundary_behind_plane_at_1m_m", q.boundary_behind_plane_at_1m_m},
-      {"boundary_line_tolerance_at_1m_m", q.boundary_line_tolerance_at_1m_m}};
-  const ece::EceParams& e = p.eces;
-  j["eces"] = {{"so3_level", e.so3_level},
-               {"palm_half_size_m", e.palm_half_size_m},
-               {"finger_reach_m", e.finger_reach_m},
-               {"contact_force_N", e.contact_force_N},
-               {"edge_torque_Nm", e.edge_torque_Nm},
-               {"sliding_tolerance_rad", e.sliding_tolerance_rad},
-               {"grasp_tolerance_rad", e.grasp_tolerance_rad},
-               {"wall_approach_tilt_rad", e.wall_approach_tilt_rad},
-               {"edge_approach_tilt_rad", e.edge_approach_tilt_rad},
-               {"support_max_tilt_rad", e.support_max_tilt_rad},
-               {"sliding_min_area_m2", e.sliding_min_area_m2},
-               {"slab_half_thickness_m", e.slab_half_thickness_m},
-               {"rectangle_cell_m", e.rectangle_cell_m},
-               {"wall_min_dihedral_rad", e.wall_min_dihedral_rad},
-               {"wall_max_dihedral_rad", e.wall_max_dihedral_rad},
-               {"edge_min_dihedral_rad", e.edge_min_dihedral_rad},
-               {"edge_max_dihedral_rad", e.edge_max_dihedral_rad},
-               {"free_space_step_m", e.free_space_step_m},
-               {"free_space_max_half_extent_m", e.free_space_max_half_extent_m},
-               {"free_space_margin_m", e.free_space_margin_m},
-               {"default_hand_height_m", e.default_hand_height_m}};
+      {"backend", q.backend == perception::PerceptionParams::Backend::kPcl ? "pcl" : "organized"}};
+  PrintFields(q, PerceptionFields(), &j["perception"]);
+  j["eces"] = ordered_json::object();
+  PrintFields(p.eces, EceFields(), &j["eces"]);
   j["search"] = {{"max_plan_length", p.search.max_plan_length},
                  {"max_plans", p.search.max_plans},
                  {"stop_at_first_goal", p.search.stop_at_first_goal}};
@@ -335,69 +395,10 @@ PipelineParams ParsePipelineParams(const std::string& json_text, const std::stri
                              : perception::PerceptionParams::Backend::kOrganized;
       return true;
     }
-    const std::map<std::string, double*> doubles = {
-        {"normal_smoothing_px_vga", &q.normal_smoothing_px_vga},
-        {"fine_normal_smoothing_px_vga", &q.fine_normal_smoothing_px_vga},
-        {"depth_discontinuity_factor", &q.depth_discontinuity_factor},
-        {"smoothness_deg", &q.smoothness_deg},
-        {"curvature_threshold", &q.curvature_threshold},
-        {"min_segment_width_px_vga", &q.min_segment_width_px_vga},
-        {"max_seed_plane_distance_at_1m_m", &q.max_seed_plane_distance_at_1m_m},
-        {"max_plane_rms_at_1m_m", &q.max_plane_rms_at_1m_m},
-        {"crease_depth_tolerance_at_1m_m", &q.crease_depth_tolerance_at_1m_m},
-        {"min_edge_length_m", &q.min_edge_length_m},
-        {"max_edge_gap_px_vga", &q.max_edge_gap_px_vga},
-        {"boundary_behind_plane_at_1m_m", &q.boundary_behind_plane_at_1m_m},
-        {"boundary_line_tolerance_at_1m_m", &q.boundary_line_tolerance_at_1m_m}};
-    const std::map<std::string, int*> ints = {{"hole_fill_max_px_vga", &q.hole_fill_max_px_vga},
-                                              {"min_segment_px_vga", &q.min_segment_px_vga},
-                                              {"crease_band_px_vga", &q.crease_band_px_vga},
-                                              {"min_crease_px_vga", &q.min_crease_px_vga},
-                                              {"min_boundary_px_vga", &q.min_boundary_px_vga}};
-    if (auto it = doubles.find(key); it != doubles.end()) {
-      *it->second = r.Number(v, path);
-      if (*it->second < 0.0) r.Fail(path, "must be >= 0");
-      return true;
-    }
-    if (auto it = ints.find(key); it != ints.end()) {
-      *it->second = r.Integer(v, path);
-      if (*it->second < 0) r.Fail(path, "must be >= 0");
-      return true;
-    }
-    return false;
+    return ReadField(r, key, v, path, PerceptionFields(), true, &q);
   });
   section("eces", [&](const std::string& key, const json& v, const std::string& path) {
-    ece::EceParams& e = p.eces;
-    if (key == "so3_level") {
-      e.so3_level = r.Integer(v, path);
-      return true;
-    }
-    const std::map<std::string, double*> doubles = {
-        {"palm_half_size_m", &e.palm_half_size_m},
-        {"finger_reach_m", &e.finger_reach_m},
-        {"contact_force_N", &e.contact_force_N},
-        {"edge_torque_Nm", &e.edge_torque_Nm},
-        {"sliding_tolerance_rad", &e.sliding_tolerance_rad},
-        {"grasp_tolerance_rad", &e.grasp_tolerance_rad},
-        {"wall_approach_tilt_rad", &e.wall_approach_tilt_rad},
-        {"edge_approach_tilt_rad", &e.edge_approach_tilt_rad},
-        {"support_max_tilt_rad", &e.support_max_tilt_rad},
-        {"sliding_min_area_m2", &e.sliding_min_area_m2},
-        {"slab_half_thickness_m", &e.slab_half_thickness_m},
-        {"rectangle_cell_m", &e.rectangle_cell_m},
-        {"wall_min_dihedral_rad", &e.wall_min_dihedral_rad},
-        {"wall_max_dihedral_rad", &e.wall_max_dihedral_rad},
-        {"edge_min_dihedral_rad", &e.edge_min_dihedral_rad},
-        {"edge_max_dihedral_rad", &e.edge_max_dihedral_rad},
-        {"free_space_step_m", &e.free_space_step_m},
-        {"free_space_max_half_extent_m", &e.free_space_max_half_extent_m},
-        {"free_space_margin_m", &e.free_space_margin_m},
-        {"default_hand_height_m", &e.default_hand_height_m}};
-    if (auto it = doubles.find(key); it != doubles.end()) {
-      *it->second = r.Number(v, path);
-      return true;
-    }
-    return false;
+    return ReadField(r, key, v, path, EceFields(), false, &p.eces);
   });
   section("search", [&](const std::string& key, const json& v, const std::string& path) {
     if (key == "max_plan_length") {

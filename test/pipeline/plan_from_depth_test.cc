@@ -3,6 +3,7 @@
 #include <set>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/scene/scene.h"
@@ -244,6 +245,35 @@ TEST(PlanFromDepthTest, WithoutCameraPoseGravityComesFromTheSupport) {
   const Eigen::Vector3d up_C_true = X_CW.linear() * Eigen::Vector3d::UnitZ();
   EXPECT_GT(up_C_estimated.dot(up_C_true), std::cos(2.0 * M_PI / 180.0));
   EXPECT_TRUE(PlanKinds(r).count(EceKind::kWallGrasp));
+}
+
+// Every field --print-params prints is read back from a params file: each number changed (an
+// integer by one, a real number by half of itself, a boolean flipped) prints changed again.
+TEST(PlanFromDepthTest, EveryPrintedParameterIsReadBack) {
+  nlohmann::ordered_json changed = nlohmann::ordered_json::parse(FormatPipelineParams({}));
+  int fields = 0;
+  for (auto& [section, values] : changed.items()) {
+    for (auto& [key, value] : values.items()) {
+      if (value.is_number_integer()) {
+        value = value.get<int>() + 1;
+      } else if (value.is_number()) {
+        value = value.get<double>() * 1.5;
+      } else if (value.is_boolean()) {
+        value = !value.get<bool>();
+      } else {
+        continue;  // the backend name
+      }
+      if (section == "eces" && key == "so3_level") continue;  // level 4 is out of range
+      ++fields;
+      // One at a time: some combinations are out of range together.
+      nlohmann::ordered_json one = nlohmann::ordered_json::parse(FormatPipelineParams({}));
+      one[section][key] = value;
+      const std::string text = one.dump(2) + "\n";
+      EXPECT_EQ(FormatPipelineParams(ParsePipelineParams(text, "p.json")), text)
+          << section << "." << key;
+    }
+  }
+  EXPECT_GT(fields, 40);
 }
 
 TEST(PlanFromDepthTest, ParamsRoundTripAndRejectUnknownFields) {
