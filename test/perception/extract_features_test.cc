@@ -283,7 +283,10 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
                     e.support_pixels);
       }
       // Shadow edges: no point of the edge may lie on the far (occluded) side of a depth jump,
-      // i.e. project onto an occluded pixel and lie on the surface seen there.
+      // i.e. project onto an occluded pixel and lie on the surface seen there: within 3 % of
+      // its depth, and nearer to it than to the occluding surface (the nearest true depth
+      // around the pixel), so that a real edge of the occluder drawn a pixel onto a background
+      // a few centimetres behind it does not count as one.
       for (int s = 0; s <= 10; ++s) {
         const Eigen::Vector3d p = e.p0_C + (e.p1_C - e.p0_C) * (s / 10.0);
         const auto uv = c.frame.intrinsics.Project(p);
@@ -293,7 +296,17 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
         if (u < 0 || v < 0 || u >= c.frame.width() || v >= c.frame.height()) continue;
         const size_t i = static_cast<size_t>(v) * c.frame.width() + u;
         const auto b = static_cast<scene::PixelBoundary>(c.frame.boundaries[i]);
-        const bool on_far_surface = std::abs(c.frame.true_depth_m[i] - p.z()) < 0.03 * p.z();
+        double near_z = c.frame.true_depth_m[i];
+        for (int dv = -1; dv <= 1; ++dv) {
+          for (int du = -1; du <= 1; ++du) {
+            if (u + du < 0 || v + dv < 0 || u + du >= c.frame.width() || v + dv >= c.frame.height())
+              continue;
+            const float z = c.frame.true_depth_m[i + dv * c.frame.width() + du];
+            if (std::isfinite(z)) near_z = std::min(near_z, static_cast<double>(z));
+          }
+        }
+        const double to_far = std::abs(c.frame.true_depth_m[i] - p.z());
+        const bool on_far_surface = to_far < 0.03 * p.z() && to_far < std::abs(near_z - p.z());
         EXPECT_FALSE(b == scene::PixelBoundary::kOccluded && on_far_surface)
             << name << ": an edge on the occluded side of a depth jump, segment_b " << e.segment_b
             << " kind " << static_cast<int>(e.kind) << " sample " << s;
