@@ -92,8 +92,10 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
             }
           }
           // Jumps between neighbours, not from p: a surface seen obliquely recedes by more than
-          // the jump factor over a few pixels without ending.
-          if (q.z() > previous.z() * (1.0 + jump)) {
+          // the jump factor over a few pixels without ending. A jump to a point still on a's
+          // plane does not end it either: a grazing surface far away recedes by about the jump
+          // factor per pixel, and the sensor's depth steps there are as large.
+          if (q.z() > previous.z() * (1.0 + jump) && behind > limit) {
             verdict = 1;  // near side of a jump: the surface ends here
             break;
           }

@@ -344,7 +344,7 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
 }
 
 // The perception issue's acceptance criterion: edge precision and recall >= 0.9 each, and no
-// shadow edges. Measured: precision 0.924 (623/674); recall 1.000 (128/128) of the creases with
+// shadow edges. Measured: precision 0.926 (623/673); recall 1.000 (128/128) of the creases with
 // both faces locally a normal window wide beside them (Criterion::kLocallyWide); of those seen
 // by the criterion of session 4 (faces wide over the whole face, seen 1 cm beside the crease)
 // 0.893 (109/122), kept from falling below 0.85 so a loss the local criterion does not count
@@ -511,6 +511,37 @@ TEST(ExtractFeaturesTest, TheFinePassSegmentsAFaceNarrowerThanTheNormalWindow) {
     bool found = false;
     for (const SceneEdge& e : features.edges) found = found || Matches(e, s.camera.X_WC, g);
     EXPECT_TRUE(found) << (g.type == EdgeType::kConvex ? "convex" : "concave");
+  }
+}
+
+// A floor alone, seen from 0.6–1.5 m high toward 2–6 m ahead (to 4.6 m deep): it has no edge.
+// Far away it recedes by about the jump factor per pixel, and the sensor's depth steps there
+// are as large; a segment's boundary there is not the near side of a depth jump.
+TEST(ExtractFeaturesTest, AFloorSeenFarAwayHasNoBoundaryEdge) {
+  for (const double ahead_m : {2.0, 3.0, 4.0, 5.0, 6.0}) {
+    for (const double height_m : {0.6, 0.8, 1.0, 1.2, 1.5}) {
+      scene::Scene s;
+      s.name = "floor";
+      s.seed = 3;
+      s.camera.intrinsics = {320, 240, 285.2, 285.2, 159.5, 119.5, 0.001};
+      const Eigen::Vector3d eye(0.0, 0.0, height_m);
+      const Eigen::Vector3d z_c = (Eigen::Vector3d(ahead_m, 0.0, 0.0) - eye).normalized();
+      const Eigen::Vector3d x_c = z_c.cross(Eigen::Vector3d::UnitZ()).normalized();
+      s.camera.X_WC.linear() << x_c, z_c.cross(x_c), z_c;
+      s.camera.X_WC.translation() = eye;
+      scene::Primitive floor;
+      floor.name = "floor";
+      floor.type = scene::PrimitiveType::kPlane;
+      s.primitives = {floor};
+      s.object.X_WO.translation() = Eigen::Vector3d(-5.0, 0.0, 0.05);  // out of view
+      s.object.extents_m = Eigen::Vector3d(0.05, 0.05, 0.05);
+      const scene::RenderedFrame frame = scene::Render(s);
+      const SceneFeatures f = ExtractFeatures(DepthImage::FromUnits(frame.intrinsics, frame.depth));
+      for (const SceneEdge& e : f.edges) {
+        EXPECT_FALSE(e.boundary_edge())
+            << ahead_m << " m ahead, " << height_m << " m high: at " << e.p0_C.z() << " m deep";
+      }
+    }
   }
 }
 
