@@ -1,13 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One GoogleTest program per header under test; tests find data through ECGRASP_DATA_DIR.
+# One GoogleTest program per header under test; tests find data through ECGRASP_DATA_DIR (and
+# the README through ECGRASP_SOURCE_DIR).
 function(ecgrasp_add_test name source)
   add_executable(${name} ${source})
   ecgrasp_set_warnings(${name})
   target_link_libraries(${name} PRIVATE ecgrasp::ecgrasp GTest::gtest GTest::gtest_main ${ARGN})
   target_compile_definitions(${name} PRIVATE
     ECGRASP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    ECGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ECGRASP_APPS_DIR="$<TARGET_FILE_DIR:ecgrasp-graph>")
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -36,6 +36,7 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
     std::vector<Eigen::Vector3d> crease_points[2];
   };
   std::map<std::pair<int, int>, Votes> votes;
+  const double cos_fine_bend = std::cos(params.fine_crease_min_bend_deg * M_PI / 180.0);
   auto vote = [&](int u, int v, int du, int dv, int max_steps) {
     const size_t i = static_cast<size_t>(v) * width + u;
     const auto step = static_cast<size_t>(dv * width + du);
@@ -48,9 +49,10 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
       if (b < 0) continue;
       const PlanarSegment& A = features.segments[static_cast<size_t>(a)];
       const PlanarSegment& B = features.segments[static_cast<size_t>(b)];
-      // Two faces both narrower than the main normal window: what the fine window makes of a
-      // curved surface (a cylinder's side cut into strips), not a crease.
-      if (A.fine && B.fine) return;
+      // Two faces both narrower than the main normal window: a crease only when they bend
+      // sharply (a small box's corner); the fine window cuts a curved surface (a cylinder's
+      // side) into strips whose normals differ less.
+      if (A.fine && B.fine && A.normal_C.dot(B.normal_C) > cos_fine_bend) return;
       const auto key = std::minmax(a, b);
       Votes& pair = votes[{key.first, key.second}];
       // The ray through the pixel l steps on from i, and a plane's inverse depth along it, which
@@ -110,15 +112,19 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
     const Eigen::Vector3d cross = A.normal_C.cross(B.normal_C);
     // One surface by region growing's own rule (normals within smoothness_deg), split by a
     // blurred band or by the fine pass taking a piece of it: the smaller segment's centroid lies
-    // on the larger one's plane (the better fitted of the two). A bend that shallow of a face
-    // large enough to matter moves its centroid off its neighbour's plane.
+    // on the larger one's plane (the better determined of the two: a small piece's fitted normal
+    // can be several degrees off). A bend that shallow of a face large enough to matter moves its
+    // centroid off its neighbour's plane. Neither a crease nor a rejected candidate. (With
+    // smoothness_deg at its default, 12°, this touches only creases flatter than 168°, far from
+    // the 80–145° of wall grasps and the 60–120° of edge grasps.)
     const PlanarSegment& smaller = A.pixel_count < B.pixel_count ? A : B;
     const PlanarSegment& larger = A.pixel_count < B.pixel_count ? B : A;
-    const bool one_surface =
-        A.normal_C.dot(B.normal_C) >= std::cos(params.smoothness_deg * M_PI / 180.0) &&
+    if (A.normal_C.dot(B.normal_C) >= std::cos(params.smoothness_deg * M_PI / 180.0) &&
         std::abs(larger.normal_C.dot(smaller.centroid_C) + larger.offset_m) <=
-            ToleranceAtDepth(params.crease_depth_tolerance_at_1m_m, smaller.centroid_C.z());
-    if (v.count < min_crease_votes || cross.norm() < std::sin(5.0 * M_PI / 180.0) || one_surface) {
+            ToleranceAtDepth(params.crease_depth_tolerance_at_1m_m, smaller.centroid_C.z())) {
+      continue;
+    }
+    if (v.count < min_crease_votes || cross.norm() < std::sin(5.0 * M_PI / 180.0)) {
       if (v.shadow >= min_votes && v.shadow > v.count) {
         RejectedEdge r;
         r.segment = key.first;

@@ -27,7 +27,8 @@ inline int ScaledVotes(int vga_votes, int width) {
   return std::max(4, static_cast<int>(vga_votes * static_cast<double>(width) / 640.0));
 }
 
-// A run of votes along a line: its first and last positions, and how many votes it has.
+// A run of votes along a line: its first and last positions (the 2 % trimmed off each end left
+// out) and how many votes it has (those trimmed ones included).
 struct Run {
   double first = 0.0;
   double last = 0.0;

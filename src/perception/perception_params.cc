@@ -16,6 +16,9 @@ bool PerceptionParams::IsValid(std::string* error) const {
         fine_normal_smoothing_px_vga < normal_smoothing_px_vga)) {
     return fail("fine_normal_smoothing_px_vga must be >= 0 and < normal_smoothing_px_vga");
   }
+  if (!(fine_crease_min_bend_deg >= 0.0 && fine_crease_min_bend_deg <= 180.0)) {
+    return fail("fine_crease_min_bend_deg must be in [0, 180]");
+  }
   if (!positive(depth_discontinuity_factor)) return fail("depth_discontinuity_factor must be > 0");
   if (!(smoothness_deg > 0.0 && smoothness_deg <= 90.0)) {
     return fail("smoothness_deg must be in (0, 90]");

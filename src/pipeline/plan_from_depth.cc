@@ -273,6 +273,7 @@ const std::vector<PerceptionField>& PerceptionFields() {
       {"hole_fill_max_px_vga", &P::hole_fill_max_px_vga},
       {"normal_smoothing_px_vga", &P::normal_smoothing_px_vga},
       {"fine_normal_smoothing_px_vga", &P::fine_normal_smoothing_px_vga},
+      {"fine_crease_min_bend_deg", &P::fine_crease_min_bend_deg},
       {"depth_discontinuity_factor", &P::depth_discontinuity_factor},
       {"smoothness_deg", &P::smoothness_deg},
       {"curvature_threshold", &P::curvature_threshold},

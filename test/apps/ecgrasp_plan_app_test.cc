@@ -52,12 +52,12 @@ TEST(EcgraspPlanAppTest, PlansARenderedSceneAndWritesItsFiles) {
   EXPECT_EQ(ecgrasp::io::ReadTextFile(out + "/graph.dot").rfind("digraph", 0), 0u);
 }
 
-// The README's quick start shows what scripts/demo prints for the banana scene; it must not go
-// stale (the timings and the "wrote" lines left out).
+// The README's quick start shows what scripts/demo prints for the banana scene, with the same
+// arguments; it must not go stale (the timings and the "wrote" lines left out, as it says).
 TEST(EcgraspPlanAppTest, TheReadmeShowsWhatTheDemoPrints) {
   const std::string readme =
-      ecgrasp::io::ReadTextFile(std::string(ECGRASP_DATA_DIR) + "/../README.md");
-  const std::string marker = "It prints:\n\n```\n";
+      ecgrasp::io::ReadTextFile(std::string(ECGRASP_SOURCE_DIR) + "/README.md");
+  const std::string marker = "it\nprints:\n\n```\n";
   const size_t begin = readme.find(marker);
   ASSERT_NE(begin, std::string::npos);
   const size_t end = readme.find("```", begin + marker.size());
@@ -67,7 +67,8 @@ TEST(EcgraspPlanAppTest, TheReadmeShowsWhatTheDemoPrints) {
   const std::string dir = ::testing::TempDir() + "/plan_app_banana_" + std::to_string(getpid());
   ecgrasp::scene::RenderToDirectory(ecgrasp::scene::ReadSceneFile(kScenes + "banana/scene.json"),
                                     dir);
-  const auto run = Plan(dir + " --out " + dir + "/plans.json");
+  const auto run = Plan(dir + " --out " + dir + "/plans.json --overlay " + dir +
+                        "/overlay.png --graph " + dir + "/graph.dot");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   std::string printed;
   size_t start = 0;

@@ -60,15 +60,25 @@ bool Matches(const SceneEdge& e, const Eigen::Isometry3d& X_WC, const scene::Gro
   return s1 > 0.0 && s0 < (g.p1_W - g.p0_W).norm();
 }
 
-// The length of a crease's visible part [m] beside which the image shows both faces wide
-// enough to segment: at each 2 mm sample, of the min_width_px pixels straight across the crease
-// on each side, at least half hold a measured depth of that side's face. A face that is large
-// elsewhere can be a strip beside the crease (a floor between a box and the floor's own front
-// edge, a box top between two occluders) or be hidden or unmeasured there (a projector shadow).
+// The widths the detectability rule below measures a face against, fixed here and not read from
+// PerceptionParams so that the yardstick does not move with the detector's settings: the main
+// normal window and the fine pass's window at their defaults [px at VGA].
+constexpr double kMainWindowPxVga = 20.0;
+constexpr double kFineWindowPxVga = 10.0;
+// A face is locally wide for a window beside a crease when, straight across the crease on its
+// side, it holds a measured depth on at least this share of two windows: one window's width.
+constexpr double kLocallyWideShare = 0.5;
+
+// The length of a crease's visible part [m] beside which the image shows both faces wide: at
+// each 2 mm sample, of the across_px pixels straight across the crease on each side, at least
+// share·across_px hold a measured depth of that side's face (pixels outside the image count as
+// unmeasured, so a crease within across_px of the border counts only where the faces are seen).
+// A face that is large elsewhere can be a strip beside the crease (a floor between a box and
+// the floor's own front edge, a box top between two occluders) or be hidden or unmeasured there
+// (a projector shadow).
 double LocallyWideLength(const scene::GroundTruthEdge& g, const scene::RenderedFrame& frame,
-                         double min_width_px) {
+                         int across_px, double share) {
   const Eigen::Isometry3d X_CW = frame.X_WC.inverse();
-  const int across_px = std::max(1, static_cast<int>(std::lround(min_width_px)));
   double length_m = 0.0;
   for (const auto& [a, b] : g.visible_segments_W) {
     const double part_m = (b - a).norm();
@@ -96,7 +106,7 @@ double LocallyWideLength(const scene::GroundTruthEdge& g, const scene::RenderedF
       }
       const int narrower = std::max(std::min(measured[0][0], measured[1][1]),
                                     std::min(measured[0][1], measured[1][0]));
-      if (2 * narrower >= across_px) length_m += part_m / samples;
+      if (narrower >= share * across_px) length_m += part_m / samples;
     }
   }
   return length_m;
@@ -104,28 +114,49 @@ double LocallyWideLength(const scene::GroundTruthEdge& g, const scene::RenderedF
 
 // Which true creases count as ones perception is expected to find. All need both faces facing
 // the camera (otherwise the edge is an occluding contour, not a crease) and 10 cm of the crease:
-// - kLocallyWide (asserted): 10 cm of the crease beside which each face is seen wide enough
-//   for a normal window to resolve it, LocallyWideLength with two windows (window_px_vga:
-//   PerceptionParams::normal_smoothing_px, scaled to the image) across. Depth-based
+// - kLocallyWide (asserted): 10 cm of it beside which each face is locally wide for the main
+//   normal window (LocallyWideLength, two windows across, kLocallyWideShare). Depth-based
 //   segmentation cannot see a crease with a face narrower than its normal window beside it
 //   (the 2 cm front of a shelf board is ~5 px tall at QVGA from 1.2 m; a floor strip between a
 //   box and the floor's edge) or unmeasured there (grazing incidence, projector shadows: one
 //   face of generated:1 has 2966 visible pixels and not one with a depth).
-// The criteria of earlier sessions, reported beside it, test a face's width over the whole face
-// (its measured pixels over the crease's projected length, at least two windows), which a face
-// that is large elsewhere passes however narrow it is beside the crease:
+// - kLocallyWideFine (asserted): the same for the fine pass's window, half as wide: these
+//   include the creases of faces the fine pass is there for, narrower than the main window.
+// The earlier rules, reported beside them and kBothSides kept from falling (a floor under
+// losses the local rules would not count), test a face's width over the whole face (its
+// measured pixels over the crease's projected length, at least two main windows), which a face
+// large elsewhere passes however narrow it is beside the crease:
 // - kBothSides: each face also seen 1 cm beside 10 cm of the crease (ground truth's
 //   both_sides_visible_length_m);
 // - kLineVisible: 10 cm of the crease line itself visible;
 // - kLineVisibleCountingUnmeasured: as kLineVisible, counting a face's visible pixels whether
 //   measured or not.
-enum class Criterion { kLocallyWide, kBothSides, kLineVisible, kLineVisibleCountingUnmeasured };
+enum class Criterion {
+  kLocallyWide,
+  kLocallyWideFine,
+  kBothSides,
+  kLineVisible,
+  kLineVisibleCountingUnmeasured
+};
 
-std::vector<scene::GroundTruthEdge> Detectable(
-    const scene::GroundTruth& truth, const scene::RenderedFrame& frame,
-    Criterion criterion = Criterion::kLocallyWide,
-    double window_px_vga = PerceptionParams().normal_smoothing_px_vga) {
-  const double min_width_px = 2.0 * window_px_vga * frame.width() / 640.0;
+std::vector<scene::GroundTruthEdge> Detectable(const scene::GroundTruth& truth,
+                                               const scene::RenderedFrame& frame,
+                                               Criterion criterion = Criterion::kLocallyWide) {
+  const double scale = frame.width() / 640.0;
+  std::vector<scene::GroundTruthEdge> edges;
+  if (criterion == Criterion::kLocallyWide || criterion == Criterion::kLocallyWideFine) {
+    const double window_px =
+        (criterion == Criterion::kLocallyWide ? kMainWindowPxVga : kFineWindowPxVga) * scale;
+    const int across_px = std::max(1, static_cast<int>(std::lround(2.0 * window_px)));
+    for (const scene::GroundTruthEdge& g : truth.edges) {
+      if (g.both_faces_front_facing &&
+          LocallyWideLength(g, frame, across_px, kLocallyWideShare) >= 0.10) {
+        edges.push_back(g);
+      }
+    }
+    return edges;
+  }
+  const double min_width_px = 2.0 * kMainWindowPxVga * scale;
   std::map<int, int> face_pixels;
   if (criterion != Criterion::kLineVisibleCountingUnmeasured) {
     for (size_t i = 0; i < frame.faces.size(); ++i)
@@ -134,16 +165,10 @@ std::vector<scene::GroundTruthEdge> Detectable(
     for (const scene::GroundTruthFace& f : truth.faces) face_pixels[f.face] = f.visible_pixels;
   }
   const Eigen::Isometry3d X_CW = frame.X_WC.inverse();
-  std::vector<scene::GroundTruthEdge> edges;
   for (const scene::GroundTruthEdge& g : truth.edges) {
-    if (!g.both_faces_front_facing) continue;
-    if (criterion == Criterion::kLocallyWide) {
-      if (LocallyWideLength(g, frame, min_width_px) >= 0.10) edges.push_back(g);
-      continue;
-    }
     const double seen_m =
         criterion == Criterion::kBothSides ? g.both_sides_visible_length_m : g.visible_length_m;
-    if (seen_m < 0.10) continue;
+    if (!g.both_faces_front_facing || seen_m < 0.10) continue;
     double length_px = 0.0;
     for (const auto& [a, b] : g.visible_segments_W) {
       const auto pa = frame.intrinsics.Project(X_CW * a);
@@ -195,18 +220,25 @@ TEST(ExtractFeaturesTest, Wall120IsConcaveAt120Degrees) {
 struct EdgeScores {
   int true_positive_detections = 0;
   int detections = 0;
-  int recalled = 0;
-  int detectable = 0;
-  // Recall under the criteria of earlier sessions (Criterion), for comparison.
-  std::map<Criterion, std::pair<int, int>> recalled_and_detectable_by;
-  // Creases with faces locally wide for two fine-pass windows but not two main ones.
-  int recalled_thin = 0;
-  int detectable_thin = 0;
+  // Per Criterion: the detectable creases some detection matches, and the detectable ones.
+  std::map<Criterion, std::pair<int, int>> recalled_and_detectable;
   double precision() const {
     return detections ? static_cast<double>(true_positive_detections) / detections : 0;
   }
-  double recall() const { return detectable ? static_cast<double>(recalled) / detectable : 0; }
+  double recall(Criterion criterion) const {
+    const auto it = recalled_and_detectable.find(criterion);
+    if (it == recalled_and_detectable.end() || it->second.second == 0) return 0.0;
+    return static_cast<double>(it->second.first) / it->second.second;
+  }
 };
+
+constexpr std::pair<Criterion, const char*> kCriteria[] = {
+    {Criterion::kLocallyWide, "faces locally a main window wide"},
+    {Criterion::kLocallyWideFine, "faces locally a fine window wide"},
+    {Criterion::kBothSides, "faces two main windows wide overall, seen 1 cm beside the crease"},
+    {Criterion::kLineVisible, "faces two main windows wide overall, the crease line visible"},
+    {Criterion::kLineVisibleCountingUnmeasured,
+     "as the last, counting unmeasured face pixels too"}};
 
 void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
   std::vector<std::string> names = {"banana",   "table_open", "table_wall",
@@ -229,24 +261,18 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
       }
       return false;
     };
-    for (const Criterion earlier : {Criterion::kBothSides, Criterion::kLineVisible,
-                                    Criterion::kLineVisibleCountingUnmeasured}) {
-      for (const scene::GroundTruthEdge& g : Detectable(c.truth, c.frame, earlier)) {
-        auto& [recalled_n, detectable_n] = out->recalled_and_detectable_by[earlier];
+    for (const auto& [criterion, text] : kCriteria) {
+      for (const scene::GroundTruthEdge& g : Detectable(c.truth, c.frame, criterion)) {
+        auto& [recalled_n, detectable_n] = out->recalled_and_detectable[criterion];
         ++detectable_n;
-        recalled_n += recalled(g);
+        const bool found = recalled(g);
+        recalled_n += found;
+        if (!found && criterion == Criterion::kLocallyWideFine) {
+          std::printf("%s: missed %s edge %.0f deg, %.2f m seen from both sides\n", name.c_str(),
+                      g.type == EdgeType::kConvex ? "convex" : "concave",
+                      g.dihedral_rad * 180 / M_PI, g.both_sides_visible_length_m);
+        }
       }
-    }
-    const std::vector<scene::GroundTruthEdge> truth = Detectable(c.truth, c.frame);
-    for (const scene::GroundTruthEdge& g :
-         Detectable(c.truth, c.frame, Criterion::kLocallyWide,
-                    PerceptionParams().fine_normal_smoothing_px_vga)) {
-      bool wide = false;
-      for (const scene::GroundTruthEdge& w : truth)
-        wide = wide || (w.face_a == g.face_a && w.face_b == g.face_b);
-      if (wide) continue;
-      ++out->detectable_thin;
-      out->recalled_thin += recalled(g);
     }
     // The true face most of each segment's pixels see, and its share of them.
     std::map<int, std::map<int, int>> faces_of_segment;
@@ -255,13 +281,15 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
       if (segment >= 0) ++faces_of_segment[segment][c.frame.faces[i]];
     }
     auto main_face = [&](int segment) {
-      std::pair<int, double> best{-1, 0.0};
-      int total = 0;
-      for (const auto& [face, n] : faces_of_segment[segment]) total += n;
-      for (const auto& [face, n] : faces_of_segment[segment]) {
-        if (n > best.second * total) best = {face, static_cast<double>(n) / total};
+      int face = -1, most = 0, total = 0;
+      for (const auto& [f, n] : faces_of_segment[segment]) {
+        total += n;
+        if (n > most) {
+          face = f;
+          most = n;
+        }
       }
-      return best;
+      return std::make_pair(face, total > 0 ? static_cast<double>(most) / total : 0.0);
     };
     for (const SceneEdge& e : c.features.edges) {
       ++out->detections;
@@ -312,50 +340,27 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
             << " kind " << static_cast<int>(e.kind) << " sample " << s;
       }
     }
-    for (const scene::GroundTruthEdge& g : truth) {
-      ++out->detectable;
-      const bool found = recalled(g);
-      out->recalled += found;
-      if (!found) {
-        std::printf("%s: missed %s edge %.0f deg, %.2f m seen from both sides\n", name.c_str(),
-                    g.type == EdgeType::kConvex ? "convex" : "concave", g.dihedral_rad * 180 / M_PI,
-                    g.both_sides_visible_length_m);
-      }
-    }
   }
-  std::printf("edges: precision %.3f (%d/%d), recall %.3f (%d/%d)\n", out->precision(),
-              out->true_positive_detections, out->detections, out->recall(), out->recalled,
-              out->detectable);
-  auto ratio = [](int a, int b) { return b ? static_cast<double>(a) / b : 0.0; };
-  const std::pair<Criterion, const char*> earlier[] = {
-      {Criterion::kBothSides, "each face seen 1 cm beside the crease (session 4's criterion)"},
-      {Criterion::kLineVisible, "the crease line visible"},
-      {Criterion::kLineVisibleCountingUnmeasured,
-       "the crease line visible, counting unmeasured face pixels"}};
-  for (const auto& [criterion, text] : earlier) {
-    const auto [recalled_n, detectable_n] = out->recalled_and_detectable_by[criterion];
-    std::printf("recall where %s, faces two windows wide over the whole face: %.3f (%d/%d)\n", text,
-                ratio(recalled_n, detectable_n), recalled_n, detectable_n);
+  std::printf("edges: precision %.3f (%d/%d)\n", out->precision(), out->true_positive_detections,
+              out->detections);
+  for (const auto& [criterion, text] : kCriteria) {
+    const auto [recalled_n, detectable_n] = out->recalled_and_detectable[criterion];
+    std::printf("recall where %s: %.3f (%d/%d)\n", text, out->recall(criterion), recalled_n,
+                detectable_n);
   }
-  std::printf(
-      "recall of creases with faces locally wide for two fine windows but not two main ones: "
-      "%.3f (%d/%d)\n",
-      ratio(out->recalled_thin, out->detectable_thin), out->recalled_thin, out->detectable_thin);
 }
 
 // The perception issue's acceptance criterion: edge precision and recall >= 0.9 each, and no
-// shadow edges. Measured: precision 0.926 (623/673); recall 1.000 (128/128) of the creases with
-// both faces locally a normal window wide beside them (Criterion::kLocallyWide); of those seen
-// by the criterion of session 4 (faces wide over the whole face, seen 1 cm beside the crease)
-// 0.893 (109/122), kept from falling below 0.85 so a loss the local criterion does not count
-// still fails here.
+// shadow edges. Measured: precision 0.927 (645/696); recall 1.000 (128/128) of the creases with
+// faces locally a main window wide, 0.924 (219/237) with faces locally a fine window wide; 0.893
+// (109/122) under the earlier whole-face rule, kept from falling below 0.85.
 TEST(ExtractFeaturesTest, EdgePrecisionRecallAndNoShadowEdges) {
   EdgeScores scores;
   ScoreEdgesAndCheckNoShadowEdges(&scores);
   EXPECT_GE(scores.precision(), 0.9);
-  EXPECT_GE(scores.recall(), 0.9);
-  const auto [recalled, detectable] = scores.recalled_and_detectable_by[Criterion::kBothSides];
-  EXPECT_GE(recalled, 0.85 * detectable);
+  EXPECT_GE(scores.recall(Criterion::kLocallyWide), 0.9);
+  EXPECT_GE(scores.recall(Criterion::kLocallyWideFine), 0.9);
+  EXPECT_GE(scores.recall(Criterion::kBothSides), 0.85);
 }
 
 // The organized backend labels depth edges itself; PCL's OrganizedEdgeBase on the same cloud
@@ -436,34 +441,72 @@ scene::Scene StepScene(double height_m) {
 }
 constexpr int kStepFront = 2;
 
-// LocallyWideLength against the step's front face height in the image, from projecting its
-// corners: the front/floor crease is locally wide along its whole visible length for a
-// window the face is more than half as tall as, and nowhere for one it is less than half as
-// tall as (the floor in front of it is wide).
+// LocallyWideLength against the step's front face height across the crease in the image,
+// from projecting the face's bottom and top edges every 2 mm along the crease: the front/floor
+// crease is locally wide (kLocallyWideShare) where the face fills more than that share of the
+// band across it, and not where it fills less (within a pixel either way; the floor in front of
+// it is wide), whichever way the crease runs in the image; and nowhere once the floor's depth is
+// unmeasured.
 TEST(ExtractFeaturesTest, LocallyWideLengthNeedsBothFacesWideBesideTheCrease) {
-  for (const double height_m : {0.03, 0.07}) {
-    const scene::Scene s = StepScene(height_m);
-    const scene::RenderedFrame frame = scene::Render(s);
-    const scene::GroundTruth truth = scene::ComputeGroundTruth(s, frame);
-    const Eigen::Isometry3d X_CW = s.camera.X_WC.inverse();
-    const auto bottom = frame.intrinsics.Project(X_CW * Eigen::Vector3d(0.85, 0.0, 0.0));
-    const auto top = frame.intrinsics.Project(X_CW * Eigen::Vector3d(0.85, 0.0, height_m));
-    ASSERT_TRUE(bottom && top);
-    const double tall_px = (*bottom - *top).norm();
-    const scene::GroundTruthEdge* crease = nullptr;
-    for (const scene::GroundTruthEdge& g : truth.edges) {
-      if ((g.face_a == kStepFront || g.face_b == kStepFront) && g.type == EdgeType::kConcave)
-        crease = &g;
-    }
-    ASSERT_NE(crease, nullptr) << height_m;
-    EXPECT_GT(crease->visible_length_m, 0.5) << height_m;
-    for (const double across_px : {0.5 * tall_px, 1.5 * tall_px, 2.5 * tall_px}) {
-      const double wide_m = LocallyWideLength(*crease, frame, across_px);
-      if (across_px < 2 * tall_px) {
-        EXPECT_NEAR(wide_m, crease->visible_length_m, 0.05) << height_m << " " << across_px;
-      } else {
-        EXPECT_LT(wide_m, 0.05) << height_m << " " << across_px;
+  for (const double yaw_deg : {0.0, 25.0, 40.0}) {
+    for (const double height_m : {0.03, 0.07}) {
+      scene::Scene s = StepScene(height_m);
+      const Eigen::Matrix3d R =
+          Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      s.primitives[1].X_WP.linear() = R;
+      scene::RenderedFrame frame = scene::Render(s);
+      const scene::GroundTruth truth = scene::ComputeGroundTruth(s, frame);
+      const scene::GroundTruthEdge* crease = nullptr;
+      for (const scene::GroundTruthEdge& g : truth.edges) {
+        if ((g.face_a == kStepFront || g.face_b == kStepFront) && g.type == EdgeType::kConcave)
+          crease = &g;
       }
+      ASSERT_NE(crease, nullptr) << height_m;
+      ASSERT_NEAR(crease->visible_length_m, (crease->p1_W - crease->p0_W).norm(), 0.01);
+      // The face's height across the crease in the image [px] at each 2 mm of the crease.
+      const Eigen::Isometry3d X_CW = s.camera.X_WC.inverse();
+      const Eigen::Vector3d d_W = (crease->p1_W - crease->p0_W).normalized();
+      const double length_m = (crease->p1_W - crease->p0_W).norm();
+      const int samples = static_cast<int>(std::ceil(length_m / 0.002));
+      std::vector<double> tall_px;
+      for (int k = 0; k < samples; ++k) {
+        const Eigen::Vector3d p_W = crease->p0_W + d_W * (length_m * (k + 0.5) / samples);
+        const auto bottom = frame.intrinsics.Project(X_CW * p_W);
+        const auto top =
+            frame.intrinsics.Project(X_CW * (p_W + height_m * Eigen::Vector3d::UnitZ()));
+        const auto ahead = frame.intrinsics.Project(X_CW * (p_W + 0.001 * d_W));
+        ASSERT_TRUE(bottom && top && ahead);
+        const Eigen::Vector2d along = (*ahead - *bottom).normalized();
+        const Eigen::Vector2d up = *top - *bottom;
+        tall_px.push_back(std::abs(along.x() * up.y() - along.y() * up.x()));
+      }
+      const double middle_px = tall_px[tall_px.size() / 2];
+      for (const double across : {0.5, 1.5, 2.5}) {
+        const int across_px = static_cast<int>(std::lround(across * middle_px));
+        const double needed_px = kLocallyWideShare * across_px;
+        double surely_m = 0.0, at_most_m = 0.0;
+        for (const double t : tall_px) {
+          surely_m += t >= needed_px + 1.0 ? length_m / samples : 0.0;
+          at_most_m += t >= needed_px - 1.0 ? length_m / samples : 0.0;
+        }
+        const double wide_m = LocallyWideLength(*crease, frame, across_px, kLocallyWideShare);
+        EXPECT_GE(wide_m, surely_m - 0.02)
+            << yaw_deg << " deg, " << height_m << " m, " << across_px << " px";
+        EXPECT_LE(wide_m, at_most_m + 0.02)
+            << yaw_deg << " deg, " << height_m << " m, " << across_px << " px";
+        // The cases span all of it, part of it and none of it.
+        if (across == 0.5) {
+          EXPECT_NEAR(wide_m, length_m, 0.03);
+        } else if (across == 2.5) {
+          EXPECT_LT(wide_m, 0.5 * length_m);
+        }
+      }
+      for (size_t i = 0; i < frame.depth.size(); ++i) {
+        if (frame.faces[i] == 0) frame.depth[i] = 0;  // the floor unmeasured
+      }
+      EXPECT_EQ(LocallyWideLength(*crease, frame, static_cast<int>(std::lround(0.5 * middle_px)),
+                                  kLocallyWideShare),
+                0.0);
     }
   }
 }
@@ -512,6 +555,69 @@ TEST(ExtractFeaturesTest, TheFinePassSegmentsAFaceNarrowerThanTheNormalWindow) {
     for (const SceneEdge& e : features.edges) found = found || Matches(e, s.camera.X_WC, g);
     EXPECT_TRUE(found) << (g.type == EdgeType::kConvex ? "convex" : "concave");
   }
+}
+
+// An 8 cm box and a can 20 cm across on the floor, 1.2 m ahead. The box's faces are narrower
+// than two main normal windows, so only the fine pass segments its two visible sides; the
+// vertical crease between them is found only because fine segments whose normals are
+// fine_crease_min_bend_deg apart form creases. The can's side, cut into strips by the same
+// fine window, gives creases between strips only when that bend is not required.
+TEST(ExtractFeaturesTest, TheFinePassFindsTheCornerOfASmallBoxButNoCreaseOnACan) {
+  scene::Scene s = StepScene(0.07);
+  s.name = "box_and_can";
+  scene::Primitive& box = s.primitives[1];
+  box.extents_m = Eigen::Vector3d(0.08, 0.08, 0.08);
+  box.X_WP.translation() = Eigen::Vector3d(1.2, -0.15, 0.04);
+  box.X_WP.linear() = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  scene::Primitive can;
+  can.name = "can";
+  can.type = scene::PrimitiveType::kCylinder;
+  can.radius_m = 0.1;
+  can.length_m = 0.2;
+  can.X_WP.translation() = Eigen::Vector3d(1.2, 0.25, 0.1);
+  s.primitives.push_back(can);
+  const scene::RenderedFrame frame = scene::Render(s);
+  const scene::GroundTruth truth = scene::ComputeGroundTruth(s, frame);
+  // The box's faces −x and +y (2 and 3 after the floor's face) face the camera.
+  const scene::GroundTruthEdge* corner = nullptr;
+  for (const scene::GroundTruthEdge& g : truth.edges) {
+    if (std::minmax(g.face_a, g.face_b) == std::minmax(2, 3)) corner = &g;
+  }
+  ASSERT_NE(corner, nullptr);
+  ASSERT_TRUE(corner->both_faces_front_facing);
+  const DepthImage depth = DepthImage::FromUnits(frame.intrinsics, frame.depth);
+  auto corner_found = [&](const SceneFeatures& f) {
+    for (const SceneEdge& e : f.edges) {
+      if (Matches(e, s.camera.X_WC, *corner)) return true;
+    }
+    return false;
+  };
+  // Creases between two segments mostly on the can (label 3: the floor, the box, the can).
+  auto creases_on_can = [&](const SceneFeatures& f) {
+    std::map<int, std::pair<int, int>> on_can_and_total;
+    for (size_t i = 0; i < frame.labels.size(); ++i) {
+      const int segment = f.segment_of_pixel[i];
+      if (segment < 0) continue;
+      on_can_and_total[segment].first += frame.labels[i] == 3;
+      ++on_can_and_total[segment].second;
+    }
+    auto on_can = [&](int segment) {
+      return 2 * on_can_and_total[segment].first > on_can_and_total[segment].second;
+    };
+    int n = 0;
+    for (const SceneEdge& e : f.edges)
+      n += !e.boundary_edge() && on_can(e.segment_a) && on_can(e.segment_b);
+    return n;
+  };
+  PerceptionParams no_fine_creases;
+  no_fine_creases.fine_crease_min_bend_deg = 180.0;
+  EXPECT_FALSE(corner_found(ExtractFeatures(depth, no_fine_creases)));
+  PerceptionParams every_fine_crease;
+  every_fine_crease.fine_crease_min_bend_deg = 0.0;
+  EXPECT_GT(creases_on_can(ExtractFeatures(depth, every_fine_crease)), 0);
+  const SceneFeatures features = ExtractFeatures(depth);
+  EXPECT_TRUE(corner_found(features));
+  EXPECT_EQ(creases_on_can(features), 0);
 }
 
 // A floor alone, seen from 0.6–1.5 m high toward 2–6 m ahead (to 4.6 m deep): it has no edge.

@@ -23,9 +23,12 @@ struct PerceptionParams {
   /// blurs across both of their creases): a shelf board's front, a box side between occluders.
   /// Windows are applied as a radius of half the window, rounded (at QVGA 5 and 3 px). Its
   /// segments need min_segment_px as well and min_segment_width scaled by the ratio of the
-  /// windows as given; they form creases only with main-pass segments, and no one-segment boundary
-  /// edges (the fine window cuts a curved surface into strips that would give both).
+  /// windows as given; they form no one-segment boundary edges, and creases among themselves only
+  /// where their normals are at least fine_crease_min_bend_deg apart [deg] (the corner of a box
+  /// smaller than two main windows): the fine window cuts a curved surface into strips that would
+  /// give both.
   double fine_normal_smoothing_px_vga = 10.0;
+  double fine_crease_min_bend_deg = 60.0;
   /// Depth change between neighbours that counts as a discontinuity, relative to depth
   /// (normals, region growing and PCL's organized edges all use it).
   double depth_discontinuity_factor = 0.02;
