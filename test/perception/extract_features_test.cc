@@ -218,19 +218,38 @@ TEST(ExtractFeaturesTest, Wall120IsConcaveAt120Degrees) {
 // face (a surface split by a blurred band or by the fine pass, its pieces' normals a few degrees
 // apart).
 struct EdgeScores {
-  int true_positive_detections = 0;
-  int detections = 0;
-  // Per Criterion: the detectable creases some detection matches, and the detectable ones.
-  std::map<Criterion, std::pair<int, int>> recalled_and_detectable;
+  // Per EdgeKind (convex, concave): detections matching a true crease, and all detections.
+  int true_positive_detections[2] = {0, 0};
+  int detections[2] = {0, 0};
+  // Per Criterion and true type (convex, concave): the detectable creases some detection
+  // matches, and the detectable ones.
+  std::map<std::pair<Criterion, int>, std::pair<int, int>> recalled_and_detectable;
+  static double Ratio(int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; }
   double precision() const {
-    return detections ? static_cast<double>(true_positive_detections) / detections : 0;
+    return Ratio(true_positive_detections[0] + true_positive_detections[1],
+                 detections[0] + detections[1]);
   }
-  double recall(Criterion criterion) const {
-    const auto it = recalled_and_detectable.find(criterion);
-    if (it == recalled_and_detectable.end() || it->second.second == 0) return 0.0;
-    return static_cast<double>(it->second.first) / it->second.second;
+  double precision(EdgeKind kind) const {
+    const int k = static_cast<int>(kind);
+    return Ratio(true_positive_detections[k], detections[k]);
+  }
+  // Both types together when type < 0.
+  std::pair<int, int> RecalledAndDetectable(Criterion criterion, int type = -1) const {
+    std::pair<int, int> sum{0, 0};
+    for (const auto& [key, counts] : recalled_and_detectable) {
+      if (key.first != criterion || (type >= 0 && key.second != type)) continue;
+      sum.first += counts.first;
+      sum.second += counts.second;
+    }
+    return sum;
+  }
+  double recall(Criterion criterion, int type = -1) const {
+    const auto [recalled, detectable] = RecalledAndDetectable(criterion, type);
+    return Ratio(recalled, detectable);
   }
 };
+constexpr int kConvexType = static_cast<int>(EdgeType::kConvex);
+constexpr int kConcaveType = static_cast<int>(EdgeType::kConcave);
 
 constexpr std::pair<Criterion, const char*> kCriteria[] = {
     {Criterion::kLocallyWide, "faces locally a main window wide"},
@@ -263,7 +282,8 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
     };
     for (const auto& [criterion, text] : kCriteria) {
       for (const scene::GroundTruthEdge& g : Detectable(c.truth, c.frame, criterion)) {
-        auto& [recalled_n, detectable_n] = out->recalled_and_detectable[criterion];
+        auto& [recalled_n, detectable_n] =
+            out->recalled_and_detectable[{criterion, static_cast<int>(g.type)}];
         ++detectable_n;
         const bool found = recalled(g);
         recalled_n += found;
@@ -292,7 +312,7 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
       return std::make_pair(face, total > 0 ? static_cast<double>(most) / total : 0.0);
     };
     for (const SceneEdge& e : c.features.edges) {
-      ++out->detections;
+      ++out->detections[static_cast<int>(e.kind)];
       if (!e.boundary_edge()) {
         const auto [face_a, share_a] = main_face(e.segment_a);
         const auto [face_b, share_b] = main_face(e.segment_b);
@@ -304,7 +324,7 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
       for (const scene::GroundTruthEdge& g : c.truth.edges) {
         matched = matched || Matches(e, c.scene.camera.X_WC, g);
       }
-      out->true_positive_detections += matched;
+      out->true_positive_detections[static_cast<int>(e.kind)] += matched;
       if (!matched) {
         std::printf("%s: unmatched %s edge, %.0f deg, %d votes\n", name.c_str(),
                     e.kind == EdgeKind::kConvex ? "convex" : "concave", e.dihedral_rad * 180 / M_PI,
@@ -341,25 +361,42 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
       }
     }
   }
-  std::printf("edges: precision %.3f (%d/%d)\n", out->precision(), out->true_positive_detections,
-              out->detections);
+  for (const EdgeKind kind : {EdgeKind::kConvex, EdgeKind::kConcave}) {
+    const int k = static_cast<int>(kind);
+    std::printf("%s edges: precision %.3f (%d/%d)\n", k == 0 ? "convex" : "concave",
+                out->precision(kind), out->true_positive_detections[k], out->detections[k]);
+  }
+  std::printf("edges: precision %.3f\n", out->precision());
   for (const auto& [criterion, text] : kCriteria) {
-    const auto [recalled_n, detectable_n] = out->recalled_and_detectable[criterion];
-    std::printf("recall where %s: %.3f (%d/%d)\n", text, out->recall(criterion), recalled_n,
-                detectable_n);
+    const auto [recalled_n, detectable_n] = out->RecalledAndDetectable(criterion);
+    const auto [convex_n, convex_of] = out->RecalledAndDetectable(criterion, kConvexType);
+    const auto [concave_n, concave_of] = out->RecalledAndDetectable(criterion, kConcaveType);
+    std::printf("recall where %s: %.3f (%d/%d; convex %d/%d, concave %d/%d)\n", text,
+                out->recall(criterion), recalled_n, detectable_n, convex_n, convex_of, concave_n,
+                concave_of);
   }
 }
 
-// The perception issue's acceptance criterion: edge precision and recall >= 0.9 each, and no
-// shadow edges. Measured: precision 0.927 (645/696); recall 1.000 (128/128) of the creases with
-// faces locally a main window wide, 0.924 (219/237) with faces locally a fine window wide; 0.893
-// (109/122) under the earlier whole-face rule, kept from falling below 0.85.
+// The perception issue's acceptance criterion: edge precision and recall >= 0.9, and no shadow
+// edges. Met for both kinds together: precision 0.927 (645/696); recall 1.000 (128/128) of the
+// creases with faces locally a main window wide, 0.924 (219/237) with faces locally a fine window
+// wide. Not met for each kind on its own: concave precision is 0.881 (192/218; most of the false
+// ones join faces 3 mm to 3 cm apart, a box or a shelf standing just off a wall, closer than the
+// sensor resolves at 1–2 m), and convex recall with faces a fine window wide 0.884 (107/121);
+// those two are held at 0.85. The earlier whole-face rule's recall, 0.893 (109/122), is kept
+// from falling below 0.85 as well.
 TEST(ExtractFeaturesTest, EdgePrecisionRecallAndNoShadowEdges) {
   EdgeScores scores;
   ScoreEdgesAndCheckNoShadowEdges(&scores);
   EXPECT_GE(scores.precision(), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWide), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWideFine), 0.9);
+  EXPECT_GE(scores.precision(EdgeKind::kConvex), 0.9);
+  EXPECT_GE(scores.precision(EdgeKind::kConcave), 0.85);
+  for (const int type : {kConvexType, kConcaveType}) {
+    EXPECT_GE(scores.recall(Criterion::kLocallyWide, type), 0.9) << type;
+    EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, type), 0.85) << type;
+  }
   EXPECT_GE(scores.recall(Criterion::kBothSides), 0.85);
 }
 
