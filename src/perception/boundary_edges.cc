@@ -60,7 +60,7 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
           const int b = features.segment_of_pixel[j];
           if (b == a) break;
           // A crease with another main-pass segment: handled by the pair votes. Fine segments
-          // (which form no creases among themselves) are walked over like unsegmented pixels.
+          // are walked over like unsegmented pixels (their creases are AddCreases' business).
           if (b >= 0 && !features.segments[static_cast<size_t>(b)].fine) break;
           const auto e = static_cast<PixelEdge>(features.pixel_edges[j]);
           if (std::isnan(features.points_C[j].z()) || e == PixelEdge::kNanBoundary ||
@@ -92,9 +92,10 @@ void AddBoundaryEdges(const PerceptionParams& params, SceneFeatures* out) {
             }
           }
           // Jumps between neighbours, not from p: a surface seen obliquely recedes by more than
-          // the jump factor over a few pixels without ending. A jump to a point still on a's
-          // plane does not end it either: a grazing surface far away recedes by about the jump
-          // factor per pixel, and the sensor's depth steps there are as large.
+          // the jump factor over a few pixels without ending. A jump ends it only when the far
+          // point lies behind a's plane: one still on it (a grazing surface far away recedes by
+          // about the jump factor per pixel, and the sensor's depth steps there are as large)
+          // or in front of it does not.
           if (q.z() > previous.z() * (1.0 + jump) && behind > limit) {
             verdict = 1;  // near side of a jump: the surface ends here
             break;

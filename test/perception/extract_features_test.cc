@@ -393,10 +393,10 @@ TEST(ExtractFeaturesTest, EdgePrecisionRecallAndNoShadowEdges) {
   EXPECT_GE(scores.recall(Criterion::kLocallyWideFine), 0.9);
   EXPECT_GE(scores.precision(EdgeKind::kConvex), 0.9);
   EXPECT_GE(scores.precision(EdgeKind::kConcave), 0.85);
-  for (const int type : {kConvexType, kConcaveType}) {
-    EXPECT_GE(scores.recall(Criterion::kLocallyWide, type), 0.9) << type;
-    EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, type), 0.85) << type;
-  }
+  EXPECT_GE(scores.recall(Criterion::kLocallyWide, kConvexType), 0.9);
+  EXPECT_GE(scores.recall(Criterion::kLocallyWide, kConcaveType), 0.9);
+  EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, kConvexType), 0.85);
+  EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, kConcaveType), 0.9);
   EXPECT_GE(scores.recall(Criterion::kBothSides), 0.85);
 }
 
@@ -498,7 +498,7 @@ TEST(ExtractFeaturesTest, LocallyWideLengthNeedsBothFacesWideBesideTheCrease) {
         if ((g.face_a == kStepFront || g.face_b == kStepFront) && g.type == EdgeType::kConcave)
           crease = &g;
       }
-      ASSERT_NE(crease, nullptr) << height_m;
+      ASSERT_NE(crease, nullptr) << yaw_deg << " deg, " << height_m << " m";
       ASSERT_NEAR(crease->visible_length_m, (crease->p1_W - crease->p0_W).norm(), 0.01);
       // The face's height across the crease in the image [px] at each 2 mm of the crease.
       const Eigen::Isometry3d X_CW = s.camera.X_WC.inverse();
@@ -531,7 +531,7 @@ TEST(ExtractFeaturesTest, LocallyWideLengthNeedsBothFacesWideBesideTheCrease) {
             << yaw_deg << " deg, " << height_m << " m, " << across_px << " px";
         EXPECT_LE(wide_m, at_most_m + 0.02)
             << yaw_deg << " deg, " << height_m << " m, " << across_px << " px";
-        // The cases span all of it, part of it and none of it.
+        // All of it counts for the narrowest band; less than half for the widest.
         if (across == 0.5) {
           EXPECT_NEAR(wide_m, length_m, 0.03);
         } else if (across == 2.5) {
@@ -594,11 +594,12 @@ TEST(ExtractFeaturesTest, TheFinePassSegmentsAFaceNarrowerThanTheNormalWindow) {
   }
 }
 
-// An 8 cm box and a can 20 cm across on the floor, 1.2 m ahead. The box's faces are narrower
+// An 8 cm box, a can 20 cm across and a mug 8 cm across on the floor, 1.2 m ahead. The box's
+// faces are narrower
 // than two main normal windows, so only the fine pass segments its two visible sides; the
 // vertical crease between them is found only because fine segments whose normals are
-// fine_crease_min_bend_deg apart form creases. The can's side, cut into strips by the same
-// fine window, gives creases between strips only when that bend is not required.
+// fine_crease_min_bend_deg apart form creases. The cans' sides, cut into strips by the same
+// fine window, give creases between strips only when that bend is not required.
 TEST(ExtractFeaturesTest, TheFinePassFindsTheCornerOfASmallBoxButNoCreaseOnACan) {
   scene::Scene s = StepScene(0.07);
   s.name = "box_and_can";
@@ -613,6 +614,12 @@ TEST(ExtractFeaturesTest, TheFinePassFindsTheCornerOfASmallBoxButNoCreaseOnACan)
   can.length_m = 0.2;
   can.X_WP.translation() = Eigen::Vector3d(1.2, 0.25, 0.1);
   s.primitives.push_back(can);
+  scene::Primitive mug = can;  // a mug's size: its strips bend more each
+  mug.name = "mug";
+  mug.radius_m = 0.04;
+  mug.length_m = 0.1;
+  mug.X_WP.translation() = Eigen::Vector3d(1.1, 0.5, 0.05);
+  s.primitives.push_back(mug);
   const scene::RenderedFrame frame = scene::Render(s);
   const scene::GroundTruth truth = scene::ComputeGroundTruth(s, frame);
   // The box's faces −x and +y (2 and 3 after the floor's face) face the camera.
@@ -629,13 +636,13 @@ TEST(ExtractFeaturesTest, TheFinePassFindsTheCornerOfASmallBoxButNoCreaseOnACan)
     }
     return false;
   };
-  // Creases between two segments mostly on the can (label 3: the floor, the box, the can).
+  // Creases between two segments mostly on a can (labels 3 and 4: the floor, the box, the cans).
   auto creases_on_can = [&](const SceneFeatures& f) {
     std::map<int, std::pair<int, int>> on_can_and_total;
     for (size_t i = 0; i < frame.labels.size(); ++i) {
       const int segment = f.segment_of_pixel[i];
       if (segment < 0) continue;
-      on_can_and_total[segment].first += frame.labels[i] == 3;
+      on_can_and_total[segment].first += frame.labels[i] == 3 || frame.labels[i] == 4;
       ++on_can_and_total[segment].second;
     }
     auto on_can = [&](int segment) {
@@ -709,6 +716,11 @@ TEST(ExtractFeaturesTest, RejectsBadInput) {
   bad = PerceptionParams();
   bad.normal_smoothing_px_vga = 0.0;
   EXPECT_THROW(ExtractFeatures(depth, bad), std::invalid_argument);
+  for (const double bend_deg : {-1.0, 181.0}) {
+    bad = PerceptionParams();
+    bad.fine_crease_min_bend_deg = bend_deg;
+    EXPECT_THROW(ExtractFeatures(depth, bad), std::invalid_argument) << bend_deg;
+  }
   bad = PerceptionParams();
   bad.crease_depth_tolerance_at_1m_m = -0.01;
   std::string error;

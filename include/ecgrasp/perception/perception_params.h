@@ -28,6 +28,8 @@ struct PerceptionParams {
   /// smaller than two main windows): the fine window cuts a curved surface into strips that would
   /// give both.
   double fine_normal_smoothing_px_vga = 10.0;
+  /// Smallest angle between the normals of two fine-pass segments that form a crease [deg]
+  /// (see above; 0: any two do, 180: none do).
   double fine_crease_min_bend_deg = 60.0;
   /// Depth change between neighbours that counts as a discontinuity, relative to depth
   /// (normals, region growing and PCL's organized edges all use it).
