@@ -12,6 +12,20 @@
 
 namespace ecgrasp::perception::internal {
 
+namespace {
+
+// Whether the smaller of segments a and b (by pixel count) fits the larger one's plane within
+// twice its own plane's RMS distance, plus 1 mm (from its covariance: no pass over its pixels).
+bool OneSurface(const PlanarSegment& a, const PlanarSegment& b) {
+  const PlanarSegment& smaller = a.pixel_count < b.pixel_count ? a : b;
+  const PlanarSegment& larger = a.pixel_count < b.pixel_count ? b : a;
+  const double off = larger.normal_C.dot(smaller.centroid_C) + larger.offset_m;
+  const double rms2 = off * off + larger.normal_C.dot(smaller.covariance_C * larger.normal_C);
+  return std::sqrt(std::max(0.0, rms2)) <= 2.0 * smaller.rms_m + 0.001;
+}
+
+}  // namespace
+
 void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
   SceneFeatures& features = *out;
   const core::CameraIntrinsics& k = features.intrinsics;
@@ -110,28 +124,25 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
     const PlanarSegment& A = features.segments[static_cast<size_t>(key.first)];
     const PlanarSegment& B = features.segments[static_cast<size_t>(key.second)];
     const Eigen::Vector3d cross = A.normal_C.cross(B.normal_C);
-    // One surface by region growing's own rule (normals within smoothness_deg), split by a
-    // blurred band or by the fine pass taking a piece of it: the smaller segment's centroid lies
-    // on the larger one's plane (the better determined of the two: a small piece's fitted normal
-    // can be several degrees off). A bend that shallow of a face large enough to matter moves its
-    // centroid off its neighbour's plane. Neither a crease nor a rejected candidate. (With
-    // smoothness_deg at its default, 12°, this touches only creases flatter than 168°, far from
-    // the 80–145° of wall grasps and the 60–120° of edge grasps.)
-    const PlanarSegment& smaller = A.pixel_count < B.pixel_count ? A : B;
-    const PlanarSegment& larger = A.pixel_count < B.pixel_count ? B : A;
-    if (A.normal_C.dot(B.normal_C) >= std::cos(params.smoothness_deg * M_PI / 180.0) &&
-        std::abs(larger.normal_C.dot(smaller.centroid_C) + larger.offset_m) <=
-            ToleranceAtDepth(params.crease_depth_tolerance_at_1m_m, smaller.centroid_C.z())) {
-      continue;
-    }
-    if (v.count < min_crease_votes || cross.norm() < std::sin(5.0 * M_PI / 180.0)) {
-      if (v.shadow >= min_votes && v.shadow > v.count) {
+    // One surface split in two (by a blurred band, or by the fine pass taking a strip of it): the
+    // smaller segment's points fit the larger one's plane about as well as their own, at most
+    // twice the RMS distance (plus 1 mm for noiseless depth). A small piece's own plane is
+    // poorly determined (a strip along the image border, 5 px tall, fits a plane 13° off the
+    // floor it lies on), the larger one's well. A real bend moves the smaller face off the other
+    // plane by far more than its noise. Neither a crease nor a rejected candidate.
+    const bool crease = v.count >= min_crease_votes && cross.norm() >= std::sin(5.0 * M_PI / 180.0);
+    const bool shadow = v.shadow >= min_votes && v.shadow > v.count;
+    const bool jump = v.jump >= min_votes && v.jump > v.count;
+    if (!crease && !shadow && !jump) continue;
+    if (OneSurface(A, B)) continue;
+    if (!crease) {
+      if (shadow) {
         RejectedEdge r;
         r.segment = key.first;
         r.reason = RejectedEdgeReason::kShadow;
         r.pixel_count = v.shadow;
         features.rejected_edges.push_back(r);
-      } else if (v.jump >= min_votes && v.jump > v.count) {
+      } else {
         RejectedEdge r;
         r.segment = key.first;
         r.reason = RejectedEdgeReason::kDepthDiscontinuity;

@@ -123,6 +123,7 @@ struct PlaneFit {
   Eigen::Vector3d centroid;
   double rms;
   double thinnest_m;  // standard deviation along the thinner in-plane axis
+  Eigen::Matrix3d covariance;
 };
 
 // A plane fit per cluster of pixels (cluster_of_pixel: −1 for none), in two row-major passes
@@ -158,7 +159,7 @@ std::vector<PlaneFit> FitPlanes(const std::vector<Eigen::Vector3f>& points,
     Eigen::Vector3d n = solver.eigenvectors().col(0);
     if (n.dot(mean[c]) > 0.0) n = -n;  // toward the camera at the origin of C
     fits.push_back({n, -n.dot(mean[c]), mean[c], std::sqrt(std::max(0.0, solver.eigenvalues()[0])),
-                    std::sqrt(std::max(0.0, solver.eigenvalues()[1]))});
+                    std::sqrt(std::max(0.0, solver.eigenvalues()[1])), covariance[c]});
   }
   return fits;
 }
@@ -318,6 +319,7 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
       segment.centroid_C = fit.centroid;
       segment.pixel_count = sizes[c];
       segment.rms_m = fit.rms;
+      segment.covariance_C = fit.covariance;
       segment.fine = fine;
       segment_of_cluster[c] = segment.id;
       features.segments.push_back(segment);

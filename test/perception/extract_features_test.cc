@@ -666,8 +666,10 @@ TEST(ExtractFeaturesTest, TheFinePassFindsTheCornerOfASmallBoxButNoCreaseOnACan)
 
 // A floor alone, seen from 0.6–1.5 m high toward 2–6 m ahead (to 4.6 m deep): it has no edge.
 // Far away it recedes by about the jump factor per pixel, and the sensor's depth steps there
-// are as large; a segment's boundary there is not the near side of a depth jump.
-TEST(ExtractFeaturesTest, AFloorSeenFarAwayHasNoBoundaryEdge) {
+// are as large: a segment's boundary there is not the near side of a depth jump. A strip the
+// fine pass takes along the image border fits a plane 13° off the floor's, but is one surface
+// with it.
+TEST(ExtractFeaturesTest, AFloorSeenFarAwayHasNoEdge) {
   for (const double ahead_m : {2.0, 3.0, 4.0, 5.0, 6.0}) {
     for (const double height_m : {0.6, 0.8, 1.0, 1.2, 1.5}) {
       scene::Scene s;
@@ -688,10 +690,46 @@ TEST(ExtractFeaturesTest, AFloorSeenFarAwayHasNoBoundaryEdge) {
       const scene::RenderedFrame frame = scene::Render(s);
       const SceneFeatures f = ExtractFeatures(DepthImage::FromUnits(frame.intrinsics, frame.depth));
       for (const SceneEdge& e : f.edges) {
-        EXPECT_FALSE(e.boundary_edge())
-            << ahead_m << " m ahead, " << height_m << " m high: at " << e.p0_C.z() << " m deep";
+        ADD_FAILURE() << ahead_m << " m ahead, " << height_m << " m high: an edge of segment "
+                      << e.segment_a << " (and " << e.segment_b << ") at " << e.p0_C.z()
+                      << " m deep";
       }
     }
+  }
+}
+
+// Each segment's centroid, covariance and RMS against its pixels, summed directly: the RMS
+// distance from another segment's plane from the covariance is the one summed over the pixels.
+TEST(ExtractFeaturesTest, SegmentMomentsAreThoseOfItsPixels) {
+  const Case c = RenderAndPerceive("banana");
+  const SceneFeatures& f = c.features;
+  ASSERT_GE(f.segments.size(), 2u);
+  for (const PlanarSegment& s : f.segments) {
+    std::vector<Eigen::Vector3d> points;
+    for (size_t i = 0; i < f.points_C.size(); ++i) {
+      if (f.segment_of_pixel[i] == s.id) points.push_back(f.points_C[i].cast<double>());
+    }
+    ASSERT_EQ(static_cast<int>(points.size()), s.pixel_count);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : points) mean += p;
+    mean /= static_cast<double>(points.size());
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3d& p : points) covariance += (p - mean) * (p - mean).transpose();
+    covariance /= static_cast<double>(points.size());
+    EXPECT_LT((mean - s.centroid_C).norm(), 1e-9);
+    EXPECT_LT((covariance - s.covariance_C).norm(), 1e-9);
+    const PlanarSegment& other = f.segments[s.id == 0 ? 1 : 0];
+    for (const PlanarSegment* plane : {&s, &other}) {
+      double sum2 = 0.0;
+      for (const Eigen::Vector3d& p : points) {
+        sum2 += std::pow(plane->normal_C.dot(p) + plane->offset_m, 2);
+      }
+      const double off = plane->normal_C.dot(s.centroid_C) + plane->offset_m;
+      const double from_covariance =
+          std::sqrt(off * off + plane->normal_C.dot(s.covariance_C * plane->normal_C));
+      EXPECT_NEAR(from_covariance, std::sqrt(sum2 / static_cast<double>(points.size())), 1e-6);
+    }
+    EXPECT_NEAR(s.rms_m, std::sqrt(s.normal_C.dot(s.covariance_C * s.normal_C)), 1e-9);
   }
 }
 

@@ -18,6 +18,9 @@ struct PlanarSegment {
   Eigen::Vector3d centroid_C = Eigen::Vector3d::Zero();
   int pixel_count = 0;
   double rms_m = 0.0;  ///< RMS distance of its points from the plane
+  /// Covariance of its points about centroid_C [m²]: the RMS distance of its points from any
+  /// plane n·p + d = 0 is sqrt((n·centroid + d)² + nᵀ·covariance·n).
+  Eigen::Matrix3d covariance_C = Eigen::Matrix3d::Zero();
   /// Found by the finer second pass (a face narrower than the main normal window).
   bool fine = false;
 };
