@@ -166,13 +166,15 @@ std::vector<PlaneFit> FitPlanes(const std::vector<Eigen::Vector3f>& points,
 
 // Clusters of one region-growing pass with the normal window window_px wide: pixels with finite
 // normals and curvature, and (when taken is given) no segment yet, on the organized grid or
-// through PCL (params.backend). Adds the stages' wall-clock seconds to *normals_s and
-// *growing_s.
+// through PCL (params.backend). The organized backend's distances to depth discontinuities are
+// computed into *distance by the first pass, which must be the widest, and reused by the next.
+// Adds the stages' wall-clock seconds to *normals_s and *growing_s.
 std::vector<std::int32_t> Cluster(const std::vector<Eigen::Vector3f>& points,
                                   const std::shared_ptr<Cloud>& cloud, int width, int height,
                                   const PerceptionParams& params, double window_px,
                                   const std::vector<std::int32_t>* taken, int min_segment,
-                                  int* count, double* normals_s, double* growing_s) {
+                                  std::vector<std::int16_t>* distance, int* count,
+                                  double* normals_s, double* growing_s) {
   const size_t n = points.size();
   const double jump = params.depth_discontinuity_factor;
   auto free = [&](size_t i) { return taken == nullptr || (*taken)[i] < 0; };
@@ -180,9 +182,12 @@ std::vector<std::int32_t> Cluster(const std::vector<Eigen::Vector3f>& points,
   *count = 0;
   if (params.backend == PerceptionParams::Backend::kOrganized) {
     auto t0 = std::chrono::steady_clock::now();
-    const internal::OrganizedNormals normals = internal::ComputeOrganizedNormals(
-        points, width, height, std::max(1, static_cast<int>(std::lround(window_px / 2))), jump,
-        taken);
+    const int radius = std::max(1, static_cast<int>(std::lround(window_px / 2)));
+    if (distance->empty()) {
+      *distance = internal::DistanceToDiscontinuity(points, width, height, radius + 1, jump);
+    }
+    const internal::OrganizedNormals normals =
+        internal::ComputeOrganizedNormals(points, width, height, radius, *distance, taken);
     *normals_s += Seconds(t0);
     t0 = std::chrono::steady_clock::now();
     cluster_of_pixel = internal::GrowOrganizedRegions(
@@ -332,17 +337,18 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   const double main_window_px = params.normal_smoothing_px_vga * width / 640.0;
   const double min_width_px = params.min_segment_width_px_vga * width / 640.0;
   int count = 0;
+  std::vector<std::int16_t> distance;  // to depth discontinuities, shared by the two passes
   std::vector<std::int32_t> clusters =
       Cluster(features.points_C, cloud, width, height, params, main_window_px, nullptr, min_segment,
-              &count, &features.normals_s, &features.segmentation_s);
+              &distance, &count, &features.normals_s, &features.segmentation_s);
   t0 = std::chrono::steady_clock::now();
   add_segments(clusters, count, min_width_px, false);
   features.segmentation_s += Seconds(t0);
   if (params.fine_normal_smoothing_px_vga > 0.0) {
     const double fine_window_px = params.fine_normal_smoothing_px_vga * width / 640.0;
     clusters = Cluster(features.points_C, cloud, width, height, params, fine_window_px,
-                       &features.segment_of_pixel, min_segment, &count, &features.normals_s,
-                       &features.segmentation_s);
+                       &features.segment_of_pixel, min_segment, &distance, &count,
+                       &features.normals_s, &features.segmentation_s);
     t0 = std::chrono::steady_clock::now();
     add_segments(clusters, count, min_width_px * fine_window_px / main_window_px, true);
     features.segmentation_s += Seconds(t0);

@@ -13,18 +13,13 @@ bool Valid(const Eigen::Vector3f& p) { return std::isfinite(p.z()); }
 
 }  // namespace
 
-OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& points, int width,
-                                         int height, int radius_px, double jump_factor,
-                                         const std::vector<std::int32_t>* taken) {
+std::vector<std::int16_t> DistanceToDiscontinuity(const std::vector<Eigen::Vector3f>& points,
+                                                  int width, int height, int cap,
+                                                  double jump_factor) {
   const size_t n = points.size();
-  OrganizedNormals out;
-  out.normal.assign(n, Eigen::Vector3f::Constant(kNaN));
-  out.curvature.assign(n, kNaN);
-
-  // Chessboard distance (px) to the nearest discontinuity or invalid pixel, two passes; only
-  // distances up to radius_px + 1 matter (the window radius is min(radius_px, distance − 1)).
-  const auto cap = static_cast<std::int16_t>(std::clamp(radius_px + 1, 1, 32766));
-  std::vector<std::int16_t> distance(n, cap);
+  // Chessboard distance, two passes, capped: callers need distances up to their window radius + 1.
+  const auto capped = static_cast<std::int16_t>(std::clamp(cap, 1, 32766));
+  std::vector<std::int16_t> distance(n, capped);
   const float factor = static_cast<float>(jump_factor);
   for (int v = 0; v < height; ++v) {
     const Eigen::Vector3f* row = &points[static_cast<size_t>(v) * width];
@@ -73,6 +68,17 @@ OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& poi
       }
     }
   }
+  return distance;
+}
+
+OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& points, int width,
+                                         int height, int radius_px,
+                                         const std::vector<std::int16_t>& distance,
+                                         const std::vector<std::int32_t>* taken) {
+  const size_t n = points.size();
+  OrganizedNormals out;
+  out.normal.assign(n, Eigen::Vector3f::Constant(kNaN));
+  out.curvature.assign(n, kNaN);
 
   // Integral images of 1, x, y, z, xx, xy, xz, yy, yz, zz over valid pixels, one row of
   // (width+1) cells per image row plus a zero row on top. Row v of the output reads integral rows

@@ -21,14 +21,23 @@ struct OrganizedNormals {
   std::vector<float> curvature;
 };
 
+/// Per pixel, the chessboard distance [px] to the nearest invalid pixel or depth discontinuity
+/// (|Δz| > jump_factor·z between 4-neighbours; 0 on an invalid pixel, 1 beside one), capped at
+/// `cap`. Neighbours outside the image do not count.
+std::vector<std::int16_t> DistanceToDiscontinuity(const std::vector<Eigen::Vector3f>& points,
+                                                  int width, int height, int cap,
+                                                  double jump_factor);
+
 /// Covariance of the valid points in a (2r+1)² window around each pixel, from integral
-/// images; the window shrinks so that it never crosses a depth discontinuity
-/// (|Δz| > jump_factor·z between 4-neighbours) or an invalid pixel, and pixels closer than one
-/// pixel to one get no normal. The normal is the covariance's null direction, taken as the
-/// longest cross product of two of its rows (its adjugate), and the curvature its Rayleigh
-/// quotient over the trace. Pixels with taken[i] >= 0 (when given) get none.
+/// images; the window shrinks so that it never crosses a depth discontinuity or an invalid
+/// pixel (r <= distance − 1, distance from DistanceToDiscontinuity capped at radius_px + 1 or
+/// more: one transform serves windows of several sizes), and pixels closer than one pixel to
+/// one get no normal. The normal is the covariance's null direction, taken as the longest cross
+/// product of two of its rows (its adjugate), and the curvature its Rayleigh quotient over the
+/// trace. Pixels with taken[i] >= 0 (when given) get none.
 OrganizedNormals ComputeOrganizedNormals(const std::vector<Eigen::Vector3f>& points, int width,
-                                         int height, int radius_px, double jump_factor,
+                                         int height, int radius_px,
+                                         const std::vector<std::int16_t>& distance,
                                          const std::vector<std::int32_t>* taken = nullptr);
 
 /// Region growing over the 8-neighbourhood: seeds in increasing curvature; a neighbour joins
