@@ -136,19 +136,11 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
     if (!crease && !shadow && !jump) continue;
     if (OneSurface(A, B)) continue;
     if (!crease) {
-      if (shadow) {
-        RejectedEdge r;
-        r.segment = key.first;
-        r.reason = RejectedEdgeReason::kShadow;
-        r.pixel_count = v.shadow;
-        features.rejected_edges.push_back(r);
-      } else {
-        RejectedEdge r;
-        r.segment = key.first;
-        r.reason = RejectedEdgeReason::kDepthDiscontinuity;
-        r.pixel_count = v.jump;
-        features.rejected_edges.push_back(r);
-      }
+      RejectedEdge r;
+      r.segment = key.first;
+      r.reason = shadow ? RejectedEdgeReason::kShadow : RejectedEdgeReason::kDepthDiscontinuity;
+      r.pixel_count = shadow ? v.shadow : v.jump;
+      features.rejected_edges.push_back(r);
       continue;
     }
     // The planes' intersection line, clipped to the crease points of each kind (2 % trimmed).

@@ -314,8 +314,8 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
     std::vector<int> segment_of_cluster(static_cast<size_t>(count), -1);
     for (size_t c = 0; c < fits.size(); ++c) {
       const PlaneFit& fit = fits[c];
-      const double depth_scale2 = std::max(1.0, fit.centroid.z() * fit.centroid.z());
-      if (fit.rms > params.max_plane_rms_at_1m_m * depth_scale2) continue;
+      if (fit.rms > internal::ToleranceAtDepth(params.max_plane_rms_at_1m_m, fit.centroid.z()))
+        continue;
       if (2.0 * fit.thinnest_m * k.fx / fit.centroid.z() < min_width_px) continue;
       PlanarSegment segment;
       segment.id = static_cast<int>(features.segments.size());
