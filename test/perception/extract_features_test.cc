@@ -450,30 +450,38 @@ TEST(ExtractFeaturesTest, PixelEdgesAreThoseOfPclOrganizedEdgeBase) {
   }
 }
 
-// A box step of the given height on the floor, 0.85 m ahead of a QVGA camera 0.8 m above the
-// floor (1.2 m away); its front face (normal −x) is face 2: the floor's one face, then the box's
-// +x, −x, +y, −y, +z, −z.
-scene::Scene StepScene(double height_m) {
+// A floor alone (face 0) seen by a QVGA camera height_m above it, looking at the floor point
+// ahead_m ahead along x; the object out of view.
+scene::Scene FloorScene(const std::string& name, int seed, double height_m, double ahead_m) {
   scene::Scene s;
-  s.name = "step";
-  s.seed = 7;
+  s.name = name;
+  s.seed = seed;
   s.camera.intrinsics = {320, 240, 285.2, 285.2, 159.5, 119.5, 0.001};
-  const Eigen::Vector3d eye(0.0, 0.0, 0.8);
-  const Eigen::Vector3d z_c = (Eigen::Vector3d(1.0, 0.0, 0.0) - eye).normalized();
+  const Eigen::Vector3d eye(0.0, 0.0, height_m);
+  const Eigen::Vector3d z_c = (Eigen::Vector3d(ahead_m, 0.0, 0.0) - eye).normalized();
   const Eigen::Vector3d x_c = z_c.cross(Eigen::Vector3d::UnitZ()).normalized();
   s.camera.X_WC.linear() << x_c, z_c.cross(x_c), z_c;
   s.camera.X_WC.translation() = eye;
   scene::Primitive floor;
   floor.name = "floor";
   floor.type = scene::PrimitiveType::kPlane;
+  s.primitives = {floor};
+  s.object.X_WO.translation() = Eigen::Vector3d(-5.0, 0.0, 0.05);
+  s.object.extents_m = Eigen::Vector3d(0.05, 0.05, 0.05);
+  return s;
+}
+
+// A box step of the given height on the floor, 0.85 m ahead of a QVGA camera 0.8 m above the
+// floor (1.2 m away); its front face (normal −x) is face 2: the floor's one face, then the box's
+// +x, −x, +y, −y, +z, −z.
+scene::Scene StepScene(double height_m) {
+  scene::Scene s = FloorScene("step", 7, 0.8, 1.0);
   scene::Primitive step;
   step.name = "step";
   step.type = scene::PrimitiveType::kBox;
   step.extents_m = Eigen::Vector3d(0.4, 0.8, height_m);
   step.X_WP.translation() = Eigen::Vector3d(1.05, 0.0, height_m / 2);
-  s.primitives = {floor, step};
-  s.object.X_WO.translation() = Eigen::Vector3d(-5.0, 0.0, 0.05);  // out of view
-  s.object.extents_m = Eigen::Vector3d(0.05, 0.05, 0.05);
+  s.primitives.push_back(step);
   return s;
 }
 constexpr int kStepFront = 2;
@@ -672,21 +680,7 @@ TEST(ExtractFeaturesTest, TheFinePassFindsTheCornerOfASmallBoxButNoCreaseOnACan)
 TEST(ExtractFeaturesTest, AFloorSeenFarAwayHasNoEdge) {
   for (const double ahead_m : {2.0, 3.0, 4.0, 5.0, 6.0}) {
     for (const double height_m : {0.6, 0.8, 1.0, 1.2, 1.5}) {
-      scene::Scene s;
-      s.name = "floor";
-      s.seed = 3;
-      s.camera.intrinsics = {320, 240, 285.2, 285.2, 159.5, 119.5, 0.001};
-      const Eigen::Vector3d eye(0.0, 0.0, height_m);
-      const Eigen::Vector3d z_c = (Eigen::Vector3d(ahead_m, 0.0, 0.0) - eye).normalized();
-      const Eigen::Vector3d x_c = z_c.cross(Eigen::Vector3d::UnitZ()).normalized();
-      s.camera.X_WC.linear() << x_c, z_c.cross(x_c), z_c;
-      s.camera.X_WC.translation() = eye;
-      scene::Primitive floor;
-      floor.name = "floor";
-      floor.type = scene::PrimitiveType::kPlane;
-      s.primitives = {floor};
-      s.object.X_WO.translation() = Eigen::Vector3d(-5.0, 0.0, 0.05);  // out of view
-      s.object.extents_m = Eigen::Vector3d(0.05, 0.05, 0.05);
+      const scene::Scene s = FloorScene("floor", 3, height_m, ahead_m);
       const scene::RenderedFrame frame = scene::Render(s);
       const SceneFeatures f = ExtractFeatures(DepthImage::FromUnits(frame.intrinsics, frame.depth));
       for (const SceneEdge& e : f.edges) {
