@@ -1,5 +1,6 @@
 #include "ecgrasp/perception/extract_features.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -9,6 +10,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "ecgrasp/ece/ece_params.h"
 #include "ecgrasp/scene/ground_truth.h"
 #include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/scene/scene_generator.h"
@@ -259,7 +261,16 @@ constexpr std::pair<Criterion, const char*> kCriteria[] = {
     {Criterion::kLineVisibleCountingUnmeasured,
      "as the last, counting unmeasured face pixels too"}};
 
-void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
+// The creases the wall- and edge-grasp extractors take (ece::BuildEnvironment): one face within
+// EceParams::support_max_tilt_rad of up, neither face the target object's. Judged here with the
+// scene's true gravity (world +z) and true faces: a detection by the true faces most of its
+// segments' pixels see, a true crease by its own faces.
+bool FacesUp(const Eigen::Vector3d& n_a, const Eigen::Vector3d& n_b) {
+  return std::max(n_a.z(), n_b.z()) >= std::cos(ece::EceParams().support_max_tilt_rad);
+}
+
+// Scores over all edges, and over the ones the grasp extractors take.
+void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out, EdgeScores* used) {
   std::vector<std::string> names = {"banana",   "table_open", "table_wall",
                                     "wall_120", "table_edge", "shelf"};
   const std::vector<scene::Scene> generated = scene::GenerateClutterScenes(30, 1);
@@ -280,6 +291,15 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
       }
       return false;
     };
+    const std::vector<scene::SceneFace> faces = scene::SceneFaces(c.scene);
+    auto object_face = [&](int face) {
+      return face >= 0 &&
+             faces[static_cast<size_t>(face)].shape == static_cast<int>(c.scene.primitives.size());
+    };
+    auto used_truth = [&](const scene::GroundTruthEdge& g) {
+      return !g.involves_object && FacesUp(faces[static_cast<size_t>(g.face_a)].normal_W,
+                                           faces[static_cast<size_t>(g.face_b)].normal_W);
+    };
     for (const auto& [criterion, text] : kCriteria) {
       for (const scene::GroundTruthEdge& g : Detectable(c.truth, c.frame, criterion)) {
         auto& [recalled_n, detectable_n] =
@@ -287,6 +307,12 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
         ++detectable_n;
         const bool found = recalled(g);
         recalled_n += found;
+        if (used_truth(g)) {
+          auto& [used_recalled_n, used_detectable_n] =
+              used->recalled_and_detectable[{criterion, static_cast<int>(g.type)}];
+          ++used_detectable_n;
+          used_recalled_n += found;
+        }
         if (!found && criterion == Criterion::kLocallyWideFine) {
           std::printf("%s: missed %s edge %.0f deg, %.2f m seen from both sides\n", name.c_str(),
                       g.type == EdgeType::kConvex ? "convex" : "concave",
@@ -325,6 +351,17 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
         matched = matched || Matches(e, c.scene.camera.X_WC, g);
       }
       out->true_positive_detections[static_cast<int>(e.kind)] += matched;
+      if (!e.boundary_edge()) {
+        const int face_a = main_face(e.segment_a).first;
+        const int face_b = main_face(e.segment_b).first;
+        const Eigen::Matrix3d R_WC = c.scene.camera.X_WC.linear();
+        if (!object_face(face_a) && !object_face(face_b) &&
+            FacesUp(R_WC * c.features.segments[static_cast<size_t>(e.segment_a)].normal_C,
+                    R_WC * c.features.segments[static_cast<size_t>(e.segment_b)].normal_C)) {
+          ++used->detections[static_cast<int>(e.kind)];
+          used->true_positive_detections[static_cast<int>(e.kind)] += matched;
+        }
+      }
       if (!matched) {
         std::printf("%s: unmatched %s edge, %.0f deg, %d votes\n", name.c_str(),
                     e.kind == EdgeKind::kConvex ? "convex" : "concave", e.dihedral_rad * 180 / M_PI,
@@ -361,18 +398,21 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
       }
     }
   }
+}
+
+void PrintScores(const char* which, const EdgeScores& scores) {
   for (const EdgeKind kind : {EdgeKind::kConvex, EdgeKind::kConcave}) {
     const int k = static_cast<int>(kind);
-    std::printf("%s edges: precision %.3f (%d/%d)\n", k == 0 ? "convex" : "concave",
-                out->precision(kind), out->true_positive_detections[k], out->detections[k]);
+    std::printf("%s: %s edges: precision %.3f (%d/%d)\n", which, k == 0 ? "convex" : "concave",
+                scores.precision(kind), scores.true_positive_detections[k], scores.detections[k]);
   }
-  std::printf("edges: precision %.3f\n", out->precision());
+  std::printf("%s: edges: precision %.3f\n", which, scores.precision());
   for (const auto& [criterion, text] : kCriteria) {
-    const auto [recalled_n, detectable_n] = out->RecalledAndDetectable(criterion);
-    const auto [convex_n, convex_of] = out->RecalledAndDetectable(criterion, kConvexType);
-    const auto [concave_n, concave_of] = out->RecalledAndDetectable(criterion, kConcaveType);
-    std::printf("recall where %s: %.3f (%d/%d; convex %d/%d, concave %d/%d)\n", text,
-                out->recall(criterion), recalled_n, detectable_n, convex_n, convex_of, concave_n,
+    const auto [recalled_n, detectable_n] = scores.RecalledAndDetectable(criterion);
+    const auto [convex_n, convex_of] = scores.RecalledAndDetectable(criterion, kConvexType);
+    const auto [concave_n, concave_of] = scores.RecalledAndDetectable(criterion, kConcaveType);
+    std::printf("%s: recall where %s: %.3f (%d/%d; convex %d/%d, concave %d/%d)\n", which, text,
+                scores.recall(criterion), recalled_n, detectable_n, convex_n, convex_of, concave_n,
                 concave_of);
   }
 }
@@ -385,9 +425,18 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out) {
 // sensor resolves at 1–2 m), and convex recall with faces a fine window wide 0.884 (107/121);
 // those two are held at 0.85. The earlier whole-face rule's recall, 0.893 (109/122), is kept
 // from falling below 0.85 as well.
+//
+// Over the creases the wall- and edge-grasp extractors take (a face facing up, not the object's)
+// each kind meets 0.9 on its own: precision convex 0.978 (88/90), concave 0.920 (160/174); recall
+// 1.000 (convex 30/30, concave 70/70) and, faces a fine window wide, convex 0.966 (56/58) and
+// concave 0.978 (91/93). The false concave creases and missed convex ones above are mostly
+// between two upright faces, or on the object, where no extractor looks.
 TEST(ExtractFeaturesTest, EdgePrecisionRecallAndNoShadowEdges) {
   EdgeScores scores;
-  ScoreEdgesAndCheckNoShadowEdges(&scores);
+  EdgeScores used;
+  ScoreEdgesAndCheckNoShadowEdges(&scores, &used);
+  PrintScores("all", scores);
+  PrintScores("used by the grasp extractors", used);
   EXPECT_GE(scores.precision(), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWide), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWideFine), 0.9);
@@ -398,6 +447,14 @@ TEST(ExtractFeaturesTest, EdgePrecisionRecallAndNoShadowEdges) {
   EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, kConvexType), 0.85);
   EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, kConcaveType), 0.9);
   EXPECT_GE(scores.recall(Criterion::kBothSides), 0.85);
+  for (const EdgeKind kind : {EdgeKind::kConvex, EdgeKind::kConcave}) {
+    EXPECT_GE(used.precision(kind), 0.9) << static_cast<int>(kind);
+  }
+  for (const Criterion criterion : {Criterion::kLocallyWide, Criterion::kLocallyWideFine}) {
+    for (const int type : {kConvexType, kConcaveType}) {
+      EXPECT_GE(used.recall(criterion, type), 0.9) << static_cast<int>(criterion) << " " << type;
+    }
+  }
 }
 
 // The organized backend labels depth edges itself; PCL's OrganizedEdgeBase on the same cloud
