@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <pcl/features/organized_edge_detection.h>
@@ -810,11 +812,23 @@ TEST(ExtractFeaturesTest, RejectsBadInput) {
     bad.fine_crease_min_bend_deg = bend_deg;
     EXPECT_THROW(ExtractFeatures(depth, bad), std::invalid_argument) << bend_deg;
   }
-  bad = PerceptionParams();
-  bad.crease_depth_tolerance_at_1m_m = -0.01;
-  std::string error;
-  EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_NE(error.find("tolerances"), std::string::npos) << error;
+  // Each length not > 0 (or NaN) is refused with an error that names it.
+  const std::pair<const char*, double PerceptionParams::*> lengths[] = {
+      {"max_seed_plane_distance_at_1m_m", &PerceptionParams::max_seed_plane_distance_at_1m_m},
+      {"max_plane_rms_at_1m_m", &PerceptionParams::max_plane_rms_at_1m_m},
+      {"crease_depth_tolerance_at_1m_m", &PerceptionParams::crease_depth_tolerance_at_1m_m},
+      {"min_edge_length_m", &PerceptionParams::min_edge_length_m},
+      {"boundary_behind_plane_at_1m_m", &PerceptionParams::boundary_behind_plane_at_1m_m},
+      {"boundary_line_tolerance_at_1m_m", &PerceptionParams::boundary_line_tolerance_at_1m_m}};
+  for (const auto& [name, field] : lengths) {
+    for (const double v : {-0.01, 0.0, std::numeric_limits<double>::quiet_NaN()}) {
+      bad = PerceptionParams();
+      bad.*field = v;
+      std::string error;
+      EXPECT_FALSE(bad.IsValid(&error)) << name << " = " << v;
+      EXPECT_EQ(error, std::string(name) + " must be > 0");
+    }
+  }
   EXPECT_TRUE(PerceptionParams().IsValid());
 }
 
