@@ -1,12 +1,13 @@
 #include "ecgrasp/perception/perception_params.h"
 
 #include <cmath>
+#include <string>
 #include <utility>
 
 namespace ecgrasp::perception {
 
 bool PerceptionParams::IsValid(std::string* error) const {
-  auto fail = [error](const char* what) {
+  auto fail = [error](const std::string& what) {
     if (error != nullptr) *error = what;
     return false;
   };
@@ -37,14 +38,14 @@ bool PerceptionParams::IsValid(std::string* error) const {
     return fail("min_segment_width_px_vga and max_edge_gap_px_vga must be >= 0");
   }
   const std::pair<const char*, double> lengths_m[] = {
-      {"max_seed_plane_distance_at_1m_m must be > 0", max_seed_plane_distance_at_1m_m},
-      {"max_plane_rms_at_1m_m must be > 0", max_plane_rms_at_1m_m},
-      {"crease_depth_tolerance_at_1m_m must be > 0", crease_depth_tolerance_at_1m_m},
-      {"min_edge_length_m must be > 0", min_edge_length_m},
-      {"boundary_behind_plane_at_1m_m must be > 0", boundary_behind_plane_at_1m_m},
-      {"boundary_line_tolerance_at_1m_m must be > 0", boundary_line_tolerance_at_1m_m}};
-  for (const auto& [message, v] : lengths_m) {
-    if (!positive(v)) return fail(message);
+      {"max_seed_plane_distance_at_1m_m", max_seed_plane_distance_at_1m_m},
+      {"max_plane_rms_at_1m_m", max_plane_rms_at_1m_m},
+      {"crease_depth_tolerance_at_1m_m", crease_depth_tolerance_at_1m_m},
+      {"min_edge_length_m", min_edge_length_m},
+      {"boundary_behind_plane_at_1m_m", boundary_behind_plane_at_1m_m},
+      {"boundary_line_tolerance_at_1m_m", boundary_line_tolerance_at_1m_m}};
+  for (const auto& [name, v] : lengths_m) {
+    if (!positive(v)) return fail(std::string(name) + " must be > 0");
   }
   return true;
 }
