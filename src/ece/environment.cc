@@ -157,20 +157,22 @@ Environment MakeEnvironment(const perception::SceneFeatures& features,
     env.X_WC = *X_WC;
     env.gravity_source = "camera pose";
   } else {
-    // Gravity from the plane the object stands on (camera frame): a segment whose normal is
-    // within 30° of the box's z axis (object.json's convention: box z = support normal) and
-    // whose plane passes within 3 cm of the box's lowest point. When none is seen (the support
-    // hidden by the object or clutter), the box's z axis itself.
+    // Gravity from the plane the object stands on (camera frame): the largest segment whose
+    // normal is within 30° of the box's z axis (object.json's convention: box z = support
+    // normal) and whose plane passes within 3 cm of the box's lowest point. The largest, not the
+    // nearest: a small face under the box (a strip of table between two items) is as near, and
+    // its normal is fitted from far fewer points. When none is seen (the support hidden by the
+    // object or clutter), the box's z axis itself.
     const core::Obb& box_C = object;  // the object is in the camera frame then
-    double best = 0.03;
+    int largest = 0;
     std::optional<Eigen::Vector3d> up_C;
     Eigen::Vector3d box_z = box_C.rotation().col(2);
     for (const perception::PlanarSegment& s : features.segments) {
       if (std::abs(s.normal_C.dot(box_z)) < std::cos(M_PI / 6)) continue;
       if (s.normal_C.dot(box_C.center()) + s.offset_m <= 0.0) continue;  // object behind it
-      const double gap = std::abs(BottomDistance(box_C, s.normal_C, s.offset_m));
-      if (gap < best) {
-        best = gap;
+      if (std::abs(BottomDistance(box_C, s.normal_C, s.offset_m)) >= 0.03) continue;
+      if (s.pixel_count > largest) {
+        largest = s.pixel_count;
         up_C = s.normal_C;
       }
     }

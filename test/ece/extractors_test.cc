@@ -102,5 +102,42 @@ TEST(ExtractorsTest, InvalidParamsOrNoFeaturesThrow) {
   EXPECT_THROW(ExtractHandIndependentEces(empty, EceParams()), std::invalid_argument);
 }
 
+// Without a camera pose, up is the normal of the largest segment under the box (within 30° of
+// its z axis, plane within 3 cm of its lowest point), not of the nearest: here a 200-px face
+// tilted 20° passes through the middle of the box's bottom (its lowest corner 1.4 cm away), the
+// 5000-px table is 2 cm below the bottom, and a 50000-px plane 4 cm below is too far. A camera 45°
+// above the table, the 10 cm box 1 m ahead.
+TEST(ExtractorsTest, WithoutACameraPoseUpIsTheLargestSegmentUnderTheBox) {
+  const Eigen::Vector3d up_C = Eigen::Vector3d(0.0, -1.0, -1.0).normalized();
+  const Eigen::Matrix3d R_CO =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), up_C).toRotationMatrix();
+  const core::Obb box_C(Eigen::Vector3d(0.0, 0.0, 1.0), R_CO, Eigen::Vector3d::Constant(0.05));
+  const Eigen::Vector3d bottom_C = box_C.center() - 0.05 * up_C;
+  auto segment = [&](const Eigen::Vector3d& n, double below_m, int pixels) {
+    perception::PlanarSegment s;
+    s.normal_C = n.normalized();
+    s.offset_m = -s.normal_C.dot(bottom_C - below_m * up_C);
+    s.centroid_C = bottom_C - below_m * up_C;
+    s.pixel_count = pixels;
+    return s;
+  };
+  const Eigen::Vector3d tilted =
+      Eigen::AngleAxisd(20.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()) * up_C;
+  perception::SceneFeatures features;
+  features.intrinsics = {320, 240, 285.2, 285.2, 159.5, 119.5, 0.001};
+  features.segments = {segment(tilted, 0.0, 200), segment(up_C, 0.02, 5000),
+                       segment(up_C, 0.04, 50000)};
+  const EceParams params;
+  auto up_of = [&](const perception::SceneFeatures& f) {
+    const Environment env = MakeEnvironment(f, std::nullopt, box_C, true,
+                                            params.support_max_tilt_rad, params.rectangle_cell_m);
+    EXPECT_EQ(env.gravity_source, "support plane under the object");
+    return Eigen::Vector3d(env.X_WC.linear().transpose() * Eigen::Vector3d::UnitZ());
+  };
+  EXPECT_GT(up_of(features).dot(up_C), std::cos(0.1 * M_PI / 180.0));
+  features.segments.erase(features.segments.begin() + 1);  // the table unseen: the small face
+  EXPECT_GT(up_of(features).dot(tilted), std::cos(0.1 * M_PI / 180.0));
+}
+
 }  // namespace
 }  // namespace ecgrasp::ece

@@ -57,10 +57,11 @@ struct Environment {
 };
 
 /// Lifts perception's camera-frame features into W. With X_WC given it is used as is;
-/// otherwise gravity is the normal of the segment that supports the object box (normal within
-/// 30° of the box's z axis — object.json's convention is box z = support normal — and plane
-/// within 3 cm of the box's lowest point), or the box's z axis itself when no such segment is
-/// seen; W is then the camera frame rotated so that z is up (gravity_source says which).
+/// otherwise gravity is the normal of the segment that supports the object box (the largest
+/// with its normal within 30° of the box's z axis — object.json's convention is box z = support
+/// normal — and its plane within 3 cm of the box's lowest point), or the box's z axis itself
+/// when no such segment is seen; W is then the camera frame rotated so that z is up (gravity_source
+/// says which).
 Environment MakeEnvironment(const perception::SceneFeatures& features,
                             const std::optional<Eigen::Isometry3d>& X_WC,
                             const core::Obb& object_C_or_W, bool object_in_camera_frame,
