@@ -26,7 +26,8 @@ bool OneSurface(const PlanarSegment& a, const PlanarSegment& b) {
 
 }  // namespace
 
-void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
+void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_new,
+                bool convex_only) {
   SceneFeatures& features = *out;
   const core::CameraIntrinsics& k = features.intrinsics;
   const int width = k.width;
@@ -61,6 +62,7 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
       const int b = features.segment_of_pixel[j];
       if (b == a) return;  // still inside a: the boundary is further on
       if (b < 0) continue;
+      if (a < first_new && b < first_new) return;
       const PlanarSegment& A = features.segments[static_cast<size_t>(a)];
       const PlanarSegment& B = features.segments[static_cast<size_t>(b)];
       // Two faces both narrower than the main normal window: a crease only when they bend
@@ -114,10 +116,26 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
       return;
     }
   };
+  // With first_new > 0, only the rays that can meet a new segment: those starting on one, or at
+  // most band pixels before one along the ray's row (starts_row) or column (starts_column).
+  std::vector<char> starts_row, starts_column;
+  if (first_new > 0) {
+    starts_row.assign(features.segment_of_pixel.size(), 0);
+    starts_column.assign(features.segment_of_pixel.size(), 0);
+    for (int v = 0; v < height; ++v) {
+      for (int u = 0; u < width; ++u) {
+        const size_t i = static_cast<size_t>(v) * width + u;
+        if (features.segment_of_pixel[i] < first_new) continue;
+        for (int m = 0; m <= band && m <= u; ++m) starts_row[i - m] = 1;
+        for (int m = 0; m <= band && m <= v; ++m) starts_column[i - m * width] = 1;
+      }
+    }
+  }
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {
-      vote(u, v, 1, 0, std::min(band, width - 1 - u));
-      vote(u, v, 0, 1, std::min(band, height - 1 - v));
+      const size_t i = static_cast<size_t>(v) * width + u;
+      if (first_new == 0 || starts_row[i]) vote(u, v, 1, 0, std::min(band, width - 1 - u));
+      if (first_new == 0 || starts_column[i]) vote(u, v, 0, 1, std::min(band, height - 1 - v));
     }
   }
   for (auto& [key, v] : votes) {
@@ -134,6 +152,7 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
     const bool shadow = v.shadow >= min_votes && v.shadow > v.count;
     const bool jump = v.jump >= min_votes && v.jump > v.count;
     if (!crease && !shadow && !jump) continue;
+    if (convex_only && !crease) continue;
     if (OneSurface(A, B)) continue;
     if (!crease) {
       RejectedEdge r;
@@ -152,6 +171,7 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out) {
     const Eigen::Vector3d origin =
         N.partialPivLu().solve(Eigen::Vector3d(-A.offset_m, -B.offset_m, d.dot(A.centroid_C)));
     for (const EdgeKind kind : {EdgeKind::kConvex, EdgeKind::kConcave}) {
+      if (convex_only && kind == EdgeKind::kConcave) continue;
       const std::vector<Eigen::Vector3d>& points = v.crease_points[static_cast<int>(kind)];
       if (static_cast<int>(points.size()) < min_crease_votes) continue;
       for (const Run& run :

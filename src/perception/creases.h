@@ -13,7 +13,10 @@ namespace ecgrasp::perception::internal {
 /// to the votes, convex or concave as the votes find it (one edge of each kind if both occur),
 /// its ends pulled back off the far side of a depth jump. Candidates voted down across missing
 /// data or on measured depths go to rejected_edges (kShadow, kDepthDiscontinuity). Reads
-/// segment_of_pixel, pixel_edges, segments and points_C of *features.
-void AddCreases(const PerceptionParams& params, SceneFeatures* features);
+/// segment_of_pixel, pixel_edges, segments and points_C of *features. With first_new > 0, only
+/// pairs with a segment numbered first_new or more vote; with convex_only, only convex creases
+/// are added and no rejected candidate.
+void AddCreases(const PerceptionParams& params, SceneFeatures* features, int first_new = 0,
+                bool convex_only = false);
 
 }  // namespace ecgrasp::perception::internal

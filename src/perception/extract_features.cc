@@ -300,20 +300,22 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
 
   // 2.–3. Normals and region growing over pixels with finite normals and curvature, then a
   // finer pass over the pixels no segment took.
-  const int min_segment = std::max(
-      10, static_cast<int>(params.min_segment_px_vga * (static_cast<double>(n) / (640.0 * 480.0))));
+  auto area_scaled = [n](int px_vga) {  // a pixel count at VGA, at this image's size
+    return std::max(10, static_cast<int>(px_vga * (static_cast<double>(n) / (640.0 * 480.0))));
+  };
+  const int min_segment = area_scaled(params.min_segment_px_vga);
   features.segment_of_pixel.assign(n, -1);
   features.normals_s = 0.0;
   features.segmentation_s = 0.0;
-  // Planar segments from the clusters of one pass: a plane fit each, kept when planar and wide
-  // enough.
-  auto add_segments = [&](const std::vector<std::int32_t>& clusters, int count, double min_width_px,
-                          bool fine) {
-    std::vector<int> sizes;
-    const std::vector<PlaneFit> fits = FitPlanes(features.points_C, clusters, count, &sizes);
-    std::vector<int> segment_of_cluster(static_cast<size_t>(count), -1);
+  // Planar segments from the clusters of one pass with min_px to max_px (excluded) pixels: a
+  // plane fit each, kept when planar and wide enough.
+  auto add_segments = [&](const std::vector<std::int32_t>& clusters,
+                          const std::vector<PlaneFit>& fits, const std::vector<int>& sizes,
+                          double min_width_px, bool fine, int min_px, int max_px) {
+    std::vector<int> segment_of_cluster(fits.size(), -1);
     for (size_t c = 0; c < fits.size(); ++c) {
       const PlaneFit& fit = fits[c];
+      if (sizes[c] < min_px || sizes[c] >= max_px) continue;
       if (fit.rms > internal::ToleranceAtDepth(params.max_plane_rms_at_1m_m, fit.centroid.z()))
         continue;
       if (2.0 * fit.thinnest_m * k.fx / fit.centroid.z() < min_width_px) continue;
@@ -329,28 +331,40 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
       segment_of_cluster[c] = segment.id;
       features.segments.push_back(segment);
     }
-    for (size_t i = 0; i < n && count > 0; ++i) {
+    for (size_t i = 0; i < n && !fits.empty(); ++i) {
       const int c = clusters[i];
-      if (c >= 0) features.segment_of_pixel[i] = segment_of_cluster[static_cast<size_t>(c)];
+      if (c >= 0 && segment_of_cluster[static_cast<size_t>(c)] >= 0) {
+        features.segment_of_pixel[i] = segment_of_cluster[static_cast<size_t>(c)];
+      }
     }
   };
   const double main_window_px = params.normal_smoothing_px_vga * width / 640.0;
   const double min_width_px = params.min_segment_width_px_vga * width / 640.0;
+  const double fine_window_px = params.fine_normal_smoothing_px_vga * width / 640.0;
+  const double fine_min_width_px = min_width_px * fine_window_px / main_window_px;
   int count = 0;
   std::vector<std::int16_t> distance;  // to depth discontinuities, shared by the two passes
+  std::vector<int> sizes;
   std::vector<std::int32_t> clusters =
       Cluster(features.points_C, cloud, width, height, params, main_window_px, nullptr, min_segment,
               &distance, &count, &features.normals_s, &features.segmentation_s);
   t0 = std::chrono::steady_clock::now();
-  add_segments(clusters, count, min_width_px, false);
+  std::vector<PlaneFit> fits = FitPlanes(features.points_C, clusters, count, &sizes);
+  add_segments(clusters, fits, sizes, min_width_px, false, 0, std::numeric_limits<int>::max());
   features.segmentation_s += Seconds(t0);
+  // The fine pass keeps clusters from min_small_segment_px up. Those smaller than min_segment
+  // (a small box's top) join the segments only after the creases between the others are found
+  // (see below).
+  const int small_segment = std::min(min_segment, area_scaled(params.min_small_segment_px_vga));
+  fits.clear();  // from here on the fine pass's, none without it
   if (params.fine_normal_smoothing_px_vga > 0.0) {
-    const double fine_window_px = params.fine_normal_smoothing_px_vga * width / 640.0;
     clusters = Cluster(features.points_C, cloud, width, height, params, fine_window_px,
-                       &features.segment_of_pixel, min_segment, &distance, &count,
+                       &features.segment_of_pixel, small_segment, &distance, &count,
                        &features.normals_s, &features.segmentation_s);
     t0 = std::chrono::steady_clock::now();
-    add_segments(clusters, count, min_width_px * fine_window_px / main_window_px, true);
+    fits = FitPlanes(features.points_C, clusters, count, &sizes);
+    add_segments(clusters, fits, sizes, fine_min_width_px, true, min_segment,
+                 std::numeric_limits<int>::max());
     features.segmentation_s += Seconds(t0);
   }
 
@@ -380,6 +394,15 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   }
 
   internal::AddCreases(params, &features);
+  // 5. The small fine-pass segments, and the convex creases they form with any segment. Among
+  // the labels before the creases above, they would take the votes between the larger faces
+  // around them; and the concave creases they would form are mostly a box a few millimetres off
+  // a wall, closer than the sensor resolves.
+  const int first_small = static_cast<int>(features.segments.size());
+  add_segments(clusters, fits, sizes, fine_min_width_px, true, small_segment, min_segment);
+  if (static_cast<int>(features.segments.size()) > first_small) {
+    internal::AddCreases(params, &features, first_small, /*convex_only=*/true);
+  }
   internal::AddBoundaryEdges(params, &features);
   features.edges_s = Seconds(t0);
   return features;

@@ -34,6 +34,9 @@ bool PerceptionParams::IsValid(std::string* error) const {
         "min_segment_px_vga, crease_band_px_vga, min_crease_px_vga and "
         "min_boundary_px_vga must be >= 1");
   }
+  if (!(min_small_segment_px_vga >= 1 && min_small_segment_px_vga <= min_segment_px_vga)) {
+    return fail("min_small_segment_px_vga must be >= 1 and <= min_segment_px_vga");
+  }
   if (!(min_segment_width_px_vga >= 0.0) || !(max_edge_gap_px_vga >= 0.0)) {
     return fail("min_segment_width_px_vga and max_edge_gap_px_vga must be >= 0");
   }

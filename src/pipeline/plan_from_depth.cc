@@ -278,6 +278,7 @@ const std::vector<PerceptionField>& PerceptionFields() {
       {"smoothness_deg", &P::smoothness_deg},
       {"curvature_threshold", &P::curvature_threshold},
       {"min_segment_px_vga", &P::min_segment_px_vga},
+      {"min_small_segment_px_vga", &P::min_small_segment_px_vga},
       {"min_segment_width_px_vga", &P::min_segment_width_px_vga},
       {"max_seed_plane_distance_at_1m_m", &P::max_seed_plane_distance_at_1m_m},
       {"max_plane_rms_at_1m_m", &P::max_plane_rms_at_1m_m},

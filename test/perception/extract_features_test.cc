@@ -420,19 +420,19 @@ void PrintScores(const char* which, const EdgeScores& scores) {
 }
 
 // The perception issue's acceptance criterion: edge precision and recall >= 0.9, and no shadow
-// edges. Met for both kinds together: precision 0.927 (645/696); recall 1.000 (128/128) of the
-// creases with faces locally a main window wide, 0.924 (219/237) with faces locally a fine window
-// wide. Not met for each kind on its own: concave precision is 0.881 (192/218; most of the false
-// ones join faces 3 mm to 3 cm apart, a box or a shelf standing just off a wall, closer than the
-// sensor resolves at 1–2 m), and convex recall with faces a fine window wide 0.884 (107/121);
-// those two are held at 0.85. The earlier whole-face rule's recall, 0.893 (109/122), is kept
-// from falling below 0.85 as well.
+// edges. Met for both kinds together: precision 0.929 (685/737); recall 1.000 (128/128) of the
+// creases with faces locally a main window wide, 0.941 (223/237) with faces locally a fine window
+// wide. Met for each kind on its own but one: convex precision 0.950 (493/519), recall 1.000
+// (48/48) and 0.917 (111/121); concave recall 1.000 (80/80) and 0.966 (112/116); concave
+// precision is 0.881 (192/218; most of the false ones join faces 3 mm to 3 cm apart, a box or a
+// shelf standing just off a wall, closer than the sensor resolves at 1–2 m), held at 0.85. The
+// earlier whole-face rule's recall, 0.893 (109/122), is kept from falling below 0.85 as well.
 //
 // Over the creases the wall- and edge-grasp extractors take (a face facing up, not the object's)
-// each kind meets 0.9 on its own: precision convex 0.978 (88/90), concave 0.920 (160/174); recall
-// 1.000 (convex 30/30, concave 70/70) and, faces a fine window wide, convex 0.966 (56/58) and
-// concave 0.978 (91/93). The false concave creases and missed convex ones above are mostly
-// between two upright faces, or on the object, where no extractor looks.
+// each kind meets 0.9 on its own: precision convex 0.975 (115/118), concave 0.920 (160/174);
+// recall 1.000 (convex 30/30, concave 70/70) and, faces a fine window wide, convex 1.000 (58/58)
+// and concave 0.978 (91/93). The false concave creases above are mostly between two upright
+// faces, where no extractor looks.
 TEST(ExtractFeaturesTest, EdgePrecisionRecallAndNoShadowEdges) {
   EdgeScores scores;
   EdgeScores used;
@@ -446,7 +446,7 @@ TEST(ExtractFeaturesTest, EdgePrecisionRecallAndNoShadowEdges) {
   EXPECT_GE(scores.precision(EdgeKind::kConcave), 0.85);
   EXPECT_GE(scores.recall(Criterion::kLocallyWide, kConvexType), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWide, kConcaveType), 0.9);
-  EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, kConvexType), 0.85);
+  EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, kConvexType), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, kConcaveType), 0.9);
   EXPECT_GE(scores.recall(Criterion::kBothSides), 0.85);
   for (const EdgeKind kind : {EdgeKind::kConvex, EdgeKind::kConcave}) {
@@ -731,6 +731,51 @@ TEST(ExtractFeaturesTest, TheFinePassFindsTheCornerOfASmallBoxButNoCreaseOnACan)
   EXPECT_EQ(creases_on_can(features), 0);
 }
 
+// A 7 or 8 cm box on the floor seen from 1.0–1.3 m (QVGA): one of its faces is a fine-pass
+// cluster smaller than min_segment_px, so the convex crease between that face and the next (top
+// and front, or front and side) is found only with the small fine-pass segments; and every edge
+// found, with them or without, is on one of the renderer's true edges.
+TEST(ExtractFeaturesTest, SmallFinePassSegmentsGiveTheConvexCreasesOfASmallBox) {
+  struct BoxView {
+    double size_m, yaw_deg, ahead_m;
+    int face_a, face_b;  // the crease's faces: the floor's, then the box's +x, −x, +y, −y, +z
+  };
+  for (const BoxView& c : {BoxView{0.08, 0.0, 1.3, 2, 5}, BoxView{0.07, 30.0, 1.0, 2, 3}}) {
+    SCOPED_TRACE(c.size_m);
+    scene::Scene s = StepScene(c.size_m);
+    scene::Primitive& box = s.primitives[1];
+    box.extents_m = Eigen::Vector3d::Constant(c.size_m);
+    box.X_WP.translation() = Eigen::Vector3d(c.ahead_m, 0.0, c.size_m / 2);
+    box.X_WP.linear() =
+        Eigen::AngleAxisd(c.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const scene::RenderedFrame frame = scene::Render(s);
+    const scene::GroundTruth truth = scene::ComputeGroundTruth(s, frame);
+    const scene::GroundTruthEdge* crease = nullptr;
+    for (const scene::GroundTruthEdge& g : truth.edges) {
+      if (std::minmax(g.face_a, g.face_b) == std::minmax(c.face_a, c.face_b)) crease = &g;
+    }
+    ASSERT_NE(crease, nullptr);
+    ASSERT_TRUE(crease->both_faces_front_facing);
+    ASSERT_EQ(crease->type, EdgeType::kConvex);
+    const DepthImage depth = DepthImage::FromUnits(frame.intrinsics, frame.depth);
+    auto found = [&](const SceneFeatures& f) {
+      bool crease_found = false;
+      for (const SceneEdge& e : f.edges) {
+        crease_found = crease_found || Matches(e, s.camera.X_WC, *crease);
+        bool on_a_true_edge = false;
+        for (const scene::GroundTruthEdge& g : truth.edges)
+          on_a_true_edge = on_a_true_edge || Matches(e, s.camera.X_WC, g);
+        EXPECT_TRUE(on_a_true_edge) << e.segment_a << "/" << e.segment_b;
+      }
+      return crease_found;
+    };
+    PerceptionParams no_small;
+    no_small.min_small_segment_px_vga = no_small.min_segment_px_vga;
+    EXPECT_FALSE(found(ExtractFeatures(depth, no_small)));
+    EXPECT_TRUE(found(ExtractFeatures(depth)));
+  }
+}
+
 // A floor alone, seen from 0.6–1.5 m high toward 2–6 m ahead (to 4.6 m deep): it has no edge.
 // Far away it recedes by about the jump factor per pixel, and the sensor's depth steps there
 // are as large: a segment's boundary there is not the near side of a depth jump. A strip the
@@ -812,6 +857,18 @@ TEST(ExtractFeaturesTest, RejectsBadInput) {
     bad.fine_crease_min_bend_deg = bend_deg;
     EXPECT_THROW(ExtractFeatures(depth, bad), std::invalid_argument) << bend_deg;
   }
+  // The small fine-pass segments' size: at least 1 px, at most min_segment_px_vga (no small
+  // segments then).
+  for (const int px : {0, PerceptionParams().min_segment_px_vga + 1}) {
+    bad = PerceptionParams();
+    bad.min_small_segment_px_vga = px;
+    std::string error;
+    EXPECT_FALSE(bad.IsValid(&error)) << px;
+    EXPECT_EQ(error, "min_small_segment_px_vga must be >= 1 and <= min_segment_px_vga");
+  }
+  bad = PerceptionParams();
+  bad.min_small_segment_px_vga = bad.min_segment_px_vga;
+  EXPECT_TRUE(bad.IsValid());
   // Each length not > 0 (or NaN) is refused with an error that names it.
   const std::pair<const char*, double PerceptionParams::*> lengths[] = {
       {"max_seed_plane_distance_at_1m_m", &PerceptionParams::max_seed_plane_distance_at_1m_m},

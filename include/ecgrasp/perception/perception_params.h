@@ -22,8 +22,9 @@ struct PerceptionParams {
   /// over the pixels no segment took, for faces narrower than the main window (whose normals it
   /// blurs across both of their creases): a shelf board's front, a box side between occluders.
   /// Windows are applied as a radius of half the window, rounded (at QVGA 5 and 3 px). Its
-  /// segments need min_segment_px as well and min_segment_width scaled by the ratio of the
-  /// windows as given; they form no one-segment boundary edges, and creases among themselves only
+  /// segments need min_small_segment_px (those below min_segment_px form convex creases only,
+  /// see there) and min_segment_width scaled by the ratio of the windows as given; they form no
+  /// one-segment boundary edges, and creases among themselves only
   /// where their normals are at least fine_crease_min_bend_deg apart [deg] (the corner of a box
   /// smaller than two main windows): the fine window cuts a curved surface into strips that would
   /// give both.
@@ -43,6 +44,13 @@ struct PerceptionParams {
   /// fitted plane [m] at 1 m depth (scaled with depth squared, as sensor noise is). Small enough
   /// for the part of a 10 cm box face seen between occluders in clutter (600 dropped some).
   int min_segment_px_vga = 300;
+  /// Smallest fine-pass segment [px at VGA, at most min_segment_px_vga]: a small box's top. A
+  /// fine-pass segment smaller than min_segment_px joins the segments after the creases between
+  /// the others are found, and forms only convex creases: earlier, it would take the votes
+  /// between the larger faces around it, and the concave creases it forms are mostly a box a
+  /// few millimetres off a wall, closer than the sensor resolves. Equal to min_segment_px_vga:
+  /// no such segments.
+  int min_small_segment_px_vga = 150;
   /// Segments narrower than this in their thinnest in-plane direction (2σ of their pixels,
   /// expressed in pixels at their depth) are the blurred band of a crease, not a surface.
   double min_segment_width_px_vga = 12.0;
