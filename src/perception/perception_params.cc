@@ -4,41 +4,43 @@
 #include <string>
 #include <utility>
 
+#include "../core/validity.h"
+
 namespace ecgrasp::perception {
 
 bool PerceptionParams::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& what) {
-    if (error != nullptr) *error = what;
-    return false;
-  };
-  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (hole_fill_max_px_vga < 0) return fail("hole_fill_max_px_vga must be >= 0");
-  if (!positive(normal_smoothing_px_vga)) return fail("normal_smoothing_px_vga must be > 0");
+  using core::internal::Invalid;
+  using core::internal::Positive;
+  if (hole_fill_max_px_vga < 0) return Invalid(error, "hole_fill_max_px_vga must be >= 0");
+  if (!Positive(normal_smoothing_px_vga))
+    return Invalid(error, "normal_smoothing_px_vga must be > 0");
   if (!(fine_normal_smoothing_px_vga >= 0.0 &&
         fine_normal_smoothing_px_vga < normal_smoothing_px_vga)) {
-    return fail("fine_normal_smoothing_px_vga must be >= 0 and < normal_smoothing_px_vga");
+    return Invalid(error,
+                   "fine_normal_smoothing_px_vga must be >= 0 and < normal_smoothing_px_vga");
   }
   if (!(fine_crease_min_bend_deg >= 0.0 && fine_crease_min_bend_deg <= 180.0)) {
-    return fail("fine_crease_min_bend_deg must be in [0, 180]");
+    return Invalid(error, "fine_crease_min_bend_deg must be in [0, 180]");
   }
-  if (!positive(depth_discontinuity_factor)) return fail("depth_discontinuity_factor must be > 0");
+  if (!Positive(depth_discontinuity_factor))
+    return Invalid(error, "depth_discontinuity_factor must be > 0");
   if (!(smoothness_deg > 0.0 && smoothness_deg <= 90.0)) {
-    return fail("smoothness_deg must be in (0, 90]");
+    return Invalid(error, "smoothness_deg must be in (0, 90]");
   }
   if (!(curvature_threshold > 0.0 && curvature_threshold <= 1.0)) {
-    return fail("curvature_threshold must be in (0, 1]");
+    return Invalid(error, "curvature_threshold must be in (0, 1]");
   }
   if (min_segment_px_vga < 1 || crease_band_px_vga < 1 || min_crease_px_vga < 1 ||
       min_boundary_px_vga < 1) {
-    return fail(
-        "min_segment_px_vga, crease_band_px_vga, min_crease_px_vga and "
-        "min_boundary_px_vga must be >= 1");
+    return Invalid(error,
+                   "min_segment_px_vga, crease_band_px_vga, min_crease_px_vga and "
+                   "min_boundary_px_vga must be >= 1");
   }
   if (!(min_small_segment_px_vga >= 1 && min_small_segment_px_vga <= min_segment_px_vga)) {
-    return fail("min_small_segment_px_vga must be >= 1 and <= min_segment_px_vga");
+    return Invalid(error, "min_small_segment_px_vga must be >= 1 and <= min_segment_px_vga");
   }
   if (!(min_segment_width_px_vga >= 0.0) || !(max_edge_gap_px_vga >= 0.0)) {
-    return fail("min_segment_width_px_vga and max_edge_gap_px_vga must be >= 0");
+    return Invalid(error, "min_segment_width_px_vga and max_edge_gap_px_vga must be >= 0");
   }
   const std::pair<const char*, double> lengths_m[] = {
       {"max_seed_plane_distance_at_1m_m", max_seed_plane_distance_at_1m_m},
@@ -48,7 +50,7 @@ bool PerceptionParams::IsValid(std::string* error) const {
       {"boundary_behind_plane_at_1m_m", boundary_behind_plane_at_1m_m},
       {"boundary_line_tolerance_at_1m_m", boundary_line_tolerance_at_1m_m}};
   for (const auto& [name, v] : lengths_m) {
-    if (!positive(v)) return fail(std::string(name) + " must be > 0");
+    if (!Positive(v)) return Invalid(error, std::string(name) + " must be > 0");
   }
   return true;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "../core/validity.h"
 #include "../io/json_reader.h"
 #include "ecgrasp/core/obb.h"
 #include "ecgrasp/io/text_file.h"
@@ -197,30 +198,28 @@ std::string ToString(PrimitiveType type) {
 }
 
 bool SensorModel::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& what) {
-    if (error != nullptr) *error = what;
-    return false;
-  };
+  using core::internal::Invalid;
   if (!(std::isfinite(baseline_m) && std::abs(baseline_m) <= 1.0)) {
-    return fail("baseline_m must be finite with |baseline_m| <= 1 m");
+    return Invalid(error, "baseline_m must be finite with |baseline_m| <= 1 m");
   }
   for (double v : {noise_a_m, noise_b_per_m, noise_c_m, noise_d_m}) {
-    if (!(std::isfinite(v) && v >= 0.0)) return fail("noise_* coefficients must be finite, >= 0");
+    if (!(std::isfinite(v) && v >= 0.0))
+      return Invalid(error, "noise_* coefficients must be finite, >= 0");
   }
   if (!(std::isfinite(native_focal_px) && native_focal_px > 0.0)) {
-    return fail("native_focal_px must be positive");
+    return Invalid(error, "native_focal_px must be positive");
   }
   if (subpixel_steps < 1 || subpixel_steps > 1024)
-    return fail("subpixel_steps must be in [1, 1024]");
+    return Invalid(error, "subpixel_steps must be in [1, 1024]");
   if (!(std::isfinite(min_range_m) && std::isfinite(max_range_m) && min_range_m >= 0.0 &&
         max_range_m > min_range_m)) {
-    return fail("need 0 <= min_range_m < max_range_m");
+    return Invalid(error, "need 0 <= min_range_m < max_range_m");
   }
   if (!(max_incidence_deg > 0.0 && max_incidence_deg <= 90.0)) {
-    return fail("max_incidence_deg must be in (0, 90]");
+    return Invalid(error, "max_incidence_deg must be in (0, 90]");
   }
   if (!(dropout_probability >= 0.0 && dropout_probability < 1.0)) {
-    return fail("dropout_probability must be in [0, 1)");
+    return Invalid(error, "dropout_probability must be in [0, 1)");
   }
   return true;
 }

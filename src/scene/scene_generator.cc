@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../core/validity.h"
 #include "ecgrasp/core/check.h"
 #include "ecgrasp/core/obb.h"
 
@@ -903,63 +904,62 @@ std::string ToString(ClutterSceneKind kind) {
 }
 
 bool SceneGeneratorOptions::IsValid(std::string* error) const {
-  auto fail = [error](const std::string& what) {
-    if (error != nullptr) *error = what;
-    return false;
-  };
-  auto finite_positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  using core::internal::Invalid;
+  using core::internal::Positive;
   if (min_items_per_support < 0 || max_items_per_support < min_items_per_support ||
       max_items_per_support > 100) {
-    return fail("need 0 <= min_items_per_support <= max_items_per_support <= 100");
+    return Invalid(error, "need 0 <= min_items_per_support <= max_items_per_support <= 100");
   }
-  if (!finite_positive(min_object_extent_m) || !(max_object_length_m >= min_object_extent_m) ||
+  if (!Positive(min_object_extent_m) || !(max_object_length_m >= min_object_extent_m) ||
       !(max_object_width_m >= min_object_extent_m) ||
       !(max_object_height_m >= min_object_extent_m) || !(max_object_length_m <= 1.0) ||
       !(max_object_width_m <= 1.0) || !(max_object_height_m <= 1.0)) {
-    return fail("need 0 < min_object_extent_m <= max_object_{length,width,height}_m <= 1 m");
+    return Invalid(error,
+                   "need 0 < min_object_extent_m <= max_object_{length,width,height}_m <= 1 m");
   }
-  if (!finite_positive(object_density_kg_per_m3)) {
-    return fail("object_density_kg_per_m3 must be finite and positive");
+  if (!Positive(object_density_kg_per_m3)) {
+    return Invalid(error, "object_density_kg_per_m3 must be finite and positive");
   }
-  if (!finite_positive(min_object_mass_kg) || !(max_object_mass_kg >= min_object_mass_kg) ||
+  if (!Positive(min_object_mass_kg) || !(max_object_mass_kg >= min_object_mass_kg) ||
       !std::isfinite(max_object_mass_kg)) {
-    return fail("need 0 < min_object_mass_kg <= max_object_mass_kg");
+    return Invalid(error, "need 0 < min_object_mass_kg <= max_object_mass_kg");
   }
   if (!(std::isfinite(object_friction) && object_friction >= 0.0)) {
-    return fail("object_friction must be finite and >= 0");
+    return Invalid(error, "object_friction must be finite and >= 0");
   }
   if (!(max_support_height_m > 0.0 && std::isfinite(max_support_height_m))) {
-    return fail("max_support_height_m must be finite and positive");
+    return Invalid(error, "max_support_height_m must be finite and positive");
   }
   if (!(object_clearance_m >= 0.0 && object_clearance_m <= 0.1)) {
-    return fail("object_clearance_m must be in [0, 0.1] m");
+    return Invalid(error, "object_clearance_m must be in [0, 0.1] m");
   }
   if (!(near_edge_probability >= 0.0 && near_wall_probability >= 0.0 &&
         near_edge_probability + near_wall_probability <= 1.0)) {
-    return fail("near_edge_probability and near_wall_probability must be >= 0 with a sum <= 1");
+    return Invalid(error,
+                   "near_edge_probability and near_wall_probability must be >= 0 with a sum <= 1");
   }
-  if (!finite_positive(min_camera_distance_m) ||
-      !(max_camera_distance_m >= min_camera_distance_m) || !std::isfinite(max_camera_distance_m)) {
-    return fail("need 0 < min_camera_distance_m <= max_camera_distance_m");
+  if (!Positive(min_camera_distance_m) || !(max_camera_distance_m >= min_camera_distance_m) ||
+      !std::isfinite(max_camera_distance_m)) {
+    return Invalid(error, "need 0 < min_camera_distance_m <= max_camera_distance_m");
   }
   if (!(min_camera_depression_rad > 0.0 && max_camera_depression_rad >= min_camera_depression_rad &&
         max_camera_depression_rad < 0.5 * kPi)) {
-    return fail("need 0 < min_camera_depression_rad <= max_camera_depression_rad < pi/2");
+    return Invalid(error, "need 0 < min_camera_depression_rad <= max_camera_depression_rad < pi/2");
   }
   if (!(max_camera_azimuth_rad >= 0.0 && max_camera_azimuth_rad < 0.5 * kPi)) {
-    return fail("max_camera_azimuth_rad must be in [0, pi/2)");
+    return Invalid(error, "max_camera_azimuth_rad must be in [0, pi/2)");
   }
   if (!(camera_clearance_m >= 0.0 && std::isfinite(camera_clearance_m))) {
-    return fail("camera_clearance_m must be finite and >= 0");
+    return Invalid(error, "camera_clearance_m must be finite and >= 0");
   }
   if (!(image_margin_px >= 0.0 && std::isfinite(image_margin_px))) {
-    return fail("image_margin_px must be finite and >= 0");
+    return Invalid(error, "image_margin_px must be finite and >= 0");
   }
   std::string why;
-  if (!intrinsics.IsValid(&why)) return fail("intrinsics: " + why);
-  if (!sensor.IsValid(&why)) return fail("sensor: " + why);
+  if (!intrinsics.IsValid(&why)) return Invalid(error, "intrinsics: " + why);
+  if (!sensor.IsValid(&why)) return Invalid(error, "sensor: " + why);
   if (max_object_attempts < 1 || max_camera_attempts < 1) {
-    return fail("max_object_attempts and max_camera_attempts must be >= 1");
+    return Invalid(error, "max_object_attempts and max_camera_attempts must be >= 1");
   }
   return true;
 }
