@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "edge_common.h"
+
 namespace ecgrasp::perception::internal {
 namespace {
 
@@ -271,8 +273,9 @@ std::vector<std::int32_t> GrowOrganizedRegions(const std::vector<Eigen::Vector3f
         const Eigen::Vector3f& q = points[static_cast<size_t>(j)];
         if (!std::isfinite(nj.x()) || std::abs(q.z() - p.z()) > jump_limit) continue;
         if (nj.dot(seed_normal) < cos_max) continue;
-        const double allowed = max_plane_distance_at_1m_m * std::max(1.0f, q.z() * q.z());
-        if (std::abs(seed_normal.dot(q - seed_point)) > allowed) continue;
+        if (std::abs(seed_normal.dot(q - seed_point)) >
+            ToleranceAtDepth(max_plane_distance_at_1m_m, q.z()))
+          continue;
         label[static_cast<size_t>(j)] = id;
         if (normals.curvature[static_cast<size_t>(j)] <= max_curvature) {
           queue.push_back(j);
