@@ -202,7 +202,9 @@ Environment MakeEnvironment(const perception::SceneFeatures& features,
       points[static_cast<size_t>(s)].push_back(env.X_WC * features.points_C[i].cast<double>());
   }
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  // The support under the object: an upward plane through the box's lowest point.
+  // The support under the object: the nearest upward plane to the box's lowest point (within
+  // 3 cm). The nearest, unlike for gravity above: an object on a book on a table stands on the
+  // book, while the table's normal, fitted from more points, is as good an "up" or better.
   double best_gap = 0.03;
   for (size_t s = 0; s < features.segments.size(); ++s) {
     const Eigen::Vector3d n = R_WC * features.segments[s].normal_C;

@@ -104,7 +104,7 @@ TEST(ExtractorsTest, InvalidParamsOrNoFeaturesThrow) {
 
 // Without a camera pose, up is the normal of the largest segment under the box (within 30° of
 // its z axis, plane within 3 cm of its lowest point), not of the nearest: here a 200-px face
-// tilted 20° passes through the middle of the box's bottom (its lowest corner 1.4 cm away), the
+// tilted 20° passes through the middle of the box's bottom (its lowest corner 1.7 cm away), the
 // 5000-px table is 2 cm below the bottom, and a 50000-px plane 4 cm below is too far. A camera 45°
 // above the table, the 10 cm box 1 m ahead.
 TEST(ExtractorsTest, WithoutACameraPoseUpIsTheLargestSegmentUnderTheBox) {
