@@ -393,18 +393,21 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
     }
   }
 
+  // 5. Creases between the segments; then the small fine-pass segments join, and the convex
+  // creases they form are added. Among the labels before the first creases, they would take the
+  // votes between the larger faces around them; and the concave creases they would form are
+  // mostly a box a few millimetres off a wall, closer than the sensor resolves.
   internal::AddCreases(params, &features);
-  // 5. The small fine-pass segments, and the convex creases they form with any segment. Among
-  // the labels before the creases above, they would take the votes between the larger faces
-  // around them; and the concave creases they would form are mostly a box a few millimetres off
-  // a wall, closer than the sensor resolves.
   const int first_small = static_cast<int>(features.segments.size());
+  const auto t_small = std::chrono::steady_clock::now();
   add_segments(clusters, fits, sizes, fine_min_width_px, true, small_segment, min_segment);
+  const double small_segments_s = Seconds(t_small);
+  features.segmentation_s += small_segments_s;
   if (static_cast<int>(features.segments.size()) > first_small) {
     internal::AddCreases(params, &features, first_small, /*convex_only=*/true);
   }
   internal::AddBoundaryEdges(params, &features);
-  features.edges_s = Seconds(t0);
+  features.edges_s = Seconds(t0) - small_segments_s;
   return features;
 }
 

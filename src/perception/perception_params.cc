@@ -36,9 +36,7 @@ bool PerceptionParams::IsValid(std::string* error) const {
                    "min_segment_px_vga, crease_band_px_vga, min_crease_px_vga and "
                    "min_boundary_px_vga must be >= 1");
   }
-  if (!(min_small_segment_px_vga >= 1 && min_small_segment_px_vga <= min_segment_px_vga)) {
-    return Invalid(error, "min_small_segment_px_vga must be >= 1 and <= min_segment_px_vga");
-  }
+  if (min_small_segment_px_vga < 1) return Invalid(error, "min_small_segment_px_vga must be >= 1");
   if (!(min_segment_width_px_vga >= 0.0) || !(max_edge_gap_px_vga >= 0.0)) {
     return Invalid(error, "min_segment_width_px_vga and max_edge_gap_px_vga must be >= 0");
   }

@@ -12,6 +12,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "../../src/perception/creases.h"
 #include "ecgrasp/ece/ece_params.h"
 #include "ecgrasp/scene/ground_truth.h"
 #include "ecgrasp/scene/renderer.h"
@@ -776,6 +777,46 @@ TEST(ExtractFeaturesTest, SmallFinePassSegmentsGiveTheConvexCreasesOfASmallBox) 
   }
 }
 
+// The convex-only crease pass over the small segments starts rays only near them; on cluttered
+// scenes its creases are exactly those of a pass over every pixel, kept where one of the two
+// segments is small.
+TEST(ExtractFeaturesTest, TheSmallSegmentCreasePassEqualsAFullScanOfThoseSegments) {
+  const PerceptionParams params;
+  int small_pairs = 0;
+  for (const scene::Scene& s : scene::GenerateClutterScenes(6, 5)) {
+    SCOPED_TRACE(s.name);
+    const scene::RenderedFrame frame = scene::Render(s);
+    SceneFeatures f = ExtractFeatures(DepthImage::FromUnits(frame.intrinsics, frame.depth));
+    const int min_segment =
+        std::max(10, params.min_segment_px_vga * frame.width() * frame.height() / (640 * 480));
+    int first_small = static_cast<int>(f.segments.size());
+    while (first_small > 0 && f.segments[static_cast<size_t>(first_small - 1)].fine &&
+           f.segments[static_cast<size_t>(first_small - 1)].pixel_count < min_segment) {
+      --first_small;
+    }
+    f.edges.clear();
+    f.rejected_edges.clear();
+    SceneFeatures full = f;
+    internal::AddCreases(params, &f, first_small, /*convex_only=*/true);
+    internal::AddCreases(params, &full, 0, /*convex_only=*/true);
+    std::vector<SceneEdge> expected;
+    for (const SceneEdge& e : full.edges) {
+      if (std::max(e.segment_a, e.segment_b) >= first_small) expected.push_back(e);
+    }
+    EXPECT_TRUE(f.rejected_edges.empty());
+    ASSERT_EQ(f.edges.size(), expected.size());
+    for (size_t i = 0; i < expected.size(); ++i) {
+      EXPECT_EQ(f.edges[i].segment_a, expected[i].segment_a);
+      EXPECT_EQ(f.edges[i].segment_b, expected[i].segment_b);
+      EXPECT_EQ(f.edges[i].support_pixels, expected[i].support_pixels);
+      EXPECT_EQ(f.edges[i].p0_C, expected[i].p0_C);
+      EXPECT_EQ(f.edges[i].p1_C, expected[i].p1_C);
+    }
+    small_pairs += static_cast<int>(expected.size());
+  }
+  EXPECT_GT(small_pairs, 0);  // the scenes have convex creases on small segments
+}
+
 // A floor alone, seen from 0.6–1.5 m high toward 2–6 m ahead (to 4.6 m deep): it has no edge.
 // Far away it recedes by about the jump factor per pixel, and the sensor's depth steps there
 // are as large: a segment's boundary there is not the near side of a depth jump. A strip the
@@ -857,17 +898,17 @@ TEST(ExtractFeaturesTest, RejectsBadInput) {
     bad.fine_crease_min_bend_deg = bend_deg;
     EXPECT_THROW(ExtractFeatures(depth, bad), std::invalid_argument) << bend_deg;
   }
-  // The small fine-pass segments' size: at least 1 px, at most min_segment_px_vga (no small
-  // segments then).
-  for (const int px : {0, PerceptionParams().min_segment_px_vga + 1}) {
+  // The small fine-pass segments' size: at least 1 px. Above min_segment_px_vga it is valid
+  // (no small segments then): a params file that lowers min_segment_px_vga alone still loads.
+  for (const int px : {0, -1}) {
     bad = PerceptionParams();
     bad.min_small_segment_px_vga = px;
     std::string error;
     EXPECT_FALSE(bad.IsValid(&error)) << px;
-    EXPECT_EQ(error, "min_small_segment_px_vga must be >= 1 and <= min_segment_px_vga");
+    EXPECT_EQ(error, "min_small_segment_px_vga must be >= 1");
   }
   bad = PerceptionParams();
-  bad.min_small_segment_px_vga = bad.min_segment_px_vga;
+  bad.min_segment_px_vga = 100;
   EXPECT_TRUE(bad.IsValid());
   // Each length not > 0 (or NaN) is refused with an error that names it.
   const std::pair<const char*, double PerceptionParams::*> lengths[] = {

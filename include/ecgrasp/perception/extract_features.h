@@ -20,7 +20,8 @@ namespace ecgrasp::perception {
 ///    the two planes meet between them and the measured depths between lie on the planes (a
 ///    depth jump fails; a pair with nothing measured between votes for no crease), convex or
 ///    concave per vote from which plane is nearer on each side; crease ends beside the far
-///    side of a depth jump are trimmed;
+///    side of a depth jump are trimmed; then the finer pass's segments smaller than
+///    min_segment_px (from min_small_segment_px) join, with the convex creases they form;
 /// 6. one-segment boundary edges where a segment's surface visibly ends (convex): it bends
 ///    away behind its plane, or it is the near side of a depth jump (PCL's occluding label,
 ///    across missing data too); boundaries next to missing data or the far side of a jump are

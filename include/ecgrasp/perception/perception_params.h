@@ -44,12 +44,11 @@ struct PerceptionParams {
   /// fitted plane [m] at 1 m depth (scaled with depth squared, as sensor noise is). Small enough
   /// for the part of a 10 cm box face seen between occluders in clutter (600 dropped some).
   int min_segment_px_vga = 300;
-  /// Smallest fine-pass segment [px at VGA, at most min_segment_px_vga]: a small box's top. A
-  /// fine-pass segment smaller than min_segment_px joins the segments after the creases between
-  /// the others are found, and forms only convex creases: earlier, it would take the votes
-  /// between the larger faces around it, and the concave creases it forms are mostly a box a
-  /// few millimetres off a wall, closer than the sensor resolves. Equal to min_segment_px_vga:
-  /// no such segments.
+  /// Smallest fine-pass segment [px at VGA]: a small box's top. A fine-pass segment smaller
+  /// than min_segment_px joins the segments after the creases between the others are found,
+  /// and forms only convex creases: earlier, it would take the votes between the larger faces
+  /// around it, and the concave creases it forms are mostly a box a few millimetres off a wall,
+  /// closer than the sensor resolves. At min_segment_px_vga or above: no such segments.
   int min_small_segment_px_vga = 150;
   /// Segments narrower than this in their thinnest in-plane direction (2σ of their pixels,
   /// expressed in pixels at their depth) are the blurred band of a crease, not a surface.
