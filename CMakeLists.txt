@@ -30,6 +30,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc)
+find_package(PNG REQUIRED)  # PNGs are read with libpng itself: OpenCV lets it print its errors
 # Nothing in ecgrasp needs VTK; Debian's PCL config pulls it in otherwise (PITFALLS.md).
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
 find_package(PCL 1.13 REQUIRED COMPONENTS common features segmentation search)

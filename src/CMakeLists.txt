@@ -59,7 +59,7 @@ target_include_directories(ecgrasp PUBLIC
 # Public headers use Eigen and Boost.Graph (header-only); the rest stays private.
 target_link_libraries(ecgrasp
   PUBLIC Eigen3::Eigen Boost::headers
-  PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${PCL_LIBRARIES})
+  PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS} PNG::PNG ${PCL_LIBRARIES})
 target_include_directories(ecgrasp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # URDF parsing stays out of the public headers (robot/robot_model.h).
 target_link_libraries(ecgrasp PRIVATE urdfdom::urdfdom_model)

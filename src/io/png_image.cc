@@ -1,8 +1,13 @@
 #include "ecgrasp/io/png_image.h"
 
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <stdexcept>
 
+#include <png.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -27,38 +32,104 @@ void Write(const std::string& path, const Image<T>& image, int cv_type) {
   if (!ok) throw std::runtime_error(path + ": cannot write PNG");
 }
 
+// libpng's error handler: keeps the reason and jumps back to ReadRows' setjmp.
+[[noreturn]] void OnPngError(png_structp png, png_const_charp message) {
+  *static_cast<std::string*>(png_get_error_ptr(png)) = message;
+  png_longjmp(png, 1);
+}
+
+void OnPngWarning(png_structp /*png*/, png_const_charp /*message*/) {}
+
+// The libpng calls, between a setjmp and the error handler's longjmp: no object with a
+// destructor lives in this frame (a longjmp past one is undefined), so the buffers are the
+// caller's. Fills *out but its samples, and *raw with the rows as stored; false on an error.
+bool ReadRows(png_structp png, png_infop info, std::FILE* file, PngSamples* out,
+              std::vector<png_byte>* raw, std::vector<png_bytep>* rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_init_io(png, file);
+  png_set_user_limits(png, 1u << 15, 1u << 15);
+  png_read_info(png, info);
+  if (png_get_color_type(png, info) == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if (png_get_bit_depth(png, info) < 8) png_set_packing(png);
+  const std::uint16_t one = 1;
+  const bool little_endian = *reinterpret_cast<const unsigned char*>(&one) == 1;
+  if (png_get_bit_depth(png, info) == 16 && little_endian) png_set_swap(png);  // PNG is big-endian
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  out->width = static_cast<int>(png_get_image_width(png, info));
+  out->height = static_cast<int>(png_get_image_height(png, info));
+  out->channels = png_get_channels(png, info);
+  out->bit_depth = png_get_bit_depth(png, info);
+  const size_t row_bytes = png_get_rowbytes(png, info);
+  // A corrupt header must not make us allocate gigabytes before the data runs out.
+  if (row_bytes * static_cast<size_t>(out->height) > (size_t{1} << 30)) {
+    png_error(png, "image larger than 1 GiB");
+  }
+  raw->resize(row_bytes * static_cast<size_t>(out->height));
+  rows->resize(static_cast<size_t>(out->height));
+  for (size_t v = 0; v < rows->size(); ++v) (*rows)[v] = raw->data() + v * row_bytes;
+  png_read_image(png, rows->data());
+  png_read_end(png, nullptr);
+  return true;
+}
+
 template <typename T>
-Image<T> Read(const std::string& path, int cv_depth, const char* what) {
-  // Checked here: OpenCV would also print a warning of its own.
-  if (!std::filesystem::is_regular_file(path)) {
-    throw std::runtime_error(path + ": missing file or not an image");
-  }
-  cv::Mat mat;
-  try {
-    mat = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot read image: " + e.what());
-  }
-  if (mat.empty()) throw std::runtime_error(path + ": missing file or not an image");
-  if (mat.channels() != 1) {
+Image<T> ReadSingleChannel(const std::string& path, int bit_depth, const char* what) {
+  const PngSamples png = ReadPng(path);
+  if (png.channels != 1) {
     throw std::runtime_error(path + ": expected a single-channel " + what + " image, got " +
-                             std::to_string(mat.channels()) + " channels");
+                             std::to_string(png.channels) + " channels");
   }
-  if (mat.depth() != cv_depth) {
+  if (png.bit_depth != bit_depth) {
     throw std::runtime_error(path + ": expected a " + what + " image, got another bit depth");
   }
   Image<T> image;
-  image.width = mat.cols;
-  image.height = mat.rows;
-  image.data.resize(static_cast<size_t>(mat.cols) * mat.rows);
-  for (int v = 0; v < mat.rows; ++v) {
-    const T* row = mat.ptr<T>(v);
-    std::copy(row, row + mat.cols, image.data.begin() + static_cast<std::ptrdiff_t>(v) * mat.cols);
-  }
+  image.width = png.width;
+  image.height = png.height;
+  image.data.assign(png.samples.begin(), png.samples.end());
   return image;
 }
 
 }  // namespace
+
+bool IsPngFile(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  png_byte signature[8] = {};
+  file.read(reinterpret_cast<char*>(signature), sizeof signature);
+  return file.gcount() == sizeof signature && png_sig_cmp(signature, 0, sizeof signature) == 0;
+}
+
+PngSamples ReadPng(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw std::runtime_error(path + ": missing file or not an image");
+  }
+  if (!IsPngFile(path)) throw std::runtime_error(path + ": not a PNG file");
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
+                                                             &std::fclose);
+  if (!file) throw std::runtime_error(path + ": cannot open for reading");
+  std::string error;
+  struct Reader {  // libpng's structs, freed however ReadPng leaves
+    png_structp png = nullptr;
+    png_infop info = nullptr;
+    ~Reader() { png_destroy_read_struct(&png, info != nullptr ? &info : nullptr, nullptr); }
+  } reader;
+  reader.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, &OnPngError, &OnPngWarning);
+  if (reader.png != nullptr) reader.info = png_create_info_struct(reader.png);
+  if (reader.info == nullptr) throw std::runtime_error(path + ": cannot read PNG: out of memory");
+  PngSamples out;
+  std::vector<png_byte> raw;
+  std::vector<png_bytep> rows;
+  if (!ReadRows(reader.png, reader.info, file.get(), &out, &raw, &rows)) {
+    throw std::runtime_error(path + ": corrupt or truncated PNG: " + error);
+  }
+  if (out.bit_depth == 16) {
+    out.samples.resize(raw.size() / 2);
+    std::memcpy(out.samples.data(), raw.data(), out.samples.size() * 2);
+  } else {
+    out.samples.assign(raw.begin(), raw.end());
+  }
+  return out;
+}
 
 void WritePng16(const std::string& path, const Image<std::uint16_t>& image) {
   Write(path, image, CV_16UC1);
@@ -69,11 +140,11 @@ void WritePng8(const std::string& path, const Image<std::uint8_t>& image) {
 }
 
 Image<std::uint16_t> ReadPng16(const std::string& path) {
-  return Read<std::uint16_t>(path, CV_16U, "16-bit");
+  return ReadSingleChannel<std::uint16_t>(path, 16, "16-bit");
 }
 
 Image<std::uint8_t> ReadPng8(const std::string& path) {
-  return Read<std::uint8_t>(path, CV_8U, "8-bit");
+  return ReadSingleChannel<std::uint8_t>(path, 8, "8-bit");
 }
 
 }  // namespace ecgrasp::io

@@ -15,6 +15,7 @@
 #include "ecgrasp/ece/extractors.h"
 #include "ecgrasp/io/camera_file.h"
 #include "ecgrasp/io/plan_file.h"
+#include "ecgrasp/io/png_image.h"
 #include "ecgrasp/perception/extract_features.h"
 
 namespace ecgrasp::pipeline {
@@ -195,25 +196,50 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
   if (!std::filesystem::is_regular_file(depth_path)) {
     throw std::runtime_error(depth_path + ": missing file or not an image");
   }
+  // PNG through libpng (a corrupt one gets one line naming it; OpenCV lets libpng print its
+  // own), other formats (TIFF, EXR: 32-bit float metres) through OpenCV.
+  io::PngSamples png;
   cv::Mat image;
-  try {
-    image = cv::imread(depth_path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(depth_path + ": cannot read image: " + e.what());
+  int channels = 0;
+  bool sixteen_bit = false;
+  bool float_metres = false;
+  int cols = 0;
+  int rows = 0;
+  const bool from_png = io::IsPngFile(depth_path);
+  if (from_png) {
+    png = io::ReadPng(depth_path);
+    channels = png.channels;
+    sixteen_bit = png.bit_depth == 16;
+    cols = png.width;
+    rows = png.height;
+  } else {
+    try {
+      image = cv::imread(depth_path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error(depth_path + ": cannot read image: " + e.what());
+    }
+    if (image.empty()) {
+      throw std::runtime_error(depth_path +
+                               ": not an image (a 16-bit PNG, or a 32-bit float TIFF or EXR)");
+    }
+    channels = image.channels();
+    sixteen_bit = image.depth() == CV_16U;
+    float_metres = image.depth() == CV_32F;
+    cols = image.cols;
+    rows = image.rows;
   }
-  if (image.empty()) throw std::runtime_error(depth_path + ": missing file or not an image");
-  if (image.channels() != 1) {
+  if (channels != 1) {
     throw std::runtime_error(depth_path + ": a depth image has one channel, this one has " +
-                             std::to_string(image.channels()) + " (a colour image?)");
+                             std::to_string(channels) + " (a colour image?)");
   }
-  if (image.depth() != CV_16U && image.depth() != CV_32F) {
+  if (!sixteen_bit && !float_metres) {
     throw std::runtime_error(depth_path +
                              ": expected 16-bit unsigned (units of depth_scale) or 32-bit float "
                              "(metres) depth, got another bit depth (an 8-bit PNG?)");
   }
-  if (image.cols != k.width || image.rows != k.height) {
-    throw std::runtime_error(depth_path + ": image is " + std::to_string(image.cols) + "x" +
-                             std::to_string(image.rows) + " but " + camera_path + " says " +
+  if (cols != k.width || rows != k.height) {
+    throw std::runtime_error(depth_path + ": image is " + std::to_string(cols) + "x" +
+                             std::to_string(rows) + " but " + camera_path + " says " +
                              std::to_string(k.width) + "x" + std::to_string(k.height));
   }
   PlanInputs inputs;
@@ -223,12 +249,13 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
   int valid = 0;
   for (int v = 0; v < k.height; ++v) {
     for (int u = 0; u < k.width; ++u) {
-      float z = image.depth() == CV_16U
-                    ? static_cast<float>(image.at<std::uint16_t>(v, u) * k.depth_scale)
-                    : image.at<float>(v, u);
+      const size_t i = static_cast<size_t>(v) * k.width + u;
+      float z = from_png      ? static_cast<float>(png.samples[i] * k.depth_scale)
+                : sixteen_bit ? static_cast<float>(image.at<std::uint16_t>(v, u) * k.depth_scale)
+                              : image.at<float>(v, u);
       if (!(std::isfinite(z) && z > 0.0f)) z = std::numeric_limits<float>::quiet_NaN();
       valid += std::isfinite(z);
-      inputs.depth.depth_m[static_cast<size_t>(v) * k.width + u] = z;
+      inputs.depth.depth_m[i] = z;
     }
   }
   if (valid == 0) throw std::runtime_error(depth_path + ": every pixel is invalid (0 or NaN)");

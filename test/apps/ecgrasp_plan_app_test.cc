@@ -160,6 +160,17 @@ TEST(EcgraspPlanAppTest, BadInputsGiveOneLineNamingTheFileAndExit2) {
     cases.push_back({d, d + "/depth.png: missing file or not an image"});
   }
   {
+    // libpng would print "libpng error: ..." of its own through OpenCV: one line only here.
+    const std::string d = Variant("truncated", "", "");
+    const std::string png = ecgrasp::io::ReadTextFile(d + "/depth.png");
+    std::ofstream(d + "/depth.png", std::ios::binary) << png.substr(0, png.size() / 2);
+    cases.push_back({d, d + "/depth.png: corrupt or truncated PNG: "});
+  }
+  {
+    const std::string d = Variant("text", "depth.png", "a depth image, honestly");
+    cases.push_back({d, d + "/depth.png: not an image (a 16-bit PNG, or a 32-bit float TIFF"});
+  }
+  {
     const std::string d = Variant("eight_bit", "", "");
     ecgrasp::io::WritePng8(d + "/depth.png", {320, 240, std::vector<std::uint8_t>(320 * 240, 7)});
     cases.push_back({d, d + "/depth.png: expected 16-bit unsigned"});

@@ -20,8 +20,27 @@ struct Image {
 void WritePng16(const std::string& path, const Image<std::uint16_t>& image);
 void WritePng8(const std::string& path, const Image<std::uint8_t>& image);
 
-/// Reads a 16-bit single-channel PNG. @throws std::runtime_error naming the path when the file
-/// is missing, not an image, has colour channels or is not 16-bit.
+/// A PNG's samples as stored: 1–4 interleaved channels (a palette image as RGB) of 8 or 16
+/// bits (fewer bits widened to 8), row-major, each sample in a uint16_t.
+struct PngSamples {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  int bit_depth = 0;
+  std::vector<std::uint16_t> samples;
+};
+
+/// True when the file starts with the PNG signature (false when it cannot be read).
+bool IsPngFile(const std::string& path);
+
+/// Reads any PNG with libpng, which prints nothing: its warnings are dropped and its errors
+/// become the exception's message. @throws std::runtime_error naming the path when the file is
+/// missing, not a PNG, or corrupt or truncated ("<path>: corrupt or truncated PNG: <libpng's
+/// reason>").
+PngSamples ReadPng(const std::string& path);
+
+/// Reads a 16-bit single-channel PNG. @throws std::runtime_error naming the path as ReadPng
+/// does, and when it has colour channels or is not 16-bit.
 Image<std::uint16_t> ReadPng16(const std::string& path);
 /// Reads an 8-bit single-channel PNG (same errors).
 Image<std::uint8_t> ReadPng8(const std::string& path);
