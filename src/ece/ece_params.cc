@@ -1,6 +1,7 @@
 #include "ecgrasp/ece/ece_params.h"
 
 #include <cmath>
+#include <string>
 
 #include "../core/validity.h"
 
@@ -34,6 +35,11 @@ bool EceParams::IsValid(std::string* error) const {
   }
   if (!Positive(free_space_step_m) || !Positive(free_space_max_half_extent_m)) {
     return Invalid(error, "free_space_step_m and free_space_max_half_extent_m must be > 0");
+  }
+  // The box's points grow as the cube of the steps: 100 each way is 8 million at most.
+  if (free_space_max_half_extent_m > kMaxFreeSpaceSteps * free_space_step_m) {
+    return Invalid(error, "free_space_max_half_extent_m must be at most " +
+                              std::to_string(kMaxFreeSpaceSteps) + " free_space_step_m");
   }
   if (!(free_space_margin_m >= 0.0 && std::isfinite(free_space_margin_m))) {
     return Invalid(error, "free_space_margin_m must be >= 0");

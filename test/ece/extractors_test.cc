@@ -100,6 +100,16 @@ TEST(ExtractorsTest, InvalidParamsOrNoFeaturesThrow) {
   EXPECT_THROW(WithPositioning(b.env, b.above_object_W, bad, {}), std::invalid_argument);
   Environment empty;
   EXPECT_THROW(ExtractHandIndependentEces(empty, EceParams()), std::invalid_argument);
+  // A free-space step so small that the box would grow for hours (1e-7 m: 6 million steps each
+  // way) is refused; 100 steps each way are accepted.
+  bad = EceParams();
+  bad.free_space_step_m = 1e-7;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_EQ(error, "free_space_max_half_extent_m must be at most 100 free_space_step_m");
+  EXPECT_THROW(WithPositioning(b.env, b.above_object_W, bad, {}), std::invalid_argument);
+  bad.free_space_step_m = bad.free_space_max_half_extent_m / EceParams::kMaxFreeSpaceSteps;
+  EXPECT_TRUE(bad.IsValid());
 }
 
 // Without a camera pose, up is the normal of the largest segment under the box (within 30° of

@@ -45,8 +45,10 @@ struct EceParams {
   /// Visible free space: growth step, largest half extent, clearance to measurements [m], and
   /// the highest the default hand pose goes above the object's top (it takes the highest free
   /// point up to there, in steps of 2 cm) [m].
+  /// The half extent is at most kMaxFreeSpaceSteps steps (the test points grow as its cube).
   double free_space_step_m = 0.02;
   double free_space_max_half_extent_m = 0.6;
+  static constexpr int kMaxFreeSpaceSteps = 100;
   double free_space_margin_m = 0.01;
   double default_hand_height_m = 0.3;
 
