@@ -6,6 +6,8 @@
 #include <fstream>
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #include <png.h>
 #include <opencv2/core.hpp>
@@ -47,6 +49,7 @@ bool ReadRows(png_structp png, png_infop info, std::FILE* file, PngSamples* out,
               std::vector<png_byte>* raw, std::vector<png_bytep>* rows) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_init_io(png, file);
+  png_set_sig_bytes(png, 8);  // ReadPng has read and checked them
   png_set_user_limits(png, 1u << 15, 1u << 15);
   png_read_info(png, info);
   if (png_get_color_type(png, info) == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
@@ -75,7 +78,7 @@ bool ReadRows(png_structp png, png_infop info, std::FILE* file, PngSamples* out,
 
 template <typename T>
 Image<T> ReadSingleChannel(const std::string& path, int bit_depth, const char* what) {
-  const PngSamples png = ReadPng(path);
+  PngSamples png = ReadPng(path);
   if (png.channels != 1) {
     throw std::runtime_error(path + ": expected a single-channel " + what + " image, got " +
                              std::to_string(png.channels) + " channels");
@@ -86,7 +89,11 @@ Image<T> ReadSingleChannel(const std::string& path, int bit_depth, const char* w
   Image<T> image;
   image.width = png.width;
   image.height = png.height;
-  image.data.assign(png.samples.begin(), png.samples.end());
+  if constexpr (std::is_same_v<T, std::uint16_t>) {
+    image.data = std::move(png.samples);
+  } else {
+    image.data.assign(png.samples.begin(), png.samples.end());
+  }
   return image;
 }
 
@@ -103,10 +110,15 @@ PngSamples ReadPng(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) {
     throw std::runtime_error(path + ": missing file or not an image");
   }
-  if (!IsPngFile(path)) throw std::runtime_error(path + ": not a PNG file");
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                              &std::fclose);
   if (!file) throw std::runtime_error(path + ": cannot open for reading");
+  // The signature from the open file, which libpng is then told it has read.
+  png_byte signature[8] = {};
+  if (std::fread(signature, 1, sizeof signature, file.get()) != sizeof signature ||
+      png_sig_cmp(signature, 0, sizeof signature) != 0) {
+    throw std::runtime_error(path + ": not a PNG file");
+  }
   std::string error;
   struct Reader {  // libpng's structs, freed however ReadPng leaves
     png_structp png = nullptr;
