@@ -24,6 +24,20 @@ bool OneSurface(const PlanarSegment& a, const PlanarSegment& b) {
   return std::sqrt(std::max(0.0, rms2)) <= 2.0 * smaller.rms_m + 0.001;
 }
 
+// How many of the image points lie within radius [px] of the segment q0–q1.
+int PointsNearSegment(const std::vector<Eigen::Vector2f>& points, const Eigen::Vector2d& q0,
+                      const Eigen::Vector2d& q1, double radius) {
+  const Eigen::Vector2d along = q1 - q0;
+  const double length2 = along.squaredNorm();
+  int near = 0;
+  for (const Eigen::Vector2f& p : points) {
+    const Eigen::Vector2d q = p.cast<double>();
+    const double t = length2 > 0.0 ? std::clamp((q - q0).dot(along) / length2, 0.0, 1.0) : 0.0;
+    near += (q - (q0 + t * along)).squaredNorm() <= radius * radius;
+  }
+  return near;
+}
+
 }  // namespace
 
 void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_new,
@@ -49,6 +63,8 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_ne
     int jump = 0;    // failed on measured depths
     // Per EdgeKind (convex, concave): the points where the crossing pairs meet the crease.
     std::vector<Eigen::Vector3d> crease_points[2];
+    // The image points midway between the pairs that failed on measured depths.
+    std::vector<Eigen::Vector2f> jump_points;
   };
   std::map<std::pair<int, int>, Votes> votes;
   const double cos_fine_bend = std::cos(params.fine_crease_min_bend_deg * M_PI / 180.0);
@@ -87,7 +103,15 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_ne
         measured += !std::isnan(features.points_C[i + step * static_cast<size_t>(l)].z());
       }
       const bool missing = measured < m - 1;
-      auto fail = [&] { ++(missing ? pair.shadow : pair.jump); };
+      auto fail = [&] {
+        if (missing) {
+          ++pair.shadow;
+          return;
+        }
+        ++pair.jump;
+        pair.jump_points.emplace_back(static_cast<float>(u + 0.5 * m * du),
+                                      static_cast<float>(v + 0.5 * m * dv));
+      };
       // Within a pixel of the pair (and not NaN); and some depth between a pair more than two
       // pixels apart: across missing data alone (a box's side beside a wall, the projector
       // shadow between them) two planes can meet without any measurement saying they do.
@@ -178,6 +202,19 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_ne
            RunsAlongLine(points, origin, d, params.max_edge_gap_px_vga, k, min_crease_votes / 2)) {
         Eigen::Vector3d p0 = origin + run.first * d;
         Eigen::Vector3d p1 = origin + run.last * d;
+        // Two faces standing apart by a gap the pixels barely resolve (a box a centimetre or
+        // two off a wall, its side seen at a grazing angle): some pairs across it pass the
+        // test, as at a crease, and others fail on the depth jump, which a crease's pairs do
+        // only where noise exceeds the tolerance. Such a run is no crease: more failed pairs
+        // of the two segments near its line (within a quarter band) than
+        // crease_max_jumps_per_vote of its votes.
+        const auto q0 = k.Project(p0);
+        const auto q1 = k.Project(p1);
+        if (q0 && q1 &&
+            PointsNearSegment(v.jump_points, *q0, *q1, 0.25 * band) >
+                params.crease_max_jumps_per_vote * run.votes) {
+          continue;
+        }
         TrimOccludedEnds(features, 3.0, &p0, &p1);  // a crease passing behind an occluder
         if ((p1 - p0).norm() < params.min_edge_length_m) continue;
         SceneEdge edge;

@@ -36,6 +36,8 @@ bool PerceptionParams::IsValid(std::string* error) const {
                    "min_segment_px_vga, crease_band_px_vga, min_crease_px_vga and "
                    "min_boundary_px_vga must be >= 1");
   }
+  if (!(crease_max_jumps_per_vote >= 0.0))
+    return Invalid(error, "crease_max_jumps_per_vote must be >= 0");
   if (min_small_segment_px_vga < 1) return Invalid(error, "min_small_segment_px_vga must be >= 1");
   if (!(min_segment_width_px_vga >= 0.0) || !(max_edge_gap_px_vga >= 0.0)) {
     return Invalid(error, "min_segment_width_px_vga and max_edge_gap_px_vga must be >= 0");

@@ -312,6 +312,7 @@ const std::vector<PerceptionField>& PerceptionFields() {
       {"crease_band_px_vga", &P::crease_band_px_vga},
       {"crease_depth_tolerance_at_1m_m", &P::crease_depth_tolerance_at_1m_m},
       {"min_crease_px_vga", &P::min_crease_px_vga},
+      {"crease_max_jumps_per_vote", &P::crease_max_jumps_per_vote},
       {"min_boundary_px_vga", &P::min_boundary_px_vga},
       {"min_edge_length_m", &P::min_edge_length_m},
       {"max_edge_gap_px_vga", &P::max_edge_gap_px_vga},

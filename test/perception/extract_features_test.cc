@@ -421,19 +421,16 @@ void PrintScores(const char* which, const EdgeScores& scores) {
 }
 
 // The perception issue's acceptance criterion: edge precision and recall >= 0.9, and no shadow
-// edges. Met for both kinds together: precision 0.929 (685/737); recall 1.000 (128/128) of the
-// creases with faces locally a main window wide, 0.941 (223/237) with faces locally a fine window
-// wide. Met for each kind on its own but one: convex precision 0.950 (493/519), recall 1.000
-// (48/48) and 0.917 (111/121); concave recall 1.000 (80/80) and 0.966 (112/116); concave
-// precision is 0.881 (192/218; most of the false ones join faces 3 mm to 3 cm apart, a box or a
-// shelf standing just off a wall, closer than the sensor resolves at 1–2 m), held at 0.85. The
-// earlier whole-face rule's recall, 0.893 (109/122), is kept from falling below 0.85 as well.
+// edges, for each kind on its own. Precision 0.942 (677/719): convex 0.952 (492/517), concave
+// 0.916 (185/202; most of the false ones left join faces 3 mm to 2 cm apart, a box or a shelf
+// standing just off a wall, closer than the sensor resolves at 1–2 m). Recall 0.992 (127/128;
+// convex 48/48, concave 79/80) of the creases with faces locally a main window wide, 0.937
+// (222/237; convex 111/121, concave 111/116) with faces locally a fine window wide. The earlier
+// whole-face rule's recall, 0.885 (108/122), is kept from falling below 0.85.
 //
-// Over the creases the wall- and edge-grasp extractors take (a face facing up, not the object's)
-// each kind meets 0.9 on its own: precision convex 0.975 (115/118), concave 0.920 (160/174);
-// recall 1.000 (convex 30/30, concave 70/70) and, faces a fine window wide, convex 1.000 (58/58)
-// and concave 0.978 (91/93). The false concave creases above are mostly between two upright
-// faces, where no extractor looks.
+// Over the creases the wall- and edge-grasp extractors take (a face facing up, not the object's):
+// precision convex 0.983 (113/115), concave 0.945 (154/163); recall convex 30/30, concave 69/70
+// and, faces a fine window wide, convex 58/58, concave 90/93.
 TEST(ExtractFeaturesTest, EdgePrecisionRecallAndNoShadowEdges) {
   EdgeScores scores;
   EdgeScores used;
@@ -444,7 +441,7 @@ TEST(ExtractFeaturesTest, EdgePrecisionRecallAndNoShadowEdges) {
   EXPECT_GE(scores.recall(Criterion::kLocallyWide), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWideFine), 0.9);
   EXPECT_GE(scores.precision(EdgeKind::kConvex), 0.9);
-  EXPECT_GE(scores.precision(EdgeKind::kConcave), 0.85);
+  EXPECT_GE(scores.precision(EdgeKind::kConcave), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWide, kConvexType), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWide, kConcaveType), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, kConvexType), 0.9);
@@ -822,6 +819,67 @@ TEST(ExtractFeaturesTest, TheSmallSegmentCreasePassEqualsAFullScanOfThoseSegment
 // are as large: a segment's boundary there is not the near side of a depth jump. A strip the
 // fine pass takes along the image border fits a plane 13° off the floor's, but is one surface
 // with it.
+// A cabinet 90 cm tall standing a few centimetres off a wall, 1.2 m ahead and to the side of a
+// QVGA camera 0.9 m up, so that its side facing the image centre is seen at a grazing angle
+// beside the wall. 2.5–3 cm off the wall, some pixel pairs between that side and the wall pass
+// the crease test (the gap is about a pixel) and others fail on the depth jump: with the jump
+// check off, a false concave crease joins them; with it (crease_max_jumps_per_vote) every
+// concave edge found is on a true crease. Standing against the wall (the side/wall crease is
+// true), the same check keeps every detectable concave crease.
+TEST(ExtractFeaturesTest, ACabinetJustOffAWallGivesNoConcaveCreaseWithIt) {
+  auto render = [](double gap_m, double side_m) {
+    scene::Scene s = FloorScene("cabinet_off_wall", 7, 0.9, 1.5);
+    scene::Primitive wall;
+    wall.name = "wall";
+    wall.type = scene::PrimitiveType::kBox;
+    wall.extents_m = Eigen::Vector3d(0.1, 3.0, 1.5);
+    wall.X_WP.translation() = Eigen::Vector3d(1.2 + 0.15 + gap_m + 0.05, 0.0, 0.75);
+    scene::Primitive cabinet = wall;
+    cabinet.name = "cabinet";
+    cabinet.extents_m = Eigen::Vector3d(0.3, 0.25, 0.9);
+    cabinet.X_WP.translation() = Eigen::Vector3d(1.2, side_m, 0.45);
+    s.primitives.push_back(wall);
+    s.primitives.push_back(cabinet);
+    const scene::RenderedFrame frame = scene::Render(s);
+    return std::make_tuple(s, frame, scene::ComputeGroundTruth(s, frame));
+  };
+  PerceptionParams no_check;
+  no_check.crease_max_jumps_per_vote = 1e9;
+  for (const double gap_m : {0.025, 0.03}) {
+    for (const double side_m : {0.45, 0.6}) {
+      const auto [s, frame, truth] = render(gap_m, side_m);
+      const DepthImage depth = DepthImage::FromUnits(frame.intrinsics, frame.depth);
+      auto false_concave = [&](const SceneFeatures& f) {
+        int n = 0;
+        for (const SceneEdge& e : f.edges) {
+          bool matched = false;
+          for (const scene::GroundTruthEdge& g : truth.edges) {
+            matched = matched || Matches(e, s.camera.X_WC, g);
+          }
+          n += e.kind == EdgeKind::kConcave && !matched;
+        }
+        return n;
+      };
+      EXPECT_GE(false_concave(ExtractFeatures(depth, no_check)), 1) << gap_m << " m, " << side_m;
+      EXPECT_EQ(false_concave(ExtractFeatures(depth)), 0) << gap_m << " m, " << side_m;
+    }
+  }
+  for (const double side_m : {0.45, 0.6}) {
+    const auto [s, frame, truth] = render(0.0, side_m);
+    const SceneFeatures f = ExtractFeatures(DepthImage::FromUnits(frame.intrinsics, frame.depth));
+    int concave = 0;
+    for (const scene::GroundTruthEdge& g : Detectable(truth, frame, Criterion::kLocallyWide)) {
+      if (g.type != EdgeType::kConcave) continue;
+      ++concave;
+      bool found = false;
+      for (const SceneEdge& e : f.edges) found = found || Matches(e, s.camera.X_WC, g);
+      EXPECT_TRUE(found) << side_m << " m: concave " << g.dihedral_rad * 180 / M_PI << " deg";
+    }
+    // The wall, the cabinet's front and its side with the floor, and the side with the wall.
+    EXPECT_EQ(concave, 4) << side_m;
+  }
+}
+
 TEST(ExtractFeaturesTest, AFloorSeenFarAwayHasNoEdge) {
   for (const double ahead_m : {2.0, 3.0, 4.0, 5.0, 6.0}) {
     for (const double height_m : {0.6, 0.8, 1.0, 1.2, 1.5}) {
@@ -909,6 +967,18 @@ TEST(ExtractFeaturesTest, RejectsBadInput) {
   }
   bad = PerceptionParams();
   bad.min_segment_px_vga = 100;
+  EXPECT_TRUE(bad.IsValid());
+  // Jumps per vote: any number >= 0 (0: a run with any failed pair near it is dropped).
+  for (const double share : {-0.1, std::numeric_limits<double>::quiet_NaN()}) {
+    bad = PerceptionParams();
+    bad.crease_max_jumps_per_vote = share;
+    std::string error;
+    EXPECT_FALSE(bad.IsValid(&error)) << share;
+    EXPECT_EQ(error, "crease_max_jumps_per_vote must be >= 0");
+    EXPECT_THROW(ExtractFeatures(depth, bad), std::invalid_argument) << share;
+  }
+  bad = PerceptionParams();
+  bad.crease_max_jumps_per_vote = 0.0;
   EXPECT_TRUE(bad.IsValid());
   // Each length not > 0 (or NaN) is refused with an error that names it.
   const std::pair<const char*, double PerceptionParams::*> lengths[] = {

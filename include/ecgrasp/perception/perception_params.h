@@ -66,6 +66,11 @@ struct PerceptionParams {
   int crease_band_px_vga = 32;
   double crease_depth_tolerance_at_1m_m = 0.008;
   int min_crease_px_vga = 16;
+  /// A crease run is dropped when more pixel pairs of its two segments failed the depth test
+  /// on measured depths within a quarter crease band of its line than this many per vote it
+  /// has: the faces stand apart by a gap the pixels barely resolve. A large value (1e9) keeps
+  /// every run.
+  double crease_max_jumps_per_vote = 0.3;
   /// Votes a one-segment boundary edge needs, and a rejected (shadow or depth-jump) crease
   /// candidate to be reported [px at VGA].
   int min_boundary_px_vga = 40;
