@@ -24,6 +24,9 @@ bool OneSurface(const PlanarSegment& a, const PlanarSegment& b) {
   return std::sqrt(std::max(0.0, rms2)) <= 2.0 * smaller.rms_m + 0.001;
 }
 
+// How near a crease run's line a pixel on neither plane counts against it [px at VGA].
+constexpr double kJumpNearCreasePxVga = 4.0;
+
 // How many of the image points lie within radius [px] of the segment q0–q1.
 int PointsNearSegment(const std::vector<Eigen::Vector2f>& points, const Eigen::Vector2d& q0,
                       const Eigen::Vector2d& q1, double radius) {
@@ -63,7 +66,8 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_ne
     int jump = 0;    // failed on measured depths
     // Per EdgeKind (convex, concave): the points where the crossing pairs meet the crease.
     std::vector<Eigen::Vector3d> crease_points[2];
-    // The image points midway between the pairs that failed on measured depths.
+    // Where pairs failed on a measured pixel between them that lies on neither plane (on
+    // neither one's side of the crossing): the image position of that pixel.
     std::vector<Eigen::Vector2f> jump_points;
   };
   std::map<std::pair<int, int>, Votes> votes;
@@ -103,15 +107,7 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_ne
         measured += !std::isnan(features.points_C[i + step * static_cast<size_t>(l)].z());
       }
       const bool missing = measured < m - 1;
-      auto fail = [&] {
-        if (missing) {
-          ++pair.shadow;
-          return;
-        }
-        ++pair.jump;
-        pair.jump_points.emplace_back(static_cast<float>(u + 0.5 * m * du),
-                                      static_cast<float>(v + 0.5 * m * dv));
-      };
+      auto fail = [&] { ++(missing ? pair.shadow : pair.jump); };
       // Within a pixel of the pair (and not NaN); and some depth between a pair more than two
       // pixels apart: across missing data alone (a box's side beside a wall, the projector
       // shadow between them) two planes can meet without any measurement saying they do.
@@ -129,6 +125,10 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_ne
         if (std::isnan(z)) continue;
         if (!(l <= crossing + 1.0 && on(A, z, l)) && !(l >= crossing - 1.0 && on(B, z, l))) {
           fail();
+          if (!missing) {
+            pair.jump_points.emplace_back(static_cast<float>(u + l * du),
+                                          static_cast<float>(v + l * dv));
+          }
           return;
         }
       }
@@ -202,18 +202,21 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_ne
            RunsAlongLine(points, origin, d, params.max_edge_gap_px_vga, k, min_crease_votes / 2)) {
         Eigen::Vector3d p0 = origin + run.first * d;
         Eigen::Vector3d p1 = origin + run.last * d;
-        // Two faces standing apart by a gap the pixels barely resolve (a box a centimetre or
-        // two off a wall, its side seen at a grazing angle): some pairs across it pass the
-        // test, as at a crease, and others fail on the depth jump, which a crease's pairs do
-        // only where noise exceeds the tolerance. Such a run is no crease: more failed pairs
-        // of the two segments near its line (within a quarter band) than
-        // crease_max_jumps_per_vote of its votes.
-        const auto q0 = k.Project(p0);
-        const auto q1 = k.Project(p1);
-        if (q0 && q1 &&
-            PointsNearSegment(v.jump_points, *q0, *q1, 0.25 * band) >
-                params.crease_max_jumps_per_vote * run.votes) {
-          continue;
+        // Two faces standing apart by a gap the pixels barely resolve (a box 2–3 cm off a
+        // wall, its side seen at a grazing angle): most pairs across it pass the test, as at a
+        // concave crease, but some see a pixel on the planes' line that lies on neither plane,
+        // the face behind seen through the gap. At a crease such pixels are noise beyond the
+        // tolerance, rarer. A concave run is dropped when more of them lie within
+        // kJumpNearCreasePxVga of its line than crease_max_jumps_per_vote per vote. (A run
+        // whose ends do not project, never seen, is kept.)
+        if (kind == EdgeKind::kConcave) {
+          const auto q0 = k.Project(p0);
+          const auto q1 = k.Project(p1);
+          if (q0 && q1 &&
+              PointsNearSegment(v.jump_points, *q0, *q1, kJumpNearCreasePxVga * width / 640.0) >
+                  params.crease_max_jumps_per_vote * run.votes) {
+            continue;
+          }
         }
         TrimOccludedEnds(features, 3.0, &p0, &p1);  // a crease passing behind an occluder
         if ((p1 - p0).norm() < params.min_edge_length_m) continue;

@@ -66,11 +66,12 @@ struct PerceptionParams {
   int crease_band_px_vga = 32;
   double crease_depth_tolerance_at_1m_m = 0.008;
   int min_crease_px_vga = 16;
-  /// A crease run is dropped when more pixel pairs of its two segments failed the depth test
-  /// on measured depths within a quarter crease band of its line than this many per vote it
-  /// has: the faces stand apart by a gap the pixels barely resolve. A large value (1e9) keeps
-  /// every run.
-  double crease_max_jumps_per_vote = 0.3;
+  /// A concave crease run is dropped when more of its segments' pixel pairs failed on a
+  /// measured pixel that lies on neither plane, within 4 px at VGA of its line, than this many
+  /// per vote it has: the faces stand apart by a gap of about a pixel (a box 2–3 cm off a wall,
+  /// its side seen at a grazing angle) and the face behind shows through. A large value (1e9)
+  /// keeps every run.
+  double crease_max_jumps_per_vote = 0.2;
   /// Votes a one-segment boundary edge needs, and a rejected (shadow or depth-jump) crease
   /// candidate to be reported [px at VGA].
   int min_boundary_px_vga = 40;
