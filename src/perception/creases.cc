@@ -24,7 +24,7 @@ bool OneSurface(const PlanarSegment& a, const PlanarSegment& b) {
   return std::sqrt(std::max(0.0, rms2)) <= 2.0 * smaller.rms_m + 0.001;
 }
 
-// How near a crease run's line a pixel on neither plane counts against it [px at VGA].
+// How near a concave run's image segment a failing pixel counts against it [px at VGA].
 constexpr double kJumpNearCreasePxVga = 4.0;
 
 // How many of the image points lie within radius [px] of the segment q0–q1.
@@ -66,8 +66,8 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_ne
     int jump = 0;    // failed on measured depths
     // Per EdgeKind (convex, concave): the points where the crossing pairs meet the crease.
     std::vector<Eigen::Vector3d> crease_points[2];
-    // Where pairs failed on a measured pixel between them that lies on neither plane (on
-    // neither one's side of the crossing): the image position of that pixel.
+    // Where pairs with no pixel between them missing failed on a measured pixel that is on
+    // neither plane on that plane's side of the crossing: the image position of that pixel.
     std::vector<Eigen::Vector2f> jump_points;
   };
   std::map<std::pair<int, int>, Votes> votes;
@@ -125,7 +125,7 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_ne
         if (std::isnan(z)) continue;
         if (!(l <= crossing + 1.0 && on(A, z, l)) && !(l >= crossing - 1.0 && on(B, z, l))) {
           fail();
-          if (!missing) {
+          if (!missing && !convex_only) {
             pair.jump_points.emplace_back(static_cast<float>(u + l * du),
                                           static_cast<float>(v + l * dv));
           }
@@ -202,13 +202,14 @@ void AddCreases(const PerceptionParams& params, SceneFeatures* out, int first_ne
            RunsAlongLine(points, origin, d, params.max_edge_gap_px_vga, k, min_crease_votes / 2)) {
         Eigen::Vector3d p0 = origin + run.first * d;
         Eigen::Vector3d p1 = origin + run.last * d;
-        // Two faces standing apart by a gap the pixels barely resolve (a box 2–3 cm off a
-        // wall, its side seen at a grazing angle): most pairs across it pass the test, as at a
-        // concave crease, but some see a pixel on the planes' line that lies on neither plane,
-        // the face behind seen through the gap. At a crease such pixels are noise beyond the
-        // tolerance, rarer. A concave run is dropped when more of them lie within
-        // kJumpNearCreasePxVga of its line than crease_max_jumps_per_vote per vote. (A run
-        // whose ends do not project, never seen, is kept.)
+        // Two faces standing apart by a gap the pixels barely resolve (a box 2.5–4 cm off a
+        // wall at QVGA, its side seen at a grazing angle): many pairs across it pass the test,
+        // as at a concave crease, but some fail on a pixel at the planes' line that is on
+        // neither plane on its side of the crossing (the wall, seen through the gap on the
+        // box's side of the line). At a crease such pixels are noise beyond the tolerance,
+        // rarer. A concave run is dropped when more of them lie within kJumpNearCreasePxVga of
+        // its image segment than crease_max_jumps_per_vote per vote. (A run whose ends do not
+        // project, never seen, is kept.)
         if (kind == EdgeKind::kConcave) {
           const auto q0 = k.Project(p0);
           const auto q1 = k.Project(p1);

@@ -12,8 +12,9 @@ namespace ecgrasp::perception::internal {
 /// fails the test on the pixels around it); the edge is the planes' intersection line clipped
 /// to the votes, convex or concave as the votes find it (one edge of each kind if both occur),
 /// split where the votes leave a gap, its ends pulled back off the far side of a depth jump. A
-/// concave one is dropped where pairs failed on pixels on neither plane near its line more than
-/// crease_max_jumps_per_vote times per vote (two faces a gap of about a pixel apart).
+/// concave run is dropped when pairs failed near its image segment, on a pixel on neither
+/// plane's side, more than crease_max_jumps_per_vote times per vote (two faces a gap of about a
+/// pixel apart).
 /// Candidates voted down across missing data or on measured depths go to rejected_edges (kShadow,
 /// kDepthDiscontinuity). Reads segment_of_pixel, pixel_edges, segments and points_C of *features.
 /// With first_new > 0, only pairs with a segment numbered first_new or more vote; with convex_only,

@@ -998,7 +998,7 @@ TEST(ExtractFeaturesTest, RejectsBadInput) {
   bad = PerceptionParams();
   bad.min_segment_px_vga = 100;
   EXPECT_TRUE(bad.IsValid());
-  // Jumps per vote: any number >= 0 (0: a run with any failed pair near it is dropped).
+  // Jumps per vote: any number >= 0 (0: a concave run with any failing pixel near it is dropped).
   for (const double share : {-0.1, std::numeric_limits<double>::quiet_NaN()}) {
     bad = PerceptionParams();
     bad.crease_max_jumps_per_vote = share;

@@ -66,11 +66,12 @@ struct PerceptionParams {
   int crease_band_px_vga = 32;
   double crease_depth_tolerance_at_1m_m = 0.008;
   int min_crease_px_vga = 16;
-  /// A concave crease run is dropped when more of its segments' pixel pairs failed on a
-  /// measured pixel that lies on neither plane, within 4 px at VGA of its line, than this many
-  /// per vote it has: the faces stand apart by a gap of about a pixel (a box 2–3 cm off a wall,
-  /// its side seen at a grazing angle) and the face behind shows through. A large value (1e9)
-  /// keeps every run.
+  /// A concave crease run is dropped when, within 4 px at VGA of its image segment, more of its
+  /// segments' pixel pairs (those with no pixel between them missing) failed on a measured
+  /// pixel that is on neither plane on that plane's side of the crossing than this many per
+  /// vote it has: the faces stand apart by a gap of about a pixel (a box 2.5–4 cm off a wall at
+  /// QVGA, its side seen at a grazing angle) and the wall shows through the gap on the box's
+  /// side of the planes' line. A large value (1e9) keeps every run.
   double crease_max_jumps_per_vote = 0.2;
   /// Votes a one-segment boundary edge needs, and a rejected (shadow or depth-jump) crease
   /// candidate to be reported [px at VGA].
