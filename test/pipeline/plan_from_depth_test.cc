@@ -292,6 +292,21 @@ TEST(PlanFromDepthTest, ParamsRoundTripAndRejectUnknownFields) {
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()), "p.json: eces.contact_force: unknown parameter");
   }
+  const std::pair<const char*, const char*> wrong_types[] = {
+      {R"({"eces": {"contact_force_N": null}})",
+       "p.json: eces.contact_force_N: expected a number, got null"},
+      {R"({"perception": {"crease_max_jumps_per_vote": "x"}})",
+       "p.json: perception.crease_max_jumps_per_vote: expected a number, got string \"x\""},
+      {R"({"perception": {"crease_max_jumps_per_vote": -1}})",
+       "p.json: perception.crease_max_jumps_per_vote: must be >= 0"}};
+  for (const auto& [text, message] : wrong_types) {
+    try {
+      ParsePipelineParams(text, "p.json");
+      ADD_FAILURE() << text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  }
   EXPECT_THROW(ParsePipelineParams(R"({"eces": {"so3_level": 9}})", "p.json"), std::runtime_error);
   EXPECT_THROW(ParsePipelineParams(R"({"perception": {"backend": "gpu"}})", "p.json"),
                std::runtime_error);
