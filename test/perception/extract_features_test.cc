@@ -65,6 +65,20 @@ bool Matches(const SceneEdge& e, const Eigen::Isometry3d& X_WC, const scene::Gro
   return s1 > 0.0 && s0 < (g.p1_W - g.p0_W).norm();
 }
 
+// Whether some detection matches the true crease g.
+bool Found(const std::vector<SceneEdge>& edges, const Eigen::Isometry3d& X_WC,
+           const scene::GroundTruthEdge& g) {
+  return std::any_of(edges.begin(), edges.end(),
+                     [&](const SceneEdge& e) { return Matches(e, X_WC, g); });
+}
+
+// Whether the detection e matches some true crease.
+bool OnATrueCrease(const SceneEdge& e, const Eigen::Isometry3d& X_WC,
+                   const std::vector<scene::GroundTruthEdge>& truth) {
+  return std::any_of(truth.begin(), truth.end(),
+                     [&](const scene::GroundTruthEdge& g) { return Matches(e, X_WC, g); });
+}
+
 // The widths the detectability rule below measures a face against, fixed here and not read from
 // PerceptionParams so that the yardstick does not move with the detector's settings: the main
 // normal window and the fine pass's window at their defaults [px at VGA].
@@ -288,12 +302,6 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out, EdgeScores* used) {
     } else {
       c = RenderAndPerceive(name);
     }
-    auto recalled = [&](const scene::GroundTruthEdge& g) {
-      for (const SceneEdge& e : c.features.edges) {
-        if (Matches(e, c.scene.camera.X_WC, g)) return true;
-      }
-      return false;
-    };
     const std::vector<scene::SceneFace> faces = scene::SceneFaces(c.scene);
     auto object_face = [&](int face) {
       return face >= 0 &&
@@ -308,7 +316,7 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out, EdgeScores* used) {
         auto& [recalled_n, detectable_n] =
             out->recalled_and_detectable[{criterion, static_cast<int>(g.type)}];
         ++detectable_n;
-        const bool found = recalled(g);
+        const bool found = Found(c.features.edges, c.scene.camera.X_WC, g);
         recalled_n += found;
         if (used_truth(g)) {
           auto& [used_recalled_n, used_detectable_n] =
@@ -349,10 +357,7 @@ void ScoreEdgesAndCheckNoShadowEdges(EdgeScores* out, EdgeScores* used) {
             << name << ": a crease between two segments of one face (" << face_a << "), "
             << e.dihedral_rad * 180 / M_PI << " deg";
       }
-      bool matched = false;
-      for (const scene::GroundTruthEdge& g : c.truth.edges) {
-        matched = matched || Matches(e, c.scene.camera.X_WC, g);
-      }
+      const bool matched = OnATrueCrease(e, c.scene.camera.X_WC, c.truth.edges);
       out->true_positive_detections[static_cast<int>(e.kind)] += matched;
       if (!e.boundary_edge()) {
         const int face_a = main_face(e.segment_a).first;
@@ -653,9 +658,8 @@ TEST(ExtractFeaturesTest, TheFinePassSegmentsAFaceNarrowerThanTheNormalWindow) {
   EXPECT_GT(share_in_one_segment(features, &fine), 0.5);
   EXPECT_TRUE(fine);
   for (const scene::GroundTruthEdge& g : creases) {
-    bool found = false;
-    for (const SceneEdge& e : features.edges) found = found || Matches(e, s.camera.X_WC, g);
-    EXPECT_TRUE(found) << (g.type == EdgeType::kConvex ? "convex" : "concave");
+    EXPECT_TRUE(Found(features.edges, s.camera.X_WC, g))
+        << (g.type == EdgeType::kConvex ? "convex" : "concave");
   }
 }
 
@@ -696,10 +700,7 @@ TEST(ExtractFeaturesTest, TheFinePassFindsTheCornerOfASmallBoxButNoCreaseOnACan)
   ASSERT_TRUE(corner->both_faces_front_facing);
   const DepthImage depth = DepthImage::FromUnits(frame.intrinsics, frame.depth);
   auto corner_found = [&](const SceneFeatures& f) {
-    for (const SceneEdge& e : f.edges) {
-      if (Matches(e, s.camera.X_WC, *corner)) return true;
-    }
-    return false;
+    return Found(f.edges, s.camera.X_WC, *corner);
   };
   // Creases between two segments mostly on a can (labels 3 and 4: the floor, the box, the cans).
   auto creases_on_can = [&](const SceneFeatures& f) {
@@ -760,10 +761,8 @@ TEST(ExtractFeaturesTest, SmallFinePassSegmentsGiveTheConvexCreasesOfASmallBox) 
       bool crease_found = false;
       for (const SceneEdge& e : f.edges) {
         crease_found = crease_found || Matches(e, s.camera.X_WC, *crease);
-        bool on_a_true_edge = false;
-        for (const scene::GroundTruthEdge& g : truth.edges)
-          on_a_true_edge = on_a_true_edge || Matches(e, s.camera.X_WC, g);
-        EXPECT_TRUE(on_a_true_edge) << e.segment_a << "/" << e.segment_b;
+        EXPECT_TRUE(OnATrueCrease(e, s.camera.X_WC, truth.edges))
+            << e.segment_a << "/" << e.segment_b;
       }
       return crease_found;
     };
@@ -848,18 +847,12 @@ CabinetCase CabinetOffAWall(double gap_m, double side_m, bool vga) {
 std::pair<int, int> FalseAndMissedConcave(const CabinetCase& c, const SceneFeatures& f) {
   int false_n = 0;
   for (const SceneEdge& e : f.edges) {
-    bool matched = false;
-    for (const scene::GroundTruthEdge& g : c.truth.edges) {
-      matched = matched || Matches(e, c.scene.camera.X_WC, g);
-    }
-    false_n += e.kind == EdgeKind::kConcave && !matched;
+    false_n +=
+        e.kind == EdgeKind::kConcave && !OnATrueCrease(e, c.scene.camera.X_WC, c.truth.edges);
   }
   int missed_n = 0;
   for (const scene::GroundTruthEdge& g : Detectable(c.truth, c.frame, Criterion::kLocallyWide)) {
-    if (g.type != EdgeType::kConcave) continue;
-    bool found = false;
-    for (const SceneEdge& e : f.edges) found = found || Matches(e, c.scene.camera.X_WC, g);
-    missed_n += !found;
+    missed_n += g.type == EdgeType::kConcave && !Found(f.edges, c.scene.camera.X_WC, g);
   }
   return {false_n, missed_n};
 }
