@@ -12,10 +12,14 @@
 #include <string>
 
 #include "cli.h"
+#include "ecgrasp/io/automaton_file.h"
+#include "ecgrasp/io/plan_file.h"
+#include "ecgrasp/io/text_file.h"
 #include "ecgrasp/robot/robot_model.h"
 #include "ecgrasp/scene/scene.h"
 #include "ecgrasp/sim/arm_controller.h"
 #include "ecgrasp/sim/hand_controller.h"
+#include "ecgrasp/sim/run_plans.h"
 #include "ecgrasp/sim/top_grasp.h"
 #include "ecgrasp/sim/world.h"
 
@@ -52,19 +56,93 @@ Eigen::VectorXd ParseJoints(const std::string& text) {
   return Eigen::Map<const Eigen::VectorXd>(values.data(), 7);
 }
 
+// FILE for one plan, FILE with ".K" before its extension for plan K of several.
+std::string PerPlanPath(const std::string& path, int plan, bool several) {
+  if (!several) return path;
+  const std::size_t slash = path.find_last_of('/');
+  const std::size_t dot = path.find_last_of('.');
+  const bool has_extension =
+      dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  const std::string k = "." + std::to_string(plan);
+  return has_extension ? path.substr(0, dot) + k + path.substr(dot) : path + k;
+}
+
+// --plans: every selected plan built into an automaton and executed, one line each.
+int RunPlans(const ecgrasp::cli::ArgParser& args, const ecgrasp::scene::Scene& scene,
+             const ecgrasp::sim::PhysicsParams& params, const std::string& urdf) {
+  const ecgrasp::io::PlanFile plans = ecgrasp::io::ReadPlanFile(args.Get("--plans"));
+  if (plans.plans.empty()) {
+    throw std::invalid_argument(
+        args.Get("--plans") + ": has no plans" +
+        (plans.no_plan_reason.empty() ? std::string() : " (" + plans.no_plan_reason + ")"));
+  }
+  const int count = static_cast<int>(plans.plans.size());
+  std::vector<int> selected;
+  if (args.Has("--plan")) {
+    selected.push_back(args.GetInt("--plan", 0, 0, count - 1));
+  } else {
+    for (int k = 0; k < count; ++k) selected.push_back(k);
+  }
+  ecgrasp::control::AutomatonOptions automaton_options;
+  automaton_options.grasp_torque_limit_Nm =
+      args.GetDouble("--torque", automaton_options.grasp_torque_limit_Nm, 1e-3, 100.0);
+  const ecgrasp::robot::RobotModel model = ecgrasp::robot::RobotModel::FromUrdfFile(urdf);
+  const bool several = selected.size() > 1;
+  std::vector<ecgrasp::sim::PlanExecution> runs;
+  for (const int k : selected) {
+    ecgrasp::control::HybridAutomaton automaton;
+    try {
+      automaton = ecgrasp::sim::AutomatonForPlan(scene, plans, k, params, automaton_options);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(args.Get("--plans") + ": plan " + std::to_string(k) + ": " +
+                                  e.what());
+    }
+    if (args.Has("--automaton")) {
+      const std::string path = PerPlanPath(args.Get("--automaton"), k, several);
+      ecgrasp::io::WriteAutomatonFile(automaton, path);
+      std::printf("wrote %s\n", path.c_str());
+    }
+    runs.push_back(ecgrasp::sim::SimulatePlan(scene, urdf, params, model, plans, k, automaton));
+    std::printf("%s\n", ecgrasp::sim::DescribeExecution(runs.back()).c_str());
+    std::fflush(stdout);
+  }
+  int successes = 0;
+  for (const auto& run : runs) successes += run.result.success ? 1 : 0;
+  std::printf("%d of %zu plans succeeded\n", successes, runs.size());
+  if (args.Has("--report")) {
+    ecgrasp::io::WriteTextFile(args.Get("--report"),
+                               ecgrasp::sim::FormatExecutionReport(scene.name, runs));
+    std::printf("wrote %s\n", args.Get("--report").c_str());
+  }
+  return 0;
+}
+
 int Run(int argc, const char* const* argv) {
   ecgrasp::cli::ArgParser args(
-      "ecgrasp-sim --scene SCENE.json [--grasp] [options]",
+      "ecgrasp-sim --scene SCENE.json [--plans PLANS.json [--plan K] | --grasp] [options]",
       "Builds the Bullet world of a scene (every primitive static, the target box dynamic) with\n"
       "the Barrett WAM + BarrettHand BH-262 from URDF on its fixed base at the scene's\n"
-      "robot_base pose, and simulates it. Without --grasp the arm holds --arm-q under joint PD\n"
-      "with gravity compensation for --duration seconds and the tool reports how far the\n"
-      "object moved (a statically stable scene should not move it). With --grasp it grasps the\n"
-      "object from above (palm along gravity, fingers across its shorter side), lifts it\n"
-      "10 cm and holds it 2 s, and reports lift, slip and the wrist F/T reading.",
-      "Exit status: 0 on success (with --grasp: the object was held), 1 if --grasp did not\n"
-      "hold the object or could not reach it, 2 on bad arguments or a bad input file.\n\n"
+      "robot_base pose, and simulates it.\n"
+      "With --plans it executes plans that ecgrasp-plan made from a depth image of this scene\n"
+      "(all of them, or --plan K): each plan becomes a hybrid automaton of hybrid\n"
+      "position/force controllers switched by contact (approach, positioning, sliding, caging,\n"
+      "the grasp, lift 15 cm, hold 2 s), run on the scene's true geometry in a fresh world.\n"
+      "One line per plan: its grasp kind, success (the object rose >= 10 cm, touched by >= 2\n"
+      "fingers, slipped < 1 cm in the hold, no arm link touched the scene) or the failure, the\n"
+      "mode it happened in and why.\n"
+      "With --grasp it grasps the object from above (palm along gravity, fingers across its\n"
+      "shorter side), lifts it 10 cm and holds it 2 s, and reports lift, slip and the F/T.\n"
+      "Otherwise the arm holds --arm-q under joint PD with gravity compensation for --duration\n"
+      "seconds and the tool reports how far the object moved (a stable scene should not move\n"
+      "it).",
+      "Exit status: 0 when it ran (with --plans even if plans failed; with --grasp only if the\n"
+      "object was held), 1 if --grasp did not hold the object or could not reach it, 2 on bad\n"
+      "arguments or a bad input file.\n\n"
       "Examples:\n"
+      "  ecgrasp-render --scene data/scenes/table_edge/scene.json --out /tmp/edge\n"
+      "  ecgrasp-plan /tmp/edge --out /tmp/edge/plans.json\n"
+      "  ecgrasp-sim --scene data/scenes/table_edge/scene.json --plans /tmp/edge/plans.json \\\n"
+      "      --report /tmp/edge/report.json\n"
       "  ecgrasp-sim --scene data/scenes/table_open/scene.json --duration 2\n"
       "  ecgrasp-sim --scene data/scenes/table_edge/scene.json --grasp --torque 2.0");
   args.AddOption("--scene", "FILE", "scene.json (required)");
@@ -75,8 +153,14 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--arm-q", "Q1,...,Q7",
                  "arm configuration [rad] held without --grasp (default 0,-1.5,0,2.9,0,0,0: "
                  "folded up, away from the table)");
+  args.AddOption("--plans", "FILE", "plans.json of ecgrasp-plan on a depth image of the scene");
+  args.AddOption("--plan", "K", "with --plans: execute only plan K (0-based; default all)");
+  args.AddOption("--report", "FILE", "with --plans: write every run's mode log as JSON");
+  args.AddOption("--automaton", "FILE",
+                 "with --plans: write each plan's hybrid automaton as JSON (FILE.K.json for "
+                 "plan K when several run)");
   args.AddFlag("--grasp", "grasp the object from above, lift 10 cm, hold 2 s");
-  args.AddOption("--torque", "NM", "finger torque limit for --grasp [N m] (default 2.0)");
+  args.AddOption("--torque", "NM", "finger torque limit of the grasp [N m] (default 2.0)");
   if (const auto code = args.ParseOrExitCode("ecgrasp-sim", argc, argv)) return *code;
 
   ecgrasp::sim::PhysicsParams params;
@@ -97,6 +181,13 @@ int Run(int argc, const char* const* argv) {
   const std::string urdf = args.Get("--urdf", DefaultUrdf());
 
   const ecgrasp::scene::Scene scene = ecgrasp::scene::ReadSceneFile(args.Get("--scene"));
+  if (args.Has("--plans")) {
+    if (args.Has("--grasp")) throw std::invalid_argument("--plans and --grasp exclude each other");
+    return RunPlans(args, scene, params, urdf);
+  }
+  for (const char* option : {"--plan", "--report", "--automaton"}) {
+    if (args.Has(option)) throw std::invalid_argument(std::string(option) + " needs --plans");
+  }
   const auto world = ecgrasp::sim::World::Create(scene, urdf, params);
   std::printf(
       "%s: %d static primitives, target box %.3f x %.3f x %.3f m %.3f kg; step %.4f s, "

@@ -1,4 +1,8 @@
 add_library(ecgrasp
+  control/build_automaton.cc
+  control/hand_geometry.cc
+  control/hybrid_automaton.cc
+  control/jump_condition.cc
   core/camera.cc
   core/contact_modes.cc
   core/obb.cc
@@ -19,6 +23,7 @@ add_library(ecgrasp
   scene/renderer.cc
   scene/scene.cc
   scene/scene_generator.cc
+  io/automaton_file.cc
   io/camera_file.cc
   io/graphviz.cc
   io/plan_file.cc
@@ -40,6 +45,8 @@ add_library(ecgrasp
   robot/urdf_parse.cc
   sim/arm_controller.cc
   sim/control_loop.cc
+  sim/execute_plan.cc
+  sim/run_plans.cc
   sim/hand_controller.cc
   sim/physics_params.cc
   sim/robot_builder.cc

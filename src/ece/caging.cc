@@ -23,9 +23,15 @@ std::vector<Ece> ExtractCaging(const Environment& env, const EceParams& params) 
   const Eigen::Matrix3d R = internal::Frame(box.rotation().col(a), up);
   const core::Obb obb(center, R,
                       Eigen::Vector3d(box.half_extents()[a], box.half_extents()[b], height));
-  // Palm down (hand z = −up), closing (hand y) across the shorter side; both yaws.
+  // Palm down (hand z = −up), closing (hand y) across the shorter side, both yaws; and across
+  // the longer side too when the open fingers can reach around it (the box pre-grasps of
+  // Eppner & Brock, IROS 2013, along each horizontal axis that fits the hand). A push of the
+  // caged object needs fingers in front of and behind it: along the longer side when it is
+  // pushed lengthwise.
   std::vector<Eigen::Quaterniond> rotations;
-  for (double yaw : {0.0, M_PI}) {
+  const bool longer_fits = 2.0 * box.half_extents()[a] <= params.max_caging_width_m;
+  for (double yaw : {0.0, M_PI, 0.5 * M_PI, -0.5 * M_PI}) {
+    if (std::abs(std::sin(yaw)) > 0.5 && !longer_fits) continue;
     Eigen::Matrix3d R_WH;
     const Eigen::Vector3d z = -up.normalized();
     const Eigen::Vector3d y = (Eigen::AngleAxisd(yaw, z) * R.col(1)).normalized();

@@ -1,5 +1,6 @@
 #include "ecgrasp/ece/ece.h"
 
+#include <stdexcept>
 #include <string>
 
 #include "ecgrasp/core/check.h"
@@ -18,11 +19,9 @@ EceKind EceKindFromString(std::string_view name) {
   for (size_t i = 0; i < kKindNames.size(); ++i) {
     if (kKindNames[i] == name) return static_cast<EceKind>(i);
   }
-  ECGRASP_THROW_UNLESS(false, "unknown ECE kind \""
-                                  << std::string(name)
-                                  << "\" (expected positioning, caging, sliding, surface_grasp, "
-                                     "wall_grasp or edge_grasp)");
-  return EceKind::kPositioning;
+  throw std::invalid_argument("unknown ECE kind \"" + std::string(name) +
+                              "\" (expected positioning, caging, sliding, surface_grasp, "
+                              "wall_grasp or edge_grasp)");
 }
 
 bool Ece::ContainsPose(const Eigen::Isometry3d& X_WH) const {

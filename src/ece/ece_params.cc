@@ -15,6 +15,9 @@ bool EceParams::IsValid(std::string* error) const {
   }
   if (!Positive(palm_half_size_m)) return Invalid(error, "palm_half_size_m must be > 0");
   if (!Positive(finger_reach_m)) return Invalid(error, "finger_reach_m must be > 0");
+  if (!(max_caging_width_m >= 0.0 && std::isfinite(max_caging_width_m))) {
+    return Invalid(error, "max_caging_width_m must be >= 0");
+  }
   if (!Positive(contact_force_N)) return Invalid(error, "contact_force_N must be > 0");
   if (!Positive(edge_torque_Nm)) return Invalid(error, "edge_torque_Nm must be > 0");
   for (double t : {sliding_tolerance_rad, grasp_tolerance_rad}) {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ecgrasp/core/camera.h"
+#include "ecgrasp/core/wrench.h"
 
 namespace ecgrasp::io::internal {
 
@@ -164,6 +165,20 @@ inline ordered_json QuaternionJson(const Eigen::Matrix3d& R) {
   Eigen::Quaterniond q(R);
   if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // One sign for the same rotation.
   return ordered_json::array({q.w(), q.x(), q.y(), q.z()});
+}
+
+inline ordered_json WrenchJson(const core::Wrench& w) {
+  ordered_json j;
+  j["force_N"] = Vector3Json(w.force_N);
+  j["torque_Nm"] = Vector3Json(w.torque_Nm);
+  return j;
+}
+
+inline core::Wrench WrenchFromJson(const Reader& r, const json& j, const std::string& path) {
+  core::Wrench w;
+  w.force_N = r.Vector<3>(r.Get(j, path, "force_N"), Reader::Join(path, "force_N"));
+  w.torque_Nm = r.Vector<3>(r.Get(j, path, "torque_Nm"), Reader::Join(path, "torque_Nm"));
+  return w;
 }
 
 inline ordered_json PoseJson(const Eigen::Isometry3d& X) {

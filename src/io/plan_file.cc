@@ -17,6 +17,8 @@ using internal::PoseJson;
 using internal::QuaternionJson;
 using internal::Reader;
 using internal::Vector3Json;
+using internal::WrenchFromJson;
+using internal::WrenchJson;
 
 constexpr const char* kFormat = "ecgrasp.plans";
 constexpr int kVersion = 1;
@@ -138,20 +140,6 @@ ordered_json OrientationsJson(const core::OrientationSet& set) {
   j["cell_count"] = set.cell_count();
   j["count"] = cells.size();
   j["ranges"] = std::move(ranges);
-  return j;
-}
-
-core::Wrench WrenchFromJson(const Reader& r, const json& j, const std::string& path) {
-  core::Wrench w;
-  w.force_N = r.Vector<3>(r.Get(j, path, "force_N"), Reader::Join(path, "force_N"));
-  w.torque_Nm = r.Vector<3>(r.Get(j, path, "torque_Nm"), Reader::Join(path, "torque_Nm"));
-  return w;
-}
-
-ordered_json WrenchJson(const core::Wrench& w) {
-  ordered_json j;
-  j["force_N"] = Vector3Json(w.force_N);
-  j["torque_Nm"] = Vector3Json(w.torque_Nm);
   return j;
 }
 

@@ -327,6 +327,7 @@ const std::vector<EceField>& EceFields() {
       {"so3_level", &E::so3_level},
       {"palm_half_size_m", &E::palm_half_size_m},
       {"finger_reach_m", &E::finger_reach_m},
+      {"max_caging_width_m", &E::max_caging_width_m},
       {"contact_force_N", &E::contact_force_N},
       {"edge_torque_Nm", &E::edge_torque_Nm},
       {"sliding_tolerance_rad", &E::sliding_tolerance_rad},

@@ -133,6 +133,9 @@ struct World::Impl {
   int hand_object_contacts = 0;
   int hand_environment_contacts = 0;
   int robot_environment_contacts = 0;
+  int arm_environment_contacts = 0;
+  std::string arm_environment_pair;
+  std::array<int, 3> finger_object_contacts{};
 
   ~Impl() {
     if (world != nullptr) {
@@ -198,6 +201,16 @@ struct World::Impl {
     }
   }
 
+  // "<URDF link> touches '<primitive>'" for contact point `point` of `manifold` whose robot
+  // collider is on `side`.
+  std::string ContactPair(const btCollisionObject* robot_object, const btCollisionObject* other,
+                          const btManifoldPoint& point, int side) const {
+    const std::vector<std::string>& links = child_links.at(robot_object);
+    const int child = side == 0 ? point.m_index0 : point.m_index1;
+    return (child >= 0 && child < static_cast<int>(links.size()) ? links[child] : links.front()) +
+           " touches '" + static_names.at(other) + "'";
+  }
+
   void ReadContacts() {
     const Eigen::Isometry3d X_WS = LinkPoseOf(kSensorLink);
     const Eigen::Vector3d p_WSo = X_WS.translation();
@@ -205,6 +218,8 @@ struct World::Impl {
     int with_object = 0;
     int with_environment = 0;
     int robot_with_environment = 0;
+    int arm_with_environment = 0;
+    std::array<int, 3> fingers_with_object{};
     const double dt = params.time_step_s;
     const int num_manifolds = dispatcher->getNumManifolds();
     for (int m = 0; m < num_manifolds; ++m) {
@@ -214,16 +229,16 @@ struct World::Impl {
         if (is_robot.count(bodies_ab[side]) == 0 || is_static.count(bodies_ab[1 - side]) == 0) {
           continue;
         }
+        const auto hand = hand_children.find(bodies_ab[side]);
         for (int c = 0; c < manifold->getNumContacts(); ++c) {
           const btManifoldPoint& point = manifold->getContactPoint(c);
           if (point.getDistance() > 1e-4) continue;
           if (robot_with_environment++ == 0) {
-            const std::vector<std::string>& links = child_links.at(bodies_ab[side]);
-            const int child = side == 0 ? point.m_index0 : point.m_index1;
-            robot_environment_pair =
-                (child >= 0 && child < static_cast<int>(links.size()) ? links[child]
-                                                                      : links.front()) +
-                " touches '" + static_names.at(bodies_ab[1 - side]) + "'";
+            robot_environment_pair = ContactPair(bodies_ab[side], bodies_ab[1 - side], point, side);
+          }
+          if (IsBelowSensor(hand, point, side)) continue;
+          if (arm_with_environment++ == 0) {
+            arm_environment_pair = ContactPair(bodies_ab[side], bodies_ab[1 - side], point, side);
           }
         }
       }
@@ -235,11 +250,7 @@ struct World::Impl {
         const bool other_is_object = other == object.get();
         for (int c = 0; c < manifold->getNumContacts(); ++c) {
           const btManifoldPoint& point = manifold->getContactPoint(c);
-          const int child = side == 0 ? point.m_index0 : point.m_index1;
-          const bool below_sensor = child >= 0 && child < static_cast<int>(hand->second.size())
-                                        ? hand->second[child]
-                                        : (hand->second.size() == 1 && hand->second[0]);
-          if (!below_sensor) continue;
+          if (!IsBelowSensor(hand, point, side)) continue;
           // Bullet's impulses act on body A (+) and B (-); the normal points from B to A.
           Eigen::Vector3d impulse_on_a =
               ToEigen(point.m_normalWorldOnB) * point.m_appliedImpulse +
@@ -253,6 +264,8 @@ struct World::Impl {
           if (point.getDistance() <= 1e-4) {
             if (other_is_object) {
               ++with_object;
+              const int finger = FingerOf(bodies_ab[side], point, side);
+              if (finger >= 0) ++fingers_with_object[finger];
             } else if (is_static.count(other) != 0) {
               ++with_environment;
             }
@@ -264,7 +277,34 @@ struct World::Impl {
     hand_object_contacts = with_object;
     hand_environment_contacts = with_environment;
     robot_environment_contacts = robot_with_environment;
+    arm_environment_contacts = arm_with_environment;
+    finger_object_contacts = fingers_with_object;
     if (robot_with_environment == 0) robot_environment_pair.clear();
+    if (arm_with_environment == 0) arm_environment_pair.clear();
+  }
+
+  // Whether the compound child of contact `point` (robot collider on `side`) is below the F/T
+  // sensor; `hand` is the collider's entry in hand_children, or end() for an arm-only collider.
+  bool IsBelowSensor(
+      std::unordered_map<const btCollisionObject*, std::vector<bool>>::const_iterator hand,
+      const btManifoldPoint& point, int side) const {
+    if (hand == hand_children.end()) return false;
+    const int child = side == 0 ? point.m_index0 : point.m_index1;
+    return child >= 0 && child < static_cast<int>(hand->second.size())
+               ? hand->second[child]
+               : (hand->second.size() == 1 && hand->second[0]);
+  }
+
+  // 0, 1, 2 for a compound child on finger F1, F2, F3 (URDF links bh_f<k>_*), else -1.
+  int FingerOf(const btCollisionObject* robot_object, const btManifoldPoint& point,
+               int side) const {
+    const std::vector<std::string>& links = child_links.at(robot_object);
+    const int child = side == 0 ? point.m_index0 : point.m_index1;
+    const std::string& link =
+        child >= 0 && child < static_cast<int>(links.size()) ? links[child] : links.front();
+    if (link.size() < 6 || link.compare(0, 4, "bh_f") != 0 || link[5] != '_') return -1;
+    const int finger = link[4] - '1';
+    return finger >= 0 && finger < 3 ? finger : -1;
   }
 
   Eigen::Isometry3d LinkPoseOf(const std::string& name) const {
@@ -689,6 +729,9 @@ int World::RobotEnvironmentContacts() const { return impl_->robot_environment_co
 const std::string& World::RobotEnvironmentContactPair() const {
   return impl_->robot_environment_pair;
 }
+int World::ArmEnvironmentContacts() const { return impl_->arm_environment_contacts; }
+const std::string& World::ArmEnvironmentContactPair() const { return impl_->arm_environment_pair; }
+std::array<int, 3> World::FingerObjectContacts() const { return impl_->finger_object_contacts; }
 
 Eigen::Isometry3d World::ObjectPose() const { return ToEigen(impl_->object->getWorldTransform()); }
 Eigen::Vector3d World::ObjectVelocity() const {

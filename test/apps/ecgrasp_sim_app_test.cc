@@ -6,7 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "app_runner.h"
+#include "ecgrasp/io/automaton_file.h"
+#include "ecgrasp/io/plan_file.h"
+#include "ecgrasp/io/text_file.h"
 #include "ecgrasp/scene/scene.h"
 #include "ecgrasp/sim/physics_params.h"
 
@@ -98,6 +103,75 @@ TEST(EcgraspSimAppTest, ParamsRoundTripAndBadInput) {
     const auto run = ecgrasp::test::RunApp("ecgrasp-sim", c.arguments);
     EXPECT_EQ(run.exit_code, 2) << c.arguments << "\n" << run.output;
     EXPECT_NE(run.output.find(c.message), std::string::npos) << c.arguments << "\n" << run.output;
+  }
+}
+
+// The user's path: render a scene, plan on its depth image, execute a plan in the scene.
+TEST(EcgraspSimAppTest, PlansFromEcgraspPlanExecuteWithAReportAndTheirAutomaton) {
+  const std::string dir = ::testing::TempDir() + "/sim_plans_table_edge";
+  const std::string scene = kScenes + "table_edge/scene.json";
+  ASSERT_EQ(ecgrasp::test::RunApp("ecgrasp-render", "--scene " + scene + " --out " + dir).exit_code,
+            0);
+  const std::string plans_path = dir + "/plans.json";
+  ASSERT_EQ(ecgrasp::test::RunApp("ecgrasp-plan", dir + " --out " + plans_path).exit_code, 0);
+  const ecgrasp::io::PlanFile plans = ecgrasp::io::ReadPlanFile(plans_path);
+  int surface = -1;
+  for (std::size_t k = 0; k < plans.plans.size() && surface < 0; ++k) {
+    if (plans.plans[k].grasp_kind == ecgrasp::ece::EceKind::kSurfaceGrasp) {
+      surface = static_cast<int>(k);
+    }
+  }
+  ASSERT_GE(surface, 0);
+  const std::string k = std::to_string(surface);
+  const auto run = ecgrasp::test::RunApp(
+      "ecgrasp-sim", "--scene " + scene + " --plans " + plans_path + " --plan " + k + " --report " +
+                         dir + "/report.json --automaton " + dir + "/a.json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("plan " + k + " [surface_grasp] success: object rose 0.1"),
+            std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("1 of 1 plans succeeded"), std::string::npos) << run.output;
+  const auto report = nlohmann::json::parse(ecgrasp::io::ReadTextFile(dir + "/report.json"));
+  ASSERT_EQ(report["plans"].size(), 1u);
+  EXPECT_EQ(report["plans"][0]["plan"], surface);
+  EXPECT_EQ(report["plans"][0]["outcome"], "success");
+  EXPECT_GE(report["plans"][0]["object_rise_m"].get<double>(), 0.10);
+  const ecgrasp::control::HybridAutomaton automaton =
+      ecgrasp::io::ReadAutomatonFile(dir + "/a.json");
+  EXPECT_EQ(automaton.plan_ece_ids, plans.plans[static_cast<std::size_t>(surface)].ece_ids);
+  ASSERT_EQ(report["plans"][0]["modes"].size(), automaton.modes.size());
+  for (std::size_t m = 0; m < automaton.modes.size(); ++m) {
+    EXPECT_EQ(report["plans"][0]["modes"][m]["mode"], automaton.modes[m].name);
+  }
+
+  // Bad input: exit 2, the file or option named.
+  ecgrasp::io::PlanFile other_frame = plans;
+  other_frame.gravity_source = "support plane under the object";
+  ecgrasp::io::WritePlanFile(other_frame, dir + "/other_frame.json");
+  ecgrasp::io::PlanFile none = plans;
+  none.plans.clear();
+  none.no_plan_reason = "no goal";
+  ecgrasp::io::WritePlanFile(none, dir + "/none.json");
+  struct Case {
+    std::string arguments;
+    std::string message;
+  };
+  const Case cases[] = {
+      {"--scene " + scene + " --plans /nonexistent/plans.json", "/nonexistent/plans.json"},
+      {"--scene " + scene + " --plans " + plans_path + " --plan 999", "--plan"},
+      {"--scene " + scene + " --plans " + plans_path + " --plan -1", "--plan"},
+      {"--scene " + scene + " --plans " + plans_path + " --grasp", "exclude each other"},
+      {"--scene " + scene + " --plan 0", "--plan needs --plans"},
+      {"--scene " + scene + " --report r.json", "--report needs --plans"},
+      {"--scene " + scene + " --plans " + dir + "/other_frame.json --plan 0",
+       "not in the scene's world frame"},
+      {"--scene " + scene + " --plans " + dir + "/none.json", "none.json: has no plans (no goal)"},
+      {"--scene " + scene + " --plans " + Write("bad_plans.json", "{}"), "bad_plans.json"},
+  };
+  for (const Case& c : cases) {
+    const auto bad = ecgrasp::test::RunApp("ecgrasp-sim", c.arguments);
+    EXPECT_EQ(bad.exit_code, 2) << c.arguments << "\n" << bad.output;
+    EXPECT_NE(bad.output.find(c.message), std::string::npos) << c.arguments << "\n" << bad.output;
   }
 }
 

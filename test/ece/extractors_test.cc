@@ -112,6 +112,40 @@ TEST(ExtractorsTest, InvalidParamsOrNoFeaturesThrow) {
   EXPECT_TRUE(bad.IsValid());
 }
 
+// The banana box (0.2 x 0.04 x 0.04 m) is caged palm down closing across its 4 cm side either
+// way round, and across its 20 cm side too while that fits max_caging_width_m (default 0.25).
+TEST(ExtractorsTest, CagingClosesAcrossTheLongerSideOnlyWhenItFitsTheHand) {
+  const Perceived& b = Banana();
+  const Eigen::Matrix3d R_WO = b.env.object_W.rotation();  // banana: x is its long axis
+  auto palm_down_closing_along = [](const Eigen::Vector3d& y) {
+    Eigen::Matrix3d R;
+    R.col(2) = -Eigen::Vector3d::UnitZ();
+    R.col(1) = y;
+    R.col(0) = R.col(1).cross(R.col(2));
+    return Eigen::Quaterniond(R);
+  };
+  auto caging = [&](double max_width) {
+    EceParams params;
+    params.max_caging_width_m = max_width;
+    const std::vector<Ece> eces = ExtractCaging(b.env, params);
+    EXPECT_EQ(eces.size(), 1u);
+    return eces.front();
+  };
+  for (const double sign : {1.0, -1.0}) {
+    const Eigen::Quaterniond across_short = palm_down_closing_along(sign * R_WO.col(1));
+    const Eigen::Quaterniond across_long = palm_down_closing_along(sign * R_WO.col(0));
+    EXPECT_TRUE(caging(0.25).orientations.ContainsRotation(across_short));
+    EXPECT_TRUE(caging(0.25).orientations.ContainsRotation(across_long));
+    EXPECT_TRUE(caging(0.15).orientations.ContainsRotation(across_short));
+    EXPECT_FALSE(caging(0.15).orientations.ContainsRotation(across_long));
+  }
+  EceParams bad;
+  bad.max_caging_width_m = -0.1;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_EQ(error, "max_caging_width_m must be >= 0");
+}
+
 // Without a camera pose, up is the normal of the largest segment under the box (within 30° of
 // its z axis, plane within 3 cm of its lowest point), not of the nearest: here a 200-px face
 // tilted 20° passes through the middle of the box's bottom (its lowest corner 1.7 cm away), the

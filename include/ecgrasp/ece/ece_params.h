@@ -14,6 +14,10 @@ struct EceParams {
   /// Half the palm's size [m] and the reach of an open finger from the palm [m].
   double palm_half_size_m = 0.04;
   double finger_reach_m = 0.17;
+  /// Caging closes across the object's longer side too when that side is at most this wide
+  /// [m]: the BH-262's open fingertips are 0.3 m apart, the fingers then close 2.5 cm outside
+  /// it.
+  double max_caging_width_m = 0.25;
   /// Nominal contact force between hand and environment [N] and the edge-grasp torque [N·m]
   /// from fingers still on the surface while the palm has passed the edge.
   double contact_force_N = 5.0;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -124,6 +125,13 @@ class World {
   int RobotEnvironmentContacts() const;
   /// The first of them as "<URDF link> touches '<primitive name>'", or "" when there is none.
   const std::string& RobotEnvironmentContactPair() const;
+  /// Contact points between an arm link (any robot link above the ft_sensor frame) and any
+  /// static primitive in the last step, and the first of them named as above.
+  int ArmEnvironmentContacts() const;
+  const std::string& ArmEnvironmentContactPair() const;
+  /// Contact points between each finger (URDF links bh_f1_*, bh_f2_*, bh_f3_*) and the target
+  /// object in the last step, in the order F1, F2, F3.
+  std::array<int, 3> FingerObjectContacts() const;
 
   // --- Target object ---
   Eigen::Isometry3d ObjectPose() const;             ///< X_WO

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ecgrasp/control/build_automaton.h"
+#include "ecgrasp/io/plan_file.h"
+#include "ecgrasp/scene/scene.h"
+#include "ecgrasp/sim/execute_plan.h"
+#include "ecgrasp/sim/physics_params.h"
+
+namespace ecgrasp::sim {
+
+/// One plan's run, for a report: which plan of the file, its ECE ids and final grasp kind.
+struct PlanExecution {
+  int plan_index = 0;
+  std::vector<int> ece_ids;
+  std::string grasp_kind;
+  ExecutionResult result;
+};
+
+/// The automaton of plan `plan_index` of `plans` (a plans.json planned on a depth image of
+/// `scene`, in the scene's world frame): the scene's object box, gravity from `physics`, the
+/// file's hand pose as the start.
+/// @throws std::invalid_argument if the index is out of range, the file's frame is not the
+///   scene's world (planned without a camera pose) or it has no hand pose.
+control::HybridAutomaton AutomatonForPlan(const scene::Scene& scene, const io::PlanFile& plans,
+                                          int plan_index, const PhysicsParams& physics,
+                                          const control::AutomatonOptions& options = {});
+
+/// Executes `automaton` (of plan `plan_index` of `plans`) in a fresh World of `scene` with the
+/// robot of `urdf_path` (`model` its arm chain, wam_base to bh_palm).
+/// @throws as World::Create and ExecutePlan.
+PlanExecution SimulatePlan(const scene::Scene& scene, const std::string& urdf_path,
+                           const PhysicsParams& physics, const robot::RobotModel& model,
+                           const io::PlanFile& plans, int plan_index,
+                           const control::HybridAutomaton& automaton,
+                           const ExecutionOptions& options = {});
+
+/// The runs as JSON ("format": "ecgrasp.execution", "version": 1; README.md, "File formats"):
+/// per plan its outcome, reason, failed mode, object rise, hold slip, finger contacts, the arm's
+/// first environment contact, simulated and wall time, and every mode entered (name, entry and
+/// exit time, the switch that ended it and what it measured, the filtered F/T wrench then, the
+/// palm and object positions); then the counts of outcomes per grasp kind.
+std::string FormatExecutionReport(const std::string& scene_name,
+                                  const std::vector<PlanExecution>& runs);
+
+/// One line: "plan 3 [edge_grasp] success: object rose 0.138 m, 19.2 s simulated in 1.1 s" or
+/// "plan 1 [surface_grasp] failure in 'positioning': <reason>".
+std::string DescribeExecution(const PlanExecution& run);
+
+}  // namespace ecgrasp::sim

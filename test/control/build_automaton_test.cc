@@ -1,0 +1,238 @@
+#include "ecgrasp/control/build_automaton.h"
+
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "ecgrasp/pipeline/plan_from_depth.h"
+#include "ecgrasp/scene/renderer.h"
+#include "ecgrasp/scene/scene.h"
+
+namespace ecgrasp::control {
+namespace {
+
+using Eigen::Vector3d;
+
+// The banana scene (the paper's Fig. 7) rendered and planned once for all tests.
+struct Banana {
+  scene::Scene scene;
+  pipeline::PlanResult plans;
+  core::Obb object_W;
+  Vector3d gravity_W{0.0, 0.0, -9.81};
+};
+
+const Banana& GetBanana() {
+  static const Banana* banana = [] {
+    auto* b = new Banana;
+    b->scene = scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/banana/scene.json");
+    const scene::RenderedFrame frame = scene::Render(b->scene);
+    pipeline::PlanInputs inputs;
+    inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
+    inputs.X_WC = b->scene.camera.X_WC;
+    b->object_W = core::Obb(b->scene.object.X_WO.translation(), b->scene.object.X_WO.linear(),
+                            0.5 * b->scene.object.extents_m);
+    inputs.object = b->object_W;
+    inputs.object_in_camera_frame = false;
+    b->plans = pipeline::PlanFromDepth(inputs);
+    return b;
+  }();
+  return *banana;
+}
+
+const ece::Ece& EceById(const std::vector<ece::Ece>& eces, int id) {
+  for (const ece::Ece& e : eces) {
+    if (e.id == id) return e;
+  }
+  throw std::out_of_range("no ECE " + std::to_string(id));
+}
+
+template <typename Condition>
+bool Has(const ControlSwitch& sw) {
+  for (const JumpCondition& c : sw.conditions) {
+    if (std::holds_alternative<Condition>(c)) return true;
+  }
+  return false;
+}
+
+// The switch that moves the run on (not to failure) from mode m.
+const ControlSwitch& Forward(const HybridAutomaton& a, int m) {
+  for (const int s : a.SwitchesFrom(m)) {
+    if (a.switches[static_cast<std::size_t>(s)].target != kFailed) {
+      return a.switches[static_cast<std::size_t>(s)];
+    }
+  }
+  throw std::logic_error("mode " + std::to_string(m) + " has no forward switch");
+}
+
+TEST(BuildAutomatonTest, BananaPlansBecomeChainsOfModesOnePerEceInOrder) {
+  const Banana& b = GetBanana();
+  const auto& plans = b.plans.planner.search.plans;
+  ASSERT_GE(plans.size(), 3u);
+  std::set<ece::EceKind> kinds;
+  for (const planning::Plan& plan : plans) {
+    SCOPED_TRACE("plan " + std::to_string(&plan - plans.data()));
+    kinds.insert(plan.grasp_kind);
+    const HybridAutomaton a =
+        BuildAutomaton(plan, b.plans.eces, b.object_W, b.gravity_W, b.plans.X_WH);
+    std::string error;
+    ASSERT_TRUE(a.IsValid(&error)) << error;
+    EXPECT_EQ(a.plan_ece_ids, plan.ece_ids);
+    EXPECT_EQ(a.grasp_kind, plan.grasp_kind);
+    ASSERT_GE(a.modes.size(), plan.ece_ids.size() + 3);
+    EXPECT_EQ(a.modes.front().kind, ModeKind::kApproach);
+    EXPECT_EQ(a.modes[a.modes.size() - 2].kind, ModeKind::kLift);
+    EXPECT_EQ(a.modes.back().kind, ModeKind::kHold);
+    // The modes' ECEs, consecutive repeats merged, are the plan's ECEs in order, and each mode
+    // is of its ECE's kind.
+    std::vector<int> ids;
+    for (const ControlMode& m : a.modes) {
+      if (!m.ece_id) continue;
+      EXPECT_EQ(m.kind, ModeKindOf(EceById(b.plans.eces, *m.ece_id).kind)) << m.name;
+      if (ids.empty() || ids.back() != *m.ece_id) ids.push_back(*m.ece_id);
+    }
+    EXPECT_EQ(ids, plan.ece_ids);
+    // A chain: mode m moves on to m + 1 (the hold to success), and every mode has exactly one
+    // timeout to failure that says why.
+    for (int m = 0; m < static_cast<int>(a.modes.size()); ++m) {
+      const ControlSwitch& forward = Forward(a, m);
+      const bool last = m + 1 == static_cast<int>(a.modes.size());
+      EXPECT_EQ(forward.target, last ? kSucceeded : m + 1) << a.modes[m].name;
+      int timeouts = 0;
+      for (const int s : a.SwitchesFrom(m)) {
+        const ControlSwitch& sw = a.switches[static_cast<std::size_t>(s)];
+        if (sw.target != kFailed) continue;
+        EXPECT_FALSE(sw.failure_reason.empty()) << sw.name;
+        timeouts += Has<Clock>(sw) ? 1 : 0;
+      }
+      EXPECT_EQ(timeouts, 1) << a.modes[m].name;
+      // Only the hold moves on with time alone.
+      if (!last) {
+        EXPECT_FALSE(Has<Clock>(forward)) << forward.name;
+      }
+    }
+  }
+  // The paper's Fig. 9: all three grasp kinds.
+  EXPECT_EQ(kinds, (std::set<ece::EceKind>{ece::EceKind::kSurfaceGrasp, ece::EceKind::kWallGrasp,
+                                           ece::EceKind::kEdgeGrasp}));
+}
+
+// Switch kinds per mode: the approach waits for the pre-shape, positioning and caging for the
+// palm pose, a contact reached from free space for the support pushing back up (the wrench
+// change predicted against gravity), the close for the fingers stalling, the lift for the
+// pose, the hold for the clock; free-space modes abort on an unexpected wrench.
+TEST(BuildAutomatonTest, SwitchesAreContactsPosesAndStallsAsThePaperHasThem) {
+  const Banana& b = GetBanana();
+  const Vector3d up = -b.gravity_W.normalized();
+  for (const planning::Plan& plan : b.plans.planner.search.plans) {
+    const HybridAutomaton a =
+        BuildAutomaton(plan, b.plans.eces, b.object_W, b.gravity_W, b.plans.X_WH);
+    int contacts = 0;
+    int sliding_with_force = 0;
+    for (int m = 0; m < static_cast<int>(a.modes.size()); ++m) {
+      const ControlMode& mode = a.modes[m];
+      const ControlSwitch& forward = Forward(a, m);
+      SCOPED_TRACE(mode.name);
+      const std::string phase = mode.name.find(": ") == std::string::npos
+                                    ? ""
+                                    : mode.name.substr(mode.name.find(": ") + 2);
+      switch (mode.kind) {
+        case ModeKind::kApproach:
+          EXPECT_TRUE(Has<FingersAt>(forward));
+          break;
+        case ModeKind::kPositioning:
+          EXPECT_TRUE(Has<PoseReached>(forward));
+          break;
+        case ModeKind::kLift:
+          EXPECT_TRUE(Has<PoseReached>(forward));
+          break;
+        case ModeKind::kHold:
+          EXPECT_TRUE(Has<Clock>(forward));
+          break;
+        default:
+          break;
+      }
+      if (phase == "contact") {
+        ASSERT_TRUE(Has<WrenchChange>(forward));
+        const auto& w = std::get<WrenchChange>(forward.conditions.front());
+        EXPECT_GT(w.predicted_change_W.force_N.normalized().dot(up), 0.9);
+        ++contacts;
+      }
+      if (phase == "close") {
+        EXPECT_TRUE(Has<FingersStalled>(forward));
+        EXPECT_EQ(mode.hand.action, HandCommand::Action::kClose);
+      }
+      if (mode.kind == ModeKind::kSliding && phase != "contact") {
+        // Force-controlled along the support normal, pressing down on it.
+        const PalmControl& p = mode.palm;
+        for (int k = 0; k < 3; ++k) {
+          if (!p.force_axes[static_cast<std::size_t>(k)]) continue;
+          const Vector3d axis_W = p.R_WT.col(k);
+          if (std::abs(axis_W.dot(up)) > 0.9 && (p.R_WT * p.wrench_T.force_N).dot(up) < -0.5) {
+            ++sliding_with_force;
+            break;
+          }
+        }
+      }
+      if (mode.kind == ModeKind::kPositioning || mode.kind == ModeKind::kCaging) {
+        bool guarded = false;
+        for (const int s : a.SwitchesFrom(m)) {
+          const ControlSwitch& sw = a.switches[static_cast<std::size_t>(s)];
+          guarded |= sw.target == kFailed && Has<WrenchMagnitude>(sw);
+        }
+        EXPECT_TRUE(guarded);
+      }
+    }
+    EXPECT_GE(contacts, 1);
+    EXPECT_GE(sliding_with_force, 1);
+  }
+}
+
+// Where the builder says a target lies in the intersection of consecutive ECEs, the ECEs'
+// own membership test (box and orientation set) agrees.
+TEST(BuildAutomatonTest, TargetsInTheIntersectionAreInBothEces) {
+  const Banana& b = GetBanana();
+  int checked = 0;
+  for (const planning::Plan& plan : b.plans.planner.search.plans) {
+    const HybridAutomaton a =
+        BuildAutomaton(plan, b.plans.eces, b.object_W, b.gravity_W, b.plans.X_WH);
+    for (const ControlMode& mode : a.modes) {
+      if (!mode.target_in_intersection || !*mode.target_in_intersection) continue;
+      const auto it = std::find(plan.ece_ids.begin(), plan.ece_ids.end(), *mode.ece_id);
+      ASSERT_NE(it, plan.ece_ids.end());
+      if (it + 1 == plan.ece_ids.end()) continue;
+      Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+      for (const Waypoint& w : mode.palm.waypoints) {
+        if (!w.relative_to_entry) target = w.X_WH;
+      }
+      EXPECT_TRUE(EceById(b.plans.eces, *it).ContainsPose(target)) << mode.name;
+      EXPECT_TRUE(EceById(b.plans.eces, *(it + 1)).ContainsPose(target)) << mode.name;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 3);
+}
+
+TEST(BuildAutomatonTest, BadInputIsRejected) {
+  const Banana& b = GetBanana();
+  const planning::Plan& plan = b.plans.planner.search.plans.front();
+  planning::Plan unknown = plan;
+  unknown.ece_ids.back() = 99999;
+  EXPECT_THROW(BuildAutomaton(unknown, b.plans.eces, b.object_W, b.gravity_W, b.plans.X_WH),
+               std::invalid_argument);
+  EXPECT_THROW(
+      BuildAutomaton(planning::Plan{}, b.plans.eces, b.object_W, b.gravity_W, b.plans.X_WH),
+      std::invalid_argument);
+  EXPECT_THROW(
+      BuildAutomaton(plan, b.plans.eces, b.object_W, Vector3d(0.0, 0.0, NAN), b.plans.X_WH),
+      std::invalid_argument);
+  AutomatonOptions options;
+  options.contact_speed_m_per_s = -1.0;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("contact_speed_m_per_s"), std::string::npos) << error;
+  EXPECT_THROW(BuildAutomaton(plan, b.plans.eces, b.object_W, b.gravity_W, b.plans.X_WH, options),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ecgrasp::control

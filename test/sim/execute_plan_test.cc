@@ -1,0 +1,140 @@
+// One plan end to end: the table_edge scene rendered, planned, its surface-grasp plan built
+// into a hybrid automaton and executed on the simulated WAM + BH-262.
+#include "ecgrasp/sim/execute_plan.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "ecgrasp/control/build_automaton.h"
+#include "ecgrasp/pipeline/plan_from_depth.h"
+#include "ecgrasp/scene/renderer.h"
+#include "ecgrasp/sim/run_plans.h"
+
+namespace ecgrasp::sim {
+namespace {
+
+const std::string kUrdf = std::string(ECGRASP_DATA_DIR) + "/urdf/wam7_bh262.urdf";
+
+struct Planned {
+  scene::Scene scene;
+  pipeline::PlanResult result;
+  core::Obb object_W;
+};
+
+const Planned& TableEdge() {
+  static const Planned* planned = [] {
+    auto* p = new Planned;
+    p->scene =
+        scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/table_edge/scene.json");
+    const scene::RenderedFrame frame = scene::Render(p->scene);
+    pipeline::PlanInputs inputs;
+    inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
+    inputs.X_WC = p->scene.camera.X_WC;
+    p->object_W = core::Obb(p->scene.object.X_WO.translation(), p->scene.object.X_WO.linear(),
+                            0.5 * p->scene.object.extents_m);
+    inputs.object = p->object_W;
+    inputs.object_in_camera_frame = false;
+    p->result = pipeline::PlanFromDepth(inputs);
+    return p;
+  }();
+  return *planned;
+}
+
+control::HybridAutomaton SurfaceGraspAutomaton() {
+  const Planned& p = TableEdge();
+  for (const planning::Plan& plan : p.result.planner.search.plans) {
+    if (plan.grasp_kind == ece::EceKind::kSurfaceGrasp) {
+      return control::BuildAutomaton(plan, p.result.eces, p.object_W, PhysicsParams().gravity_W,
+                                     p.result.X_WH);
+    }
+  }
+  throw std::runtime_error("table_edge has no surface-grasp plan");
+}
+
+TEST(ExecutePlanTest, SurfaceGraspPlanLiftsTheObjectSwitchingOnContactsAndPoses) {
+  const Planned& p = TableEdge();
+  const control::HybridAutomaton automaton = SurfaceGraspAutomaton();
+  const auto world = World::Create(p.scene, kUrdf, PhysicsParams());
+  const Eigen::Vector3d p_WO_start = world->ObjectPose().translation();
+  const ExecutionResult r = ExecutePlan(*world, robot::RobotModel::FromUrdfFile(kUrdf), automaton);
+  ASSERT_TRUE(r.success) << r.outcome << " in '" << r.failed_mode << "': " << r.reason;
+  EXPECT_EQ(r.outcome, "success");
+  // Judged from the world itself: the box's centre rose >= 10 cm, two fingers or more on it.
+  const double rise = world->ObjectPose().translation().z() - p_WO_start.z();
+  EXPECT_GE(rise, 0.10);
+  EXPECT_NEAR(r.object_rise_m, rise, 1e-3);  // measured at the last switch, a step earlier
+  const std::array<int, 3> fingers = world->FingerObjectContacts();
+  int touching = 0;
+  for (const int n : fingers) touching += n > 0 ? 1 : 0;
+  EXPECT_GE(touching, 2);
+  EXPECT_LT(r.slip_hold_m, 0.01);
+  EXPECT_FALSE(r.arm_touched_environment) << r.arm_contact;
+  // Every mode was entered once, in order, and left by its forward switch, not a timeout; the
+  // contact modes by a wrench change, the close by the fingers stalling.
+  ASSERT_EQ(r.modes.size(), automaton.modes.size());
+  for (std::size_t m = 0; m < r.modes.size(); ++m) {
+    SCOPED_TRACE(r.modes[m].name);
+    EXPECT_EQ(r.modes[m].name, automaton.modes[m].name);
+    EXPECT_EQ(r.modes[m].ended_by.find("timeout"), std::string::npos) << r.modes[m].ended_by;
+    EXPECT_LE(r.modes[m].entry_time_s, r.modes[m].exit_time_s);
+    const std::string& name = r.modes[m].name;
+    if (name.size() > 9 && name.substr(name.size() - 9) == ": contact") {
+      EXPECT_NE(r.modes[m].condition.find("force change"), std::string::npos)
+          << r.modes[m].condition;
+      EXPECT_GT(r.modes[m].hand_environment_contacts, 0);
+    }
+    if (automaton.modes[m].kind == control::ModeKind::kSurfaceGrasp &&
+        automaton.modes[m].hand.action == control::HandCommand::Action::kClose) {
+      EXPECT_GT(r.modes[m].hand_object_contacts, 0);
+    }
+  }
+  EXPECT_GT(r.simulated_s, 5.0);
+  EXPECT_NEAR(r.simulated_s, r.modes.back().exit_time_s, 0.01);
+
+  // The report holds the run; its numbers are the result's.
+  PlanExecution run;
+  run.grasp_kind = "surface_grasp";
+  run.result = r;
+  const nlohmann::json report = nlohmann::json::parse(FormatExecutionReport("table_edge", {run}));
+  EXPECT_EQ(report["format"], "ecgrasp.execution");
+  EXPECT_EQ(report["plans"][0]["outcome"], "success");
+  EXPECT_EQ(report["plans"][0]["modes"].size(), r.modes.size());
+  EXPECT_EQ(report["summary"]["surface_grasp"]["success"], 1);
+  EXPECT_EQ(DescribeExecution(run).find("plan 0 [surface_grasp] success: object rose"), 0u);
+}
+
+TEST(ExecutePlanTest, TargetOutOfReachIsUnreachableNamingTheMode) {
+  const Planned& p = TableEdge();
+  control::HybridAutomaton automaton = SurfaceGraspAutomaton();
+  // Everything 2 m further from the robot: no IK for the first mode that goes there.
+  const Eigen::Vector3d far(2.0, 0.0, 0.0);
+  automaton.X_WH_start.translation() += far;
+  for (control::ControlMode& mode : automaton.modes) {
+    for (control::Waypoint& w : mode.palm.waypoints) {
+      if (!w.relative_to_entry) w.X_WH.translation() += far;
+    }
+  }
+  const auto world = World::Create(p.scene, kUrdf, PhysicsParams());
+  const ExecutionResult r = ExecutePlan(*world, robot::RobotModel::FromUrdfFile(kUrdf), automaton);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.outcome, "unreachable");
+  EXPECT_FALSE(r.failed_mode.empty());
+  EXPECT_NE(r.reason.find("no inverse kinematics"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find(r.failed_mode), std::string::npos) << r.reason;
+}
+
+TEST(ExecutePlanTest, BadInputThrows) {
+  const Planned& p = TableEdge();
+  const auto world = World::Create(p.scene, kUrdf, PhysicsParams());
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(kUrdf);
+  EXPECT_THROW(ExecutePlan(*world, model, control::HybridAutomaton{}), std::invalid_argument);
+  ExecutionOptions options;
+  options.min_lift_m = -1.0;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("min_lift_m"), std::string::npos) << error;
+  EXPECT_THROW(ExecutePlan(*world, model, SurfaceGraspAutomaton(), options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ecgrasp::sim
