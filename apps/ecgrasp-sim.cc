@@ -13,6 +13,7 @@
 
 #include "cli.h"
 #include "ecgrasp/io/automaton_file.h"
+#include "ecgrasp/io/automaton_xml.h"
 #include "ecgrasp/io/plan_file.h"
 #include "ecgrasp/io/text_file.h"
 #include "ecgrasp/robot/robot_model.h"
@@ -88,27 +89,45 @@ int RunPlans(const ecgrasp::cli::ArgParser& args, const ecgrasp::scene::Scene& s
       args.GetDouble("--torque", automaton_options.grasp_torque_limit_Nm, 1e-3, 100.0);
   const ecgrasp::robot::RobotModel model = ecgrasp::robot::RobotModel::FromUrdfFile(urdf);
   const bool several = selected.size() > 1;
+  const bool check = !args.Has("--no-collision-check");
+  const std::vector<Eigen::Vector3d> points =
+      check ? ecgrasp::sim::MeasuredPoints(scene) : std::vector<Eigen::Vector3d>{};
   std::vector<ecgrasp::sim::PlanExecution> runs;
+  int rejected = 0;
   for (const int k : selected) {
-    ecgrasp::control::HybridAutomaton automaton;
+    ecgrasp::control::CheckedAutomaton checked;
     try {
-      automaton = ecgrasp::sim::AutomatonForPlan(scene, plans, k, params, automaton_options);
+      checked = ecgrasp::sim::AutomatonForPlan(scene, plans, k, params, automaton_options,
+                                               check ? &points : nullptr);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(args.Get("--plans") + ": plan " + std::to_string(k) + ": " +
                                   e.what());
     }
     if (args.Has("--automaton")) {
       const std::string path = PerPlanPath(args.Get("--automaton"), k, several);
-      ecgrasp::io::WriteAutomatonFile(automaton, path);
+      ecgrasp::io::WriteAutomatonFile(checked.automaton, path);
       std::printf("wrote %s\n", path.c_str());
     }
-    runs.push_back(ecgrasp::sim::SimulatePlan(scene, urdf, params, model, plans, k, automaton));
+    if (args.Has("--automaton-xml")) {
+      const std::string path = PerPlanPath(args.Get("--automaton-xml"), k, several);
+      ecgrasp::io::WriteAutomatonXmlFile(checked.automaton, path);
+      std::printf("wrote %s\n", path.c_str());
+    }
+    if (check && !checked.collision_free) {
+      ++rejected;
+      runs.push_back(ecgrasp::sim::RejectedByCollisionCheck(plans, k, checked.first_hit));
+    } else {
+      runs.push_back(
+          ecgrasp::sim::SimulatePlan(scene, urdf, params, model, plans, k, checked.automaton));
+    }
     std::printf("%s\n", ecgrasp::sim::DescribeExecution(runs.back()).c_str());
     std::fflush(stdout);
   }
   int successes = 0;
   for (const auto& run : runs) successes += run.result.success ? 1 : 0;
-  std::printf("%d of %zu plans succeeded\n", successes, runs.size());
+  std::printf("%d of %zu plans succeeded", successes, runs.size());
+  if (check) std::printf(", %d rejected by the collision check", rejected);
+  std::printf("\n");
   if (args.Has("--report")) {
     ecgrasp::io::WriteTextFile(args.Get("--report"),
                                ecgrasp::sim::FormatExecutionReport(scene.name, runs));
@@ -129,7 +148,9 @@ int Run(int argc, const char* const* argv) {
       "the grasp, lift 15 cm, hold 2 s), run on the scene's true geometry in a fresh world.\n"
       "One line per plan: its grasp kind, success (the object rose >= 10 cm, touched by >= 2\n"
       "fingers, slipped < 1 cm in the hold, no arm link touched the scene) or the failure, the\n"
-      "mode it happened in and why.\n"
+      "mode it happened in and why. Before running, the hand's free-space motions are checked\n"
+      "against the points the scene's camera measures: the first pre-grasp orientation that\n"
+      "misses them is used; a plan with none is reported as 'collision' (part and place).\n"
       "With --grasp it grasps the object from above (palm along gravity, fingers across its\n"
       "shorter side), lifts it 10 cm and holds it 2 s, and reports lift, slip and the F/T.\n"
       "Otherwise the arm holds --arm-q under joint PD with gravity compensation for --duration\n"
@@ -159,6 +180,12 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--automaton", "FILE",
                  "with --plans: write each plan's hybrid automaton as JSON (FILE.K.json for "
                  "plan K when several run)");
+  args.AddOption("--automaton-xml", "FILE",
+                 "with --plans: write each plan's hybrid automaton as XML of the hybrid "
+                 "automaton library (tu-rbo/hybrid-automaton-library; FILE.K.xml as above)");
+  args.AddFlag("--no-collision-check",
+               "with --plans: run plans whose free-space motions hit a measured point (by "
+               "default they are reported and not run)");
   args.AddFlag("--grasp", "grasp the object from above, lift 10 cm, hold 2 s");
   args.AddOption("--torque", "NM", "finger torque limit of the grasp [N m] (default 2.0)");
   if (const auto code = args.ParseOrExitCode("ecgrasp-sim", argc, argv)) return *code;
@@ -185,7 +212,8 @@ int Run(int argc, const char* const* argv) {
     if (args.Has("--grasp")) throw std::invalid_argument("--plans and --grasp exclude each other");
     return RunPlans(args, scene, params, urdf);
   }
-  for (const char* option : {"--plan", "--report", "--automaton"}) {
+  for (const char* option :
+       {"--plan", "--report", "--automaton", "--automaton-xml", "--no-collision-check"}) {
     if (args.Has(option)) throw std::invalid_argument(std::string(option) + " needs --plans");
   }
   const auto world = ecgrasp::sim::World::Create(scene, urdf, params);

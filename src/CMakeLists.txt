@@ -3,6 +3,7 @@ add_library(ecgrasp
   control/hand_geometry.cc
   control/hybrid_automaton.cc
   control/jump_condition.cc
+  control/motion_check.cc
   core/camera.cc
   core/contact_modes.cc
   core/obb.cc
@@ -24,6 +25,7 @@ add_library(ecgrasp
   scene/scene.cc
   scene/scene_generator.cc
   io/automaton_file.cc
+  io/automaton_xml.cc
   io/camera_file.cc
   io/graphviz.cc
   io/plan_file.cc
@@ -69,7 +71,7 @@ target_link_libraries(ecgrasp
   PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS} PNG::PNG ${PCL_LIBRARIES})
 target_include_directories(ecgrasp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # URDF parsing stays out of the public headers (robot/robot_model.h).
-target_link_libraries(ecgrasp PRIVATE urdfdom::urdfdom_model)
+target_link_libraries(ecgrasp PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2)
 # Bullet (double precision build, Debian's bullet-float64) stays behind sim::World's pimpl.
 target_link_libraries(ecgrasp PRIVATE PkgConfig::BulletFloat64)
 # Private headers of the library (src/<module>/*.h) are included as "<module>/<name>.h".

@@ -30,6 +30,8 @@ bool HandParams::IsValid(std::string* error) const {
   positive(hold_torque_Nm, "hold_torque_Nm");
   positive(stall_velocity_rad_per_s, "stall_velocity_rad_per_s");
   positive(stall_time_s, "stall_time_s");
+  positive(worm_hold_torque_Nm, "worm_hold_torque_Nm");
+  positive(backdrive_slack_rad, "backdrive_slack_rad");
   if (error != nullptr) *error = message;
   return message.empty();
 }
@@ -55,6 +57,7 @@ void HandController::Close(double torque_limit_Nm) {
   if (!closing_) {
     phase_.fill(FingerPhase::kCoupled);
     stall_time_s_.fill(0.0);
+    furthest_proximal_rad_.fill(-1e9);
   }
   closing_ = true;
 }
@@ -84,6 +87,12 @@ void HandController::Update(World& world) {
   servo(HandJoint::kSpread2, spread_rad_, params_.open_velocity_rad_per_s, params_.hold_torque_Nm);
   for (int f = 0; f < 3; ++f) {
     const int p = static_cast<int>(kProximal[f]);
+    if (phase_[f] != FingerPhase::kOpen) {
+      furthest_proximal_rad_[f] = std::max(furthest_proximal_rad_[f], q[p]);
+    }
+    // The worm drive: a closing finger pushed open is driven back, hard.
+    const bool pushed_back = phase_[f] != FingerPhase::kOpen &&
+                             q[p] < furthest_proximal_rad_[f] - params_.backdrive_slack_rad;
     switch (phase_[f]) {
       case FingerPhase::kOpen:
         servo(kProximal[f], open_proximal_rad_, params_.open_velocity_rad_per_s,
@@ -92,7 +101,12 @@ void HandController::Update(World& world) {
               params_.open_velocity_rad_per_s, params_.hold_torque_Nm);
         break;
       case FingerPhase::kCoupled: {
-        world.SetHandMotor(kProximal[f], params_.close_velocity_rad_per_s, torque_limit_Nm_);
+        if (pushed_back) {
+          servo(kProximal[f], furthest_proximal_rad_[f], params_.close_velocity_rad_per_s,
+                params_.worm_hold_torque_Nm);
+        } else {
+          world.SetHandMotor(kProximal[f], params_.close_velocity_rad_per_s, torque_limit_Nm_);
+        }
         servo(kDistal[f], kDistalRatio * q[p], params_.close_velocity_rad_per_s,
               std::max(torque_limit_Nm_, params_.hold_torque_Nm));
         const bool at_limit = q[p] >= upper[p] - 1e-3;
@@ -106,7 +120,12 @@ void HandController::Update(World& world) {
       case FingerPhase::kBrokenAway:
         // The proximal link keeps pressing where it stopped (the real hand's worm drive holds
         // it); the distal link takes the motor's motion.
-        world.SetHandMotor(kProximal[f], params_.close_velocity_rad_per_s, torque_limit_Nm_);
+        if (pushed_back) {
+          servo(kProximal[f], furthest_proximal_rad_[f], params_.close_velocity_rad_per_s,
+                params_.worm_hold_torque_Nm);
+        } else {
+          world.SetHandMotor(kProximal[f], params_.close_velocity_rad_per_s, torque_limit_Nm_);
+        }
         world.SetHandMotor(kDistal[f], params_.close_velocity_rad_per_s, torque_limit_Nm_);
         break;
     }

@@ -1,10 +1,12 @@
 #include "ecgrasp/sim/run_plans.h"
 
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <memory>
 
 #include "ecgrasp/core/check.h"
+#include "ecgrasp/scene/renderer.h"
 #include "io/json_reader.h"
 
 namespace ecgrasp::sim {
@@ -32,9 +34,25 @@ ordered_json ModeJson(const ModeRecord& m) {
 
 }  // namespace
 
-control::HybridAutomaton AutomatonForPlan(const scene::Scene& scene, const io::PlanFile& plans,
-                                          int plan_index, const PhysicsParams& physics,
-                                          const control::AutomatonOptions& options) {
+std::vector<Eigen::Vector3d> MeasuredPoints(const scene::Scene& scene) {
+  const scene::RenderedFrame frame = scene::Render(scene);
+  const core::CameraIntrinsics& k = frame.intrinsics;
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(frame.depth.size());
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const std::uint16_t d = frame.depth[static_cast<std::size_t>(v) * k.width + u];
+      if (d == 0) continue;
+      points.push_back(frame.X_WC * (d * k.depth_scale * k.Ray(u, v)));
+    }
+  }
+  return points;
+}
+
+control::CheckedAutomaton AutomatonForPlan(const scene::Scene& scene, const io::PlanFile& plans,
+                                           int plan_index, const PhysicsParams& physics,
+                                           const control::AutomatonOptions& options,
+                                           const std::vector<Eigen::Vector3d>* points_W) {
   ECGRASP_THROW_UNLESS(
       plan_index >= 0 && plan_index < static_cast<int>(plans.plans.size()),
       "plan " << plan_index << " does not exist (the file has " << plans.plans.size() << " plans)");
@@ -45,8 +63,16 @@ control::HybridAutomaton AutomatonForPlan(const scene::Scene& scene, const io::P
   ECGRASP_THROW_UNLESS(plans.hand_pose.has_value(), "the plan file has no hand_pose");
   const core::Obb object_W(scene.object.X_WO.translation(), scene.object.X_WO.linear(),
                            0.5 * scene.object.extents_m);
-  return control::BuildAutomaton(plans.plans[static_cast<std::size_t>(plan_index)], plans.eces,
-                                 object_W, physics.gravity_W, *plans.hand_pose, options);
+  const planning::Plan& plan = plans.plans[static_cast<std::size_t>(plan_index)];
+  if (points_W != nullptr) {
+    return control::BuildCollisionFreeAutomaton(plan, plans.eces, object_W, physics.gravity_W,
+                                                *plans.hand_pose, *points_W, options);
+  }
+  control::CheckedAutomaton result;
+  result.automaton = control::BuildAutomaton(plan, plans.eces, object_W, physics.gravity_W,
+                                             *plans.hand_pose, options);
+  result.orientation = options.grasp_orientation;
+  return result;
 }
 
 PlanExecution SimulatePlan(const scene::Scene& scene, const std::string& urdf_path,
@@ -64,6 +90,25 @@ PlanExecution SimulatePlan(const scene::Scene& scene, const std::string& urdf_pa
   run.grasp_kind = ece::ToString(plan.grasp_kind);
   const std::unique_ptr<World> world = World::Create(scene, urdf_path, physics);
   run.result = ExecutePlan(*world, model, automaton, options);
+  return run;
+}
+
+PlanExecution RejectedByCollisionCheck(const io::PlanFile& plans, int plan_index,
+                                       const control::MotionHit& hit) {
+  const planning::Plan& plan = plans.plans.at(static_cast<std::size_t>(plan_index));
+  PlanExecution run;
+  run.plan_index = plan_index;
+  run.ece_ids = plan.ece_ids;
+  run.grasp_kind = ece::ToString(plan.grasp_kind);
+  run.result.outcome = "collision";
+  run.result.failed_mode = hit.mode;
+  char where[160];
+  std::snprintf(where, sizeof(where),
+                "%s would touch a measured point at (%.3f, %.3f, %.3f) m, the hand at (%.3f, "
+                "%.3f, %.3f) m, in every pre-grasp orientation; not run",
+                hit.part.c_str(), hit.p_W.x(), hit.p_W.y(), hit.p_W.z(), hit.p_WH.x(), hit.p_WH.y(),
+                hit.p_WH.z());
+  run.result.reason = where;
   return run;
 }
 
@@ -102,7 +147,7 @@ std::string FormatExecutionReport(const std::string& scene_name,
   ordered_json summary = ordered_json::object();
   for (const auto& [kind, by_outcome] : counts) {
     ordered_json k;
-    for (const char* outcome : {"success", "failure", "unreachable"}) {
+    for (const char* outcome : {"success", "failure", "unreachable", "collision"}) {
       const auto it = by_outcome.find(outcome);
       k[outcome] = it == by_outcome.end() ? 0 : it->second;
     }

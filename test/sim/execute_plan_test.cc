@@ -103,6 +103,57 @@ TEST(ExecutePlanTest, SurfaceGraspPlanLiftsTheObjectSwitchingOnContactsAndPoses)
   EXPECT_EQ(DescribeExecution(run).find("plan 0 [surface_grasp] success: object rose"), 0u);
 }
 
+// banana: fingers closing across the banana's 4 cm side reach 16 cm out, into the amplifier
+// 3.5 cm beside it. The collision check finds that on the measured points (the hit is on the
+// amplifier's true box) and picks an orientation whose motions are free, and that plan lifts
+// the banana.
+TEST(ExecutePlanTest, CollisionCheckAvoidsTheAmplifierInBanana) {
+  scene::Scene s =
+      scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/banana/scene.json");
+  const scene::RenderedFrame frame = scene::Render(s);
+  pipeline::PlanInputs inputs;
+  inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
+  inputs.X_WC = s.camera.X_WC;
+  inputs.object =
+      core::Obb(s.object.X_WO.translation(), s.object.X_WO.linear(), 0.5 * s.object.extents_m);
+  inputs.object_in_camera_frame = false;
+  const pipeline::PlanResult result = pipeline::PlanFromDepth(inputs);
+  io::PlanFile file;
+  file.gravity_source = result.environment.gravity_source;
+  file.hand_pose = result.X_WH;
+  file.eces = result.eces;
+  file.plans = result.planner.search.plans;
+  int surface = -1;
+  for (std::size_t k = 0; k < file.plans.size() && surface < 0; ++k) {
+    if (file.plans[k].grasp_kind == ece::EceKind::kSurfaceGrasp) surface = static_cast<int>(k);
+  }
+  ASSERT_GE(surface, 0);
+  const std::vector<Eigen::Vector3d> points = MeasuredPoints(s);
+  EXPECT_GT(points.size(), 50000u);
+  const PhysicsParams physics;
+  const control::CheckedAutomaton unchecked = AutomatonForPlan(s, file, surface, physics);
+  const control::MotionHit hit = control::CheckFreeSpaceMotions(
+      unchecked.automaton, control::HandGeometry{}, points, inputs.object);
+  ASSERT_TRUE(hit.hit);
+  const scene::Primitive* amplifier = nullptr;
+  for (const scene::Primitive& p : s.primitives) {
+    if (p.name == "amplifier") amplifier = &p;
+  }
+  ASSERT_NE(amplifier, nullptr);
+  const core::Obb amplifier_box(amplifier->X_WP.translation(), amplifier->X_WP.linear(),
+                                0.5 * amplifier->extents_m);
+  EXPECT_TRUE(amplifier_box.Contains(hit.p_W, 0.01)) << hit.p_W.transpose();
+
+  const control::CheckedAutomaton checked =
+      AutomatonForPlan(s, file, surface, physics, {}, &points);
+  ASSERT_TRUE(checked.collision_free);
+  EXPECT_GT(checked.orientation, 0);
+  const PlanExecution run = SimulatePlan(s, kUrdf, physics, robot::RobotModel::FromUrdfFile(kUrdf),
+                                         file, surface, checked.automaton);
+  EXPECT_TRUE(run.result.success) << run.result.failed_mode << ": " << run.result.reason << "\n"
+                                  << FormatExecutionReport("banana", {run});
+}
+
 TEST(ExecutePlanTest, TargetOutOfReachIsUnreachableNamingTheMode) {
   const Planned& p = TableEdge();
   control::HybridAutomaton automaton = SurfaceGraspAutomaton();

@@ -104,6 +104,14 @@ TEST(HandControllerTest, RejectsBadInput) {
   HandParams params;
   params.stall_time_s = 0.0;
   EXPECT_THROW(HandController{params}, std::invalid_argument);
+  for (double HandParams::*field :
+       {&HandParams::worm_hold_torque_Nm, &HandParams::backdrive_slack_rad}) {
+    HandParams bad;
+    bad.*field = -1.0;
+    std::string error;
+    EXPECT_FALSE(bad.IsValid(&error));
+    EXPECT_THROW(HandController{bad}, std::invalid_argument);
+  }
   HandController hand;
   EXPECT_THROW(hand.Close(0.0), std::invalid_argument);
   EXPECT_THROW(hand.Close(std::nan("")), std::invalid_argument);

@@ -18,6 +18,11 @@ struct HandParams {
   /// obstacle: its clutch breaks away (BarrettHand TorqueSwitch) [rad/s], [s].
   double stall_velocity_rad_per_s = 0.05;
   double stall_time_s = 0.03;
+  /// The fingers' worm drives do not backdrive: a closing proximal link pushed back more than
+  /// backdrive_slack_rad from the furthest it closed is driven back there with up to this
+  /// torque [N m] (a real BH-262 finger holds until its gears break).
+  double worm_hold_torque_Nm = 10.0;
+  double backdrive_slack_rad = 0.005;
 
   bool IsValid(std::string* error = nullptr) const;
 };
@@ -29,6 +34,8 @@ struct HandParams {
 ///   torque limit while its distal joint follows at 1/3 of the proximal angle (the coupled
 ///   phase); when the proximal stalls (contact), it holds where it is and the distal closes
 ///   alone until it stalls too (breakaway); both then keep squeezing with the torque limit.
+///   While closing, a proximal link never gives way more than backdrive_slack_rad (the worm
+///   drive): an object pushed against one finger by the other two stays put.
 /// Call Update() once before every World::Step().
 class HandController {
  public:
@@ -62,6 +69,7 @@ class HandController {
   double torque_limit_Nm_ = 1.0;
   std::array<FingerPhase, 3> phase_{FingerPhase::kOpen, FingerPhase::kOpen, FingerPhase::kOpen};
   std::array<double, 3> stall_time_s_{};
+  std::array<double, 3> furthest_proximal_rad_{};  // while closing: the worm drive's ratchet
 };
 
 }  // namespace ecgrasp::sim

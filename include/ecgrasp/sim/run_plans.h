@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "ecgrasp/control/build_automaton.h"
+#include "ecgrasp/control/motion_check.h"
 #include "ecgrasp/io/plan_file.h"
 #include "ecgrasp/scene/scene.h"
 #include "ecgrasp/sim/execute_plan.h"
@@ -19,14 +20,21 @@ struct PlanExecution {
   ExecutionResult result;
 };
 
+/// The points a depth camera at the scene's camera measures, in W: the renderer's frame with
+/// its sensor model (what ecgrasp-render writes and ecgrasp-plan reads), deprojected.
+std::vector<Eigen::Vector3d> MeasuredPoints(const scene::Scene& scene);
+
 /// The automaton of plan `plan_index` of `plans` (a plans.json planned on a depth image of
 /// `scene`, in the scene's world frame): the scene's object box, gravity from `physics`, the
-/// file's hand pose as the start.
+/// file's hand pose as the start. With `points_W` (MeasuredPoints) the first pre-grasp
+/// orientation whose free-space motions miss them (control::BuildCollisionFreeAutomaton);
+/// without, options.grasp_orientation's (collision_free then false, first_hit empty).
 /// @throws std::invalid_argument if the index is out of range, the file's frame is not the
 ///   scene's world (planned without a camera pose) or it has no hand pose.
-control::HybridAutomaton AutomatonForPlan(const scene::Scene& scene, const io::PlanFile& plans,
-                                          int plan_index, const PhysicsParams& physics,
-                                          const control::AutomatonOptions& options = {});
+control::CheckedAutomaton AutomatonForPlan(const scene::Scene& scene, const io::PlanFile& plans,
+                                           int plan_index, const PhysicsParams& physics,
+                                           const control::AutomatonOptions& options = {},
+                                           const std::vector<Eigen::Vector3d>* points_W = nullptr);
 
 /// Executes `automaton` (of plan `plan_index` of `plans`) in a fresh World of `scene` with the
 /// robot of `urdf_path` (`model` its arm chain, wam_base to bh_palm).
@@ -36,6 +44,11 @@ PlanExecution SimulatePlan(const scene::Scene& scene, const std::string& urdf_pa
                            const io::PlanFile& plans, int plan_index,
                            const control::HybridAutomaton& automaton,
                            const ExecutionOptions& options = {});
+
+/// A plan not run: every pre-grasp orientation's free-space motion hits a measured point
+/// (outcome "collision", the reason naming the hand part, the mode and the place).
+PlanExecution RejectedByCollisionCheck(const io::PlanFile& plans, int plan_index,
+                                       const control::MotionHit& hit);
 
 /// The runs as JSON ("format": "ecgrasp.execution", "version": 1; README.md, "File formats"):
 /// per plan its outcome, reason, failed mode, object rise, hold slip, finger contacts, the arm's
