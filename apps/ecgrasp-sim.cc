@@ -80,7 +80,7 @@ int RunPlans(const ecgrasp::cli::ArgParser& args, const ecgrasp::scene::Scene& s
   const int count = static_cast<int>(plans.plans.size());
   std::vector<int> selected;
   if (args.Has("--plan")) {
-    selected.push_back(args.GetInt("--plan", 0, 0, count - 1));
+    selected.push_back(args.GetInt("--plan", 1, 1, count) - 1);  // numbered from 1
   } else {
     for (int k = 0; k < count; ++k) selected.push_back(k);
   }
@@ -100,16 +100,16 @@ int RunPlans(const ecgrasp::cli::ArgParser& args, const ecgrasp::scene::Scene& s
       checked = ecgrasp::sim::AutomatonForPlan(scene, plans, k, params, automaton_options,
                                                check ? &points : nullptr);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(args.Get("--plans") + ": plan " + std::to_string(k) + ": " +
+      throw std::invalid_argument(args.Get("--plans") + ": plan " + std::to_string(k + 1) + ": " +
                                   e.what());
     }
     if (args.Has("--automaton")) {
-      const std::string path = PerPlanPath(args.Get("--automaton"), k, several);
+      const std::string path = PerPlanPath(args.Get("--automaton"), k + 1, several);
       ecgrasp::io::WriteAutomatonFile(checked.automaton, path);
       std::printf("wrote %s\n", path.c_str());
     }
     if (args.Has("--automaton-xml")) {
-      const std::string path = PerPlanPath(args.Get("--automaton-xml"), k, several);
+      const std::string path = PerPlanPath(args.Get("--automaton-xml"), k + 1, several);
       ecgrasp::io::WriteAutomatonXmlFile(checked.automaton, path);
       std::printf("wrote %s\n", path.c_str());
     }
@@ -175,7 +175,9 @@ int Run(int argc, const char* const* argv) {
                  "arm configuration [rad] held without --grasp (default 0,-1.5,0,2.9,0,0,0: "
                  "folded up, away from the table)");
   args.AddOption("--plans", "FILE", "plans.json of ecgrasp-plan on a depth image of the scene");
-  args.AddOption("--plan", "K", "with --plans: execute only plan K (0-based; default all)");
+  args.AddOption("--plan", "K",
+                 "with --plans: execute only plan K (numbered from 1 as ecgrasp-plan prints them; "
+                 "default all)");
   args.AddOption("--report", "FILE", "with --plans: write every run's mode log as JSON");
   args.AddOption("--automaton", "FILE",
                  "with --plans: write each plan's hybrid automaton as JSON (FILE.K.json for "

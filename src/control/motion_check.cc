@@ -37,9 +37,14 @@ struct HandShape {
       const std::array<Eigen::Vector2d, 3> planar = {knuckle, distal, tip};
       for (int k = 0; k < 3; ++k) {
         fingers[f][k] = Vector3d(x[f], side[f] * planar[k].x(), planar[k].y());
+        radius = std::max(radius, fingers[f][k].norm() + hand.finger_half_width_m);
       }
     }
+    radius =
+        std::max(radius, Vector3d(hand.palm_half_x_m, hand.palm_half_y_m, kPalmDepth_m).norm());
   }
+
+  double radius = 0.0;  // of a sphere about H's origin that holds the whole hand
 };
 
 // The part of the hand (at X_WH) that contains p_W, or nullptr.
@@ -113,7 +118,10 @@ MotionHit CheckFreeSpaceMotions(const HybridAutomaton& a, const HandGeometry& ha
           X_t.linear() = q_from.slerp(t, q_to).toRotationMatrix();
           X_t.translation() = (1.0 - t) * X_from.translation() + t * X.translation();
           const Isometry3d X_HW = X_t.inverse();
+          const Vector3d o = X_t.translation();
+          const double r2 = shape.radius * shape.radius;
           for (const Vector3d& p : near) {
+            if ((p - o).squaredNorm() > r2) continue;  // cheap: most points are far
             if (const char* part = PartAt(shape, hand, X_HW, p)) {
               result.hit = true;
               result.mode = mode.name;

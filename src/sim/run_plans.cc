@@ -124,7 +124,7 @@ std::string FormatExecutionReport(const std::string& scene_name,
   for (const PlanExecution& run : runs) {
     const ExecutionResult& r = run.result;
     ordered_json p;
-    p["plan"] = run.plan_index;
+    p["plan"] = run.plan_index + 1;  // as ecgrasp-plan numbers them
     p["ece_ids"] = run.ece_ids;
     p["grasp_kind"] = run.grasp_kind;
     p["outcome"] = r.outcome;
@@ -161,7 +161,7 @@ std::string DescribeExecution(const PlanExecution& run) {
   const ExecutionResult& r = run.result;
   char timing[96];
   std::snprintf(timing, sizeof(timing), "%.1f s simulated in %.1f s", r.simulated_s, r.wall_s);
-  std::string line = "plan " + std::to_string(run.plan_index) + " [" + run.grasp_kind + "] ";
+  std::string line = "plan " + std::to_string(run.plan_index + 1) + " [" + run.grasp_kind + "] ";
   if (r.success) {
     char rise[64];
     std::snprintf(rise, sizeof(rise), "success: object rose %.3f m, ", r.object_rise_m);

@@ -122,7 +122,7 @@ TEST(EcgraspSimAppTest, PlansFromEcgraspPlanExecuteWithAReportAndTheirAutomaton)
     }
   }
   ASSERT_GE(surface, 0);
-  const std::string k = std::to_string(surface);
+  const std::string k = std::to_string(surface + 1);  // numbered from 1
   const auto run = ecgrasp::test::RunApp(
       "ecgrasp-sim", "--scene " + scene + " --plans " + plans_path + " --plan " + k + " --report " +
                          dir + "/report.json --automaton " + dir + "/a.json");
@@ -133,7 +133,7 @@ TEST(EcgraspSimAppTest, PlansFromEcgraspPlanExecuteWithAReportAndTheirAutomaton)
   EXPECT_NE(run.output.find("1 of 1 plans succeeded"), std::string::npos) << run.output;
   const auto report = nlohmann::json::parse(ecgrasp::io::ReadTextFile(dir + "/report.json"));
   ASSERT_EQ(report["plans"].size(), 1u);
-  EXPECT_EQ(report["plans"][0]["plan"], surface);
+  EXPECT_EQ(report["plans"][0]["plan"], surface + 1);
   EXPECT_EQ(report["plans"][0]["outcome"], "success");
   EXPECT_GE(report["plans"][0]["object_rise_m"].get<double>(), 0.10);
   const ecgrasp::control::HybridAutomaton automaton =
@@ -159,11 +159,11 @@ TEST(EcgraspSimAppTest, PlansFromEcgraspPlanExecuteWithAReportAndTheirAutomaton)
   const Case cases[] = {
       {"--scene " + scene + " --plans /nonexistent/plans.json", "/nonexistent/plans.json"},
       {"--scene " + scene + " --plans " + plans_path + " --plan 999", "--plan"},
-      {"--scene " + scene + " --plans " + plans_path + " --plan -1", "--plan"},
+      {"--scene " + scene + " --plans " + plans_path + " --plan 0", "--plan"},
       {"--scene " + scene + " --plans " + plans_path + " --grasp", "exclude each other"},
-      {"--scene " + scene + " --plan 0", "--plan needs --plans"},
+      {"--scene " + scene + " --plan 1", "--plan needs --plans"},
       {"--scene " + scene + " --report r.json", "--report needs --plans"},
-      {"--scene " + scene + " --plans " + dir + "/other_frame.json --plan 0",
+      {"--scene " + scene + " --plans " + dir + "/other_frame.json --plan 1",
        "not in the scene's world frame"},
       {"--scene " + scene + " --plans " + dir + "/none.json", "none.json: has no plans (no goal)"},
       {"--scene " + scene + " --plans " + Write("bad_plans.json", "{}"), "bad_plans.json"},

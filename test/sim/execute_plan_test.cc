@@ -100,7 +100,7 @@ TEST(ExecutePlanTest, SurfaceGraspPlanLiftsTheObjectSwitchingOnContactsAndPoses)
   EXPECT_EQ(report["plans"][0]["outcome"], "success");
   EXPECT_EQ(report["plans"][0]["modes"].size(), r.modes.size());
   EXPECT_EQ(report["summary"]["surface_grasp"]["success"], 1);
-  EXPECT_EQ(DescribeExecution(run).find("plan 0 [surface_grasp] success: object rose"), 0u);
+  EXPECT_EQ(DescribeExecution(run).find("plan 1 [surface_grasp] success: object rose"), 0u);
 }
 
 // banana: fingers closing across the banana's 4 cm side reach 16 cm out, into the amplifier

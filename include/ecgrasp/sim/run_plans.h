@@ -14,7 +14,7 @@ namespace ecgrasp::sim {
 
 /// One plan's run, for a report: which plan of the file, its ECE ids and final grasp kind.
 struct PlanExecution {
-  int plan_index = 0;
+  int plan_index = 0;  ///< into the file's plans (reports and lines number plans from 1)
   std::vector<int> ece_ids;
   std::string grasp_kind;
   ExecutionResult result;
@@ -58,8 +58,9 @@ PlanExecution RejectedByCollisionCheck(const io::PlanFile& plans, int plan_index
 std::string FormatExecutionReport(const std::string& scene_name,
                                   const std::vector<PlanExecution>& runs);
 
-/// One line: "plan 3 [edge_grasp] success: object rose 0.138 m, 19.2 s simulated in 1.1 s" or
-/// "plan 1 [surface_grasp] failure in 'positioning': <reason>".
+/// One line (plans numbered from 1, as ecgrasp-plan prints them): "plan 3 [edge_grasp] success:
+/// object rose 0.138 m, 19.2 s simulated in 1.1 s" or "plan 1 [surface_grasp] failure in
+/// 'positioning': <reason>".
 std::string DescribeExecution(const PlanExecution& run);
 
 }  // namespace ecgrasp::sim
