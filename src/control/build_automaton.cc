@@ -686,13 +686,23 @@ class Builder {
       X_hand_.translation() = p - o_.push_overshoot_m * out;
       object_center_ = at_edge;
     }
-    const Vector3d target_object = ObjectOverEdge(e, o_.edge_protrusion_fraction, &out);
+    // How far to push: edge_protrusion_fraction, or for a wrap the finger pair's width.
+    ObjectOverEdge(e, 0.0, &out);
+    const double extent = 2.0 * object_.HalfExtentAlong(out);
+    const double wrap_fraction = o_.min_wrap_protrusion_m / extent;
+    const bool wrap = wrap_fraction <= o_.max_protrusion_fraction;
+    const double fraction =
+        wrap ? std::max(o_.edge_protrusion_fraction, wrap_fraction) : o_.edge_protrusion_fraction;
+    const Vector3d target_object = ObjectOverEdge(e, fraction, &out);
     {
       // Push on until the object protrudes.
       ControlMode mode = NewMode(ModeKind::kEdgeGrasp, &e, "protrude", Open(cage_preshape_));
       bool orientation_ok = false;
       const Matrix3d R = prev != nullptr ? Orientation(*prev, &e, &orientation_ok) : R_grasp_;
-      const Vector3d p = X_hand_.translation() + (target_object - object_center_);
+      // The trailing fingers push the object from behind: it lags the hand by the fingers'
+      // gap, so the hand goes that much further.
+      const Vector3d p =
+          X_hand_.translation() + (target_object - object_center_) + o_.finger_gap_m * out;
       const Waypoint target{Pose(R, p), false};
       mode.target_in_intersection = orientation_ok && e.obb.Contains(p, 1e-3);
       mode.palm = ForceMotion({target}, o_.contact_speed_m_per_s, up_, ContactForce(e));
@@ -700,8 +710,8 @@ class Builder {
               "the object was not pushed over the edge");
       object_center_ = target_object;
     }
-    const double protrusion = o_.edge_protrusion_fraction * 2.0 * object_.HalfExtentAlong(out);
-    if (protrusion >= o_.min_wrap_protrusion_m) {
+    const double protrusion = fraction * extent;
+    if (wrap) {
       AddWrap(e, out, protrusion);
     } else {
       // Too little protrudes to wrap: the leading fingers, past the edge, pinch the object's
@@ -726,14 +736,18 @@ class Builder {
     return Eigen::AngleAxisd(0.5 * (first + last), axis_W.normalized()).toRotationMatrix() * R_WH;
   }
 
+  // The palm face above the protruding part's top when the fingers wrap it [m].
+  static constexpr double kWrapGap_m = 0.005;
+
   // The fingers wrap the part of the object that protrudes over the edge: lift off, turn the
   // hand to close along the edge over the protruding part (the fingers pass the edge into the
-  // free space beside the support), come down on the object's top, close holding the pose (a
-  // push down would lever the object over the edge).
+  // free space beside the support), come down to just above the object's top, close holding
+  // the pose (a push down would lever the object over the edge).
   void AddWrap(const ece::Ece& e, const Vector3d& out, double protrusion) {
     const Vector3d along = Tangent(out.cross(up_), up_);
+    // Twice the caging gap: the pushed object may have drifted along the edge.
     const double wrap_preshape =
-        CagingPreshape(o_.hand, object_.HalfExtentAlong(along), o_.finger_gap_m);
+        CagingPreshape(o_.hand, object_.HalfExtentAlong(along), 2.0 * o_.finger_gap_m);
     // H over the middle of the protruding part, the palm face clearance_m above its top.
     const Vector3d over = object_center_ + (object_.HalfExtentAlong(out) - 0.5 * protrusion) * out +
                           (0.5 * height_ + o_.clearance_m) * up_;
@@ -770,15 +784,15 @@ class Builder {
               "the hand did not get over the protruding part");
     }
     {
+      // Down to just above the top: pressing on the protruding part would lever the object
+      // over the edge (its centre of mass is a few cm inside it).
       ControlMode mode =
           NewMode(ModeKind::kEdgeGrasp, &e, "onto the protrusion", Open(wrap_preshape));
-      const Vector3d depth = -(o_.clearance_m + o_.guarded_overshoot_m) * up_;
-      mode.palm = Motion({Waypoint{Pose(R, over + depth), false}}, o_.contact_speed_m_per_s);
-      core::Wrench predicted;
-      predicted.force_N = ContactForce(e) * up_;
-      AddMode(std::move(mode), {WrenchSwitch(predicted)}, o_.wrench_hold_s, 0.0,
-              "the palm did not touch the object's top");
-      X_hand_ = Pose(R, over - o_.clearance_m * up_);
+      const Waypoint down{Pose(R, over - (o_.clearance_m - kWrapGap_m) * up_), false};
+      mode.palm = Motion({down}, o_.contact_speed_m_per_s);
+      AddMode(std::move(mode), {PoseSwitch(down)}, 0.0, 0.0,
+              "the palm did not come down over the object's top");
+      X_hand_ = down.X_WH;
     }
     AddClose(e, ModeKind::kEdgeGrasp, up_, 0.0);
   }
@@ -854,8 +868,12 @@ bool AutomatonOptions::IsValid(std::string* error) const {
   check(push_overshoot_m, "push_overshoot_m", true);
   check(edge_protrusion_fraction, "edge_protrusion_fraction", true);
   check(min_wrap_protrusion_m, "min_wrap_protrusion_m", false);
+  check(max_protrusion_fraction, "max_protrusion_fraction", true);
   if (message.empty() && edge_protrusion_fraction >= 0.5) {
     message = "edge_protrusion_fraction must be < 0.5 (the object would fall off the edge)";
+  }
+  if (message.empty() && max_protrusion_fraction >= 0.5) {
+    message = "max_protrusion_fraction must be < 0.5 (the object would fall off the edge)";
   }
   check(contact_force_threshold_N, "contact_force_threshold_N", false);
   check(contact_torque_threshold_Nm, "contact_torque_threshold_Nm", false);
@@ -911,12 +929,13 @@ std::vector<Eigen::Matrix3d> GraspOrientations(const planning::Plan& plan,
       // across the shorter side; then the least rotation from the start.
       const double axis_rank =
           push.norm() > 0.0 ? 1.0 - std::abs(y.dot(push)) : (axis == axes.shorter ? 0.0 : 1.0);
-      // Over an edge, F1 and F2 (on H's -y side) lead: closing, the pair pushes twice as hard
-      // as F3 and would otherwise push the protruding object off the edge.
-      const bool edge_pair_trails = plan_eces.back()->kind == ece::EceKind::kEdgeGrasp &&
-                                    push.norm() > 0.0 && y.dot(push) > 0.0;
-      candidates.push_back({R, 10.0 * axis_rank + (edge_pair_trails ? 5.0 : 0.0) +
-                                   RotationAngle(X_WH_start.linear(), R)});
+      // A push is led by F3 (on H's +y side) and made by the pair F1, F2 behind the object:
+      // two contacts push it straight, one alone lets it turn and drift sideways (the banana
+      // drifted 4 cm pushed by F3). The worm drives keep F3 from giving way when the pair
+      // closes against it.
+      const bool pair_leads = push.norm() > 0.0 && y.dot(push) < 0.0;
+      candidates.push_back(
+          {R, 10.0 * axis_rank + (pair_leads ? 5.0 : 0.0) + RotationAngle(X_WH_start.linear(), R)});
     }
   }
   std::stable_sort(

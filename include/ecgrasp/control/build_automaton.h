@@ -35,9 +35,12 @@ struct AutomatonOptions {
   /// Edge grasps: the object is pushed until this fraction of its extent across the edge
   /// protrudes (< 0.5: its centre of mass stays on the support).
   double edge_protrusion_fraction = 0.35;
-  /// When at least this much protrudes [m], the hand lets go and wraps the fingers around the
-  /// protruding part, closing along the edge; less is pinched by the fingers that pushed it.
-  double min_wrap_protrusion_m = 0.04;
+  /// The fingers wrap the protruding part, closing along the edge, when the object can be
+  /// pushed this far over it [m] with at most max_protrusion_fraction of its extent
+  /// protruding (the push then goes that far): the BH-262's finger pair beside the edge needs
+  /// 2 × (0.025 + 0.012) = 7.4 cm plus a gap. Otherwise the fingers that pushed it pinch it.
+  double min_wrap_protrusion_m = 0.09;
+  double max_protrusion_fraction = 0.45;
   /// Wrench-change switches: the projected change that counts as the predicted contact.
   double contact_force_threshold_N = 2.0;
   double contact_torque_threshold_Nm = 0.1;
@@ -75,8 +78,8 @@ struct AutomatonOptions {
 /// two horizontal axes, either way round; only those the plan's caging ECE holds (all four when
 /// the plan has none). Preferred: closing along the direction the plan pushes the caged object
 /// (toward its wall or edge; the fingers then cage it in that direction), else across the
-/// shorter side; over an edge, F1 and F2 leading (the pair closes twice as hard as F3 and would
-/// push the protruding object off the edge); then the smallest rotation from the start pose.
+/// shorter side; the pair F1, F2 behind the object when it is pushed (two contacts push it
+/// straight, F3 alone lets it turn); then the smallest rotation from the start pose.
 /// @throws std::invalid_argument as BuildAutomaton.
 std::vector<Eigen::Matrix3d> GraspOrientations(const planning::Plan& plan,
                                                const std::vector<ece::Ece>& eces,
