@@ -1,6 +1,7 @@
 // ecgrasp-plan: one depth image + camera + object box → every grasp plan that exploits the
 // environment (Eppner & Brock 2015): plans.json, a Graphviz graph, an overlay image.
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -56,6 +57,9 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--overlay", "FILE", "write an overlay PNG (segments, edges, ECE boxes, plans)");
   args.AddOption("--graph", "FILE", "write the ECE graph as Graphviz DOT");
   args.AddOption("--params", "FILE", "parameters JSON (see --print-params)");
+  args.AddFlag("--check-collisions",
+               "check every plan's free-space hand motions against the measured points and "
+               "mark each plan in the listing and in plans.json (collision_check)");
   args.AddFlag("--print-params", "print the parameters in use as JSON and exit");
   args.AddFlag("--explain",
                "list every pair of ECEs that is not connected, with the failing terms");
@@ -125,6 +129,13 @@ int Run(int argc, const char* const* argv) {
   std::printf("plans: %zu (%s)%s%s\n", result.planner.search.plans.size(),
               CountByKind(plan_counts).c_str(), result.planner.search.reason.empty() ? "" : " — ",
               result.planner.search.reason.c_str());
+  std::vector<ecgrasp::io::PlanCollisionCheck> checks;
+  double check_s = 0.0;
+  if (args.Has("--check-collisions")) {
+    const auto check_start = std::chrono::steady_clock::now();
+    checks = ecgrasp::pipeline::CheckPlanCollisions(result);
+    check_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - check_start).count();
+  }
   for (size_t i = 0; i < result.planner.search.plans.size(); ++i) {
     const auto& plan = result.planner.search.plans[i];
     std::printf("  %zu:", i + 1);
@@ -133,7 +144,17 @@ int Run(int argc, const char* const* argv) {
       std::printf("%s%d %s", k == 0 ? " " : " -> ", e.id,
                   std::string(ecgrasp::ece::ToString(e.kind)).c_str());
     }
+    if (!checks.empty()) {
+      std::printf(checks[i].free ? "  [collision-free]" : "  [collides: %s]",
+                  checks[i].hit.c_str());
+    }
     std::printf("\n");
+  }
+  if (args.Has("--check-collisions")) {
+    int free = 0;
+    for (const auto& c : checks) free += c.free ? 1 : 0;
+    std::printf("collision check: %d of %zu plans free (%.1f ms)\n", free, checks.size(),
+                1e3 * check_s);
   }
   std::printf("time [ms]:");
   for (const auto& [stage, seconds] : result.timings_s)
@@ -163,6 +184,7 @@ int Run(int argc, const char* const* argv) {
     file.eces = result.eces;
     ecgrasp::io::SetGraph(graph, result.planner.start_vertex, &file);
     ecgrasp::io::SetPlans(result.planner.search, &file);
+    file.collision_checks = checks;
     file.timings_s = result.timings_s;
     ecgrasp::io::WritePlanFile(file, args.Get("--out"));
     std::printf("wrote %s\n", args.Get("--out").c_str());

@@ -286,6 +286,20 @@ PlanFile ParsePlanFile(const std::string& json_text, const std::string& source_n
       }
       plan.grasp_kind = KindFromJson(r, r.Get(p, path, "grasp_kind"), path + ".grasp_kind");
       file.plans.push_back(std::move(plan));
+      const json* check = r.Find(p, path, "collision_check");
+      if (i > 0 && (check != nullptr) != !file.collision_checks.empty()) {
+        r.Fail(path, "collision_check: every plan has one or none does");
+      }
+      if (check != nullptr) {
+        const std::string cp = path + ".collision_check";
+        PlanCollisionCheck c;
+        c.free = r.Boolean(r.Get(*check, cp, "free"), cp + ".free");
+        c.grasp_orientation =
+            r.Integer(r.Get(*check, cp, "grasp_orientation"), cp + ".grasp_orientation");
+        if (c.grasp_orientation < 0) r.Fail(cp + ".grasp_orientation", "expected >= 0");
+        c.hit = r.String(r.Get(*check, cp, "hit"), cp + ".hit");
+        file.collision_checks.push_back(std::move(c));
+      }
     }
   }
   if (const json* search = r.Find(root, "", "search")) {
@@ -329,10 +343,20 @@ std::string FormatPlanFile(const PlanFile& file) {
   }
   if (file.has_plans) {
     root["plans"] = ordered_json::array();
-    for (const planning::Plan& plan : file.plans) {
+    const bool checked = file.collision_checks.size() == file.plans.size();
+    for (std::size_t i = 0; i < file.plans.size(); ++i) {
+      const planning::Plan& plan = file.plans[i];
       ordered_json p;
       p["ece_ids"] = plan.ece_ids;
       p["grasp_kind"] = std::string(ece::ToString(plan.grasp_kind));
+      if (checked) {
+        const PlanCollisionCheck& c = file.collision_checks[i];
+        ordered_json check;
+        check["free"] = c.free;
+        check["grasp_orientation"] = c.grasp_orientation;
+        check["hit"] = c.hit;
+        p["collision_check"] = std::move(check);
+      }
       root["plans"].push_back(std::move(p));
     }
     ordered_json search;

@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "../io/json_reader.h"
+#include "ecgrasp/control/motion_check.h"
 #include "ecgrasp/ece/extractors.h"
 #include "ecgrasp/io/camera_file.h"
 #include "ecgrasp/io/plan_file.h"
@@ -502,6 +503,36 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
   result.timings_s["graph"] = graph_s;
   result.timings_s["plans"] = search_s;
   return result;
+}
+
+std::vector<io::PlanCollisionCheck> CheckPlanCollisions(const PlanResult& result,
+                                                        const control::AutomatonOptions& options) {
+  std::vector<Eigen::Vector3d> points_W;
+  if (result.features) {
+    points_W.reserve(result.features->points_C.size());
+    for (const Eigen::Vector3f& p_C : result.features->points_C) {
+      if (p_C.allFinite()) points_W.push_back(result.environment.X_WC * p_C.cast<double>());
+    }
+  }
+  const Eigen::Vector3d gravity_W = -9.81 * result.environment.object_up_W();
+  std::vector<io::PlanCollisionCheck> checks;
+  for (const planning::Plan& plan : result.planner.search.plans) {
+    const control::CheckedAutomaton checked = control::BuildCollisionFreeAutomaton(
+        plan, result.eces, result.environment.object_W, gravity_W, result.X_WH, points_W, options);
+    io::PlanCollisionCheck c;
+    c.free = checked.collision_free;
+    c.grasp_orientation = checked.orientation;
+    if (!c.free) {
+      const control::MotionHit& hit = checked.first_hit;
+      std::ostringstream what;
+      what.precision(3);
+      what << std::fixed << hit.part << " would touch a measured point at (" << hit.p_W.x() << ", "
+           << hit.p_W.y() << ", " << hit.p_W.z() << ") m in mode '" << hit.mode << "'";
+      c.hit = what.str();
+    }
+    checks.push_back(std::move(c));
+  }
+  return checks;
 }
 
 }  // namespace ecgrasp::pipeline

@@ -52,6 +52,44 @@ TEST(EcgraspPlanAppTest, PlansARenderedSceneAndWritesItsFiles) {
   EXPECT_EQ(ecgrasp::io::ReadTextFile(out + "/graph.dot").rfind("digraph", 0), 0u);
 }
 
+// --check-collisions marks every plan in the listing and in plans.json. In table_wall a plan
+// whose hand would touch a measured point names it, and the point is on the scene's true wall
+// or table (the check sees real obstacles, not noise).
+TEST(EcgraspPlanAppTest, CheckCollisionsMarksEveryPlan) {
+  const std::string out = SceneDir() + "_checked";
+  std::filesystem::create_directories(out);
+  const auto run = Plan(SceneDir() + " --out " + out + "/plans.json --check-collisions");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const ecgrasp::io::PlanFile file = ecgrasp::io::ReadPlanFile(out + "/plans.json");
+  ASSERT_FALSE(file.plans.empty());
+  ASSERT_EQ(file.collision_checks.size(), file.plans.size());
+  const ecgrasp::scene::Scene scene =
+      ecgrasp::scene::ReadSceneFile(kScenes + "table_wall/scene.json");
+  int free = 0;
+  for (std::size_t k = 0; k < file.plans.size(); ++k) {
+    const ecgrasp::io::PlanCollisionCheck& c = file.collision_checks[k];
+    free += c.free ? 1 : 0;
+    EXPECT_EQ(c.hit.empty(), c.free) << c.hit;
+    EXPECT_NE(run.output.find(c.free ? "  [collision-free]" : "  [collides: " + c.hit + "]"),
+              std::string::npos)
+        << run.output;
+    if (c.free) continue;
+    double x = 0, y = 0, z = 0;
+    ASSERT_EQ(std::sscanf(c.hit.substr(c.hit.find('(')).c_str(), "(%lf, %lf, %lf)", &x, &y, &z), 3)
+        << c.hit;
+    bool on_a_primitive = false;
+    for (const ecgrasp::scene::Primitive& p : scene.primitives) {
+      const Eigen::Vector3d local = p.X_WP.inverse() * Eigen::Vector3d(x, y, z);
+      on_a_primitive |= ((local.cwiseAbs() - 0.5 * p.extents_m).array() <= 0.01).all();
+    }
+    EXPECT_TRUE(on_a_primitive) << c.hit;
+  }
+  EXPECT_NE(run.output.find("collision check: " + std::to_string(free) + " of " +
+                            std::to_string(file.plans.size()) + " plans free"),
+            std::string::npos)
+      << run.output;
+}
+
 // The README's quick start shows what scripts/demo prints for the banana scene, with the same
 // arguments; it must not go stale (the timings and the "wrote" lines left out, as it says).
 TEST(EcgraspPlanAppTest, TheReadmeShowsWhatTheDemoPrints) {

@@ -60,7 +60,7 @@ TEST(EcgraspSimAppTest, BlockedOrUnreachableGraspsSayWhy) {
   EXPECT_EQ(blocked.exit_code, 1) << blocked.output;
   EXPECT_NE(blocked.output.find("touches 'amplifier'"), std::string::npos) << blocked.output;
   const auto far =
-      ecgrasp::test::RunApp("ecgrasp-sim", "--scene " + kScenes + "table_open/scene.json --grasp");
+      ecgrasp::test::RunApp("ecgrasp-sim", "--scene " + kScenes + "table_wall/scene.json --grasp");
   EXPECT_EQ(far.exit_code, 1) << far.output;
   EXPECT_NE(far.output.find("out of the arm's reach"), std::string::npos) << far.output;
 }

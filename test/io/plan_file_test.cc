@@ -110,6 +110,57 @@ TEST(PlanFileTest, OrientationSpecsBuildTheirSets) {
 }
 
 // Each malformed file names the file and the field.
+TEST(PlanFileTest, CollisionChecksRoundTripAndMustCoverEveryPlan) {
+  std::mt19937_64 rng(5);
+  PlanFile file;
+  for (int i = 0; i < 20; ++i) file.eces.push_back(test::RandomEce(rng, i));
+  file.has_plans = true;
+  for (int k = 0; k < 3; ++k) {
+    planning::Plan plan;
+    plan.ece_ids = {file.eces[0].id, file.eces[static_cast<std::size_t>(k + 1)].id};
+    plan.grasp_kind = ece::EceKind::kSurfaceGrasp;
+    file.plans.push_back(plan);
+  }
+  for (std::size_t k = 0; k < file.plans.size(); ++k) {
+    PlanCollisionCheck c;
+    c.free = k % 2 == 0;
+    c.grasp_orientation = static_cast<int>(k % 3);
+    if (!c.free) c.hit = "F3 would touch a measured point at (0.1, 0.2, 0.3) m";
+    file.collision_checks.push_back(c);
+  }
+  const std::string text = FormatPlanFile(file);
+  const PlanFile back = ParsePlanFile(text, "mem.json");
+  ASSERT_EQ(back.collision_checks.size(), file.plans.size());
+  for (std::size_t k = 0; k < file.plans.size(); ++k) {
+    EXPECT_EQ(back.collision_checks[k].free, file.collision_checks[k].free);
+    EXPECT_EQ(back.collision_checks[k].grasp_orientation,
+              file.collision_checks[k].grasp_orientation);
+    EXPECT_EQ(back.collision_checks[k].hit, file.collision_checks[k].hit);
+  }
+  // Unchecked files stay unchecked.
+  PlanFile unchecked = file;
+  unchecked.collision_checks.clear();
+  EXPECT_EQ(FormatPlanFile(unchecked).find("collision_check"), std::string::npos);
+  EXPECT_TRUE(ParsePlanFile(FormatPlanFile(unchecked), "mem.json").collision_checks.empty());
+  // One plan without a check among checked ones, or a negative orientation, is an error.
+  std::string partial = text;
+  const std::size_t last = partial.rfind("\"collision_check\"");
+  ASSERT_NE(last, std::string::npos);
+  partial.replace(last, 17, "\"something_else\"");
+  try {
+    ParsePlanFile(partial, "bad.json");
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("every plan has one or none does"), std::string::npos)
+        << e.what();
+  }
+  std::string negative = text;
+  const std::size_t at = negative.find("\"grasp_orientation\": 0");
+  ASSERT_NE(at, std::string::npos);
+  negative.replace(at, 22, "\"grasp_orientation\": -1");
+  EXPECT_THROW(ParsePlanFile(negative, "bad.json"), std::runtime_error);
+}
+
 TEST(PlanFileTest, BadFilesNameTheField) {
   const std::string good_ece =
       R"({"id": 1, "kind": "sliding",

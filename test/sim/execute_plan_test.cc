@@ -2,6 +2,8 @@
 // into a hybrid automaton and executed on the simulated WAM + BH-262.
 #include "ecgrasp/sim/execute_plan.h"
 
+#include <map>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -21,27 +23,28 @@ struct Planned {
   core::Obb object_W;
 };
 
-const Planned& TableEdge() {
-  static const Planned* planned = [] {
-    auto* p = new Planned;
-    p->scene =
-        scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/table_edge/scene.json");
-    const scene::RenderedFrame frame = scene::Render(p->scene);
-    pipeline::PlanInputs inputs;
-    inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
-    inputs.X_WC = p->scene.camera.X_WC;
-    p->object_W = core::Obb(p->scene.object.X_WO.translation(), p->scene.object.X_WO.linear(),
-                            0.5 * p->scene.object.extents_m);
-    inputs.object = p->object_W;
-    inputs.object_in_camera_frame = false;
-    p->result = pipeline::PlanFromDepth(inputs);
-    return p;
-  }();
-  return *planned;
+const Planned& PlannedScene(const std::string& name) {
+  static std::map<std::string, Planned> cache;
+  const auto it = cache.find(name);
+  if (it != cache.end()) return it->second;
+  Planned p;
+  p.scene = scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/" + name + "/scene.json");
+  const scene::RenderedFrame frame = scene::Render(p.scene);
+  pipeline::PlanInputs inputs;
+  inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
+  inputs.X_WC = p.scene.camera.X_WC;
+  p.object_W = core::Obb(p.scene.object.X_WO.translation(), p.scene.object.X_WO.linear(),
+                         0.5 * p.scene.object.extents_m);
+  inputs.object = p.object_W;
+  inputs.object_in_camera_frame = false;
+  p.result = pipeline::PlanFromDepth(inputs);
+  return cache.emplace(name, std::move(p)).first->second;
 }
 
-control::HybridAutomaton SurfaceGraspAutomaton() {
-  const Planned& p = TableEdge();
+const Planned& TableEdge() { return PlannedScene("table_edge"); }
+
+control::HybridAutomaton SurfaceGraspAutomaton(const std::string& scene = "table_edge") {
+  const Planned& p = PlannedScene(scene);
   for (const planning::Plan& plan : p.result.planner.search.plans) {
     if (plan.grasp_kind == ece::EceKind::kSurfaceGrasp) {
       return control::BuildAutomaton(plan, p.result.eces, p.object_W, PhysicsParams().gravity_W,
@@ -152,6 +155,16 @@ TEST(ExecutePlanTest, CollisionCheckAvoidsTheAmplifierInBanana) {
                                          file, surface, checked.automaton);
   EXPECT_TRUE(run.result.success) << run.result.failed_mode << ": " << run.result.reason << "\n"
                                   << FormatExecutionReport("banana", {run});
+}
+
+// table_open (the robot base 0.82 m from the object): its one plan, a surface grasp.
+TEST(ExecutePlanTest, TableOpenSurfaceGraspLiftsTheObject) {
+  const Planned& p = PlannedScene("table_open");
+  const auto world = World::Create(p.scene, kUrdf, PhysicsParams());
+  const ExecutionResult r = ExecutePlan(*world, robot::RobotModel::FromUrdfFile(kUrdf),
+                                        SurfaceGraspAutomaton("table_open"));
+  EXPECT_TRUE(r.success) << r.outcome << " in '" << r.failed_mode << "': " << r.reason;
+  EXPECT_GE(r.object_rise_m, 0.10);
 }
 
 TEST(ExecutePlanTest, TargetOutOfReachIsUnreachableNamingTheMode) {

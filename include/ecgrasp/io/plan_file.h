@@ -15,6 +15,15 @@
 
 namespace ecgrasp::io {
 
+/// What the collision check of a plan's free-space motions found (ecgrasp-plan
+/// --check-collisions): free with the pre-grasp orientation `grasp_orientation` (an index into
+/// control::GraspOrientations), or not, and then what the first orientation hit.
+struct PlanCollisionCheck {
+  bool free = false;
+  int grasp_orientation = 0;
+  std::string hit;
+};
+
 /// The contents of a `plans.json` file (format "ecgrasp.plans", version 1). An ECE set file is
 /// the same format without the "graph", "plans" and "search" sections; see README.md ("File
 /// formats") for the schema. All quantities are SI, quaternions w,x,y,z.
@@ -41,6 +50,8 @@ struct PlanFile {
   /// The plans section.
   bool has_plans = false;
   std::vector<planning::Plan> plans;
+  /// One per plan when the plans were collision-checked ("collision_check"), else empty.
+  std::vector<PlanCollisionCheck> collision_checks;
   bool length_limit_hit = false;
   bool count_limit_hit = false;
   std::string no_plan_reason;

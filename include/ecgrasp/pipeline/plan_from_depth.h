@@ -8,10 +8,12 @@
 
 #include <Eigen/Geometry>
 
+#include "ecgrasp/control/build_automaton.h"
 #include "ecgrasp/core/obb.h"
 #include "ecgrasp/ece/ece.h"
 #include "ecgrasp/ece/ece_params.h"
 #include "ecgrasp/ece/environment.h"
+#include "ecgrasp/io/plan_file.h"
 #include "ecgrasp/perception/depth_image.h"
 #include "ecgrasp/perception/perception_params.h"
 #include "ecgrasp/planning/planner.h"
@@ -64,5 +66,13 @@ struct PlanResult {
 /// Depth → features → ECEs → graph → plans (the paper's Sections III–IV).
 /// @throws std::invalid_argument on invalid parameters.
 PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params = PipelineParams());
+
+/// The free-space motions of every plan's hybrid automaton (control::BuildAutomaton with
+/// `options`, gravity along the environment's down) checked against the frame's measured
+/// points (control::BuildCollisionFreeAutomaton): per plan, in order, whether some pre-grasp
+/// orientation is free and which, or what the first one hits ("F3 would touch a measured
+/// point at (x, y, z) m in mode '1 positioning (ECE 0)'").
+std::vector<io::PlanCollisionCheck> CheckPlanCollisions(
+    const PlanResult& result, const control::AutomatonOptions& options = {});
 
 }  // namespace ecgrasp::pipeline
