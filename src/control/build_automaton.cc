@@ -316,8 +316,16 @@ class Builder {
   void AddMode(ControlMode mode, std::vector<JumpCondition> conditions, double hold_s,
                double extra_expected_s, const std::string& timeout_what) {
     const int index = static_cast<int>(a_.modes.size());
-    const bool free_space = mode.kind == ModeKind::kPositioning ||
-                            (mode.kind == ModeKind::kCaging && !mode.palm.force_axes[2]);
+    // In free space, guarded against unexpected contact: positioning and caging, unless the
+    // mode starts in contact (a lift off the surface the hand slid on, pressing with the
+    // contact force, would read leaving it as a collision).
+    const bool starts_in_contact =
+        !a_.modes.empty() &&
+        std::any_of(a_.modes.back().palm.force_axes.begin(), a_.modes.back().palm.force_axes.end(),
+                    [](bool b) { return b; });
+    const bool free_space = (mode.kind == ModeKind::kPositioning ||
+                             (mode.kind == ModeKind::kCaging && !mode.palm.force_axes[2])) &&
+                            !starts_in_contact;
     const double expected = Duration(mode.palm) + extra_expected_s;
     for (const Waypoint& w : mode.palm.waypoints) X_hand_ = ResolveWaypoint(w, X_hand_);
     a_.modes.push_back(std::move(mode));
@@ -594,7 +602,9 @@ class Builder {
     if (away.dot(n_wall) < 0.0) away = -away;
     const Vector3d edge = wall.obb.center() - half.y() * away - half.z() * R.col(2);
     *direction = -Tangent(away, up_);
-    return PlaceAgainst(edge, R.col(0), half.x(), -*direction, 0.0);
+    // The object's side facing the wall (the push direction) on the wall's line: its centre
+    // half its size in front of the wall.
+    return PlaceAgainst(edge, R.col(0), half.x(), *direction, 0.0);
   }
 
   // The object's centre once pushed over the convex edge of an edge-grasp ECE until `fraction`
@@ -972,6 +982,11 @@ HybridAutomaton BuildAutomaton(const planning::Plan& plan, const std::vector<ece
   name << "plan";
   for (const int id : plan.ece_ids) name << '_' << id;
   automaton.name = name.str();
+  // Degenerate ECEs (a wall-grasp wrench along gravity, two consecutive ECEs with the same
+  // wrench: no change to switch on) give no valid automaton.
+  ECGRASP_THROW_UNLESS(automaton.IsValid(&error),
+                       "control::BuildAutomaton: " << automaton.name << ": the ECEs give no "
+                                                   << "valid automaton: " << error);
   return automaton;
 }
 

@@ -148,6 +148,9 @@ bool HybridAutomaton::IsValid(std::string* error) const {
     if (mode.name.empty() || !names.insert(mode.name).second) {
       fail(where + ": name empty or not unique");
     }
+    if (mode.name == "success" || mode.name == "failure") {
+      fail(where + ": '" + mode.name + "' names a switch target, not a mode");
+    }
     const PalmControl& palm = mode.palm;
     for (const Waypoint& w : palm.waypoints) {
       if (!FinitePose(w.X_WH)) fail(where + ": a waypoint is not finite");

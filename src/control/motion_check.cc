@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "ecgrasp/control/jump_condition.h"
 
@@ -15,6 +17,7 @@ using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
 constexpr double kPalmDepth_m = 0.08;  // the housing behind the palm plate's face
+constexpr double kMaxMotion_m = 10.0;  // a free-space motion longer than this is bad input
 
 double SegmentDistance(const Vector3d& p, const Vector3d& a, const Vector3d& b) {
   const Vector3d ab = b - a;
@@ -84,6 +87,10 @@ bool MovesInFreeSpace(const HybridAutomaton& a, int m) {
 MotionHit CheckFreeSpaceMotions(const HybridAutomaton& a, const HandGeometry& hand,
                                 const std::vector<Vector3d>& points_W, const core::Obb& object_W,
                                 double step_m, double margin_m) {
+  if (!(std::isfinite(step_m) && step_m >= 1e-4 && std::isfinite(margin_m) && margin_m >= 0.0)) {
+    throw std::invalid_argument(
+        "control::CheckFreeSpaceMotions: step_m must be >= 1e-4 and margin_m >= 0");
+  }
   MotionHit result;
   const double reach = hand.knuckle_lateral_m + hand.proximal_length_m + hand.distal_length_m +
                        hand.finger_half_width_m + kPalmDepth_m;
@@ -106,6 +113,12 @@ MotionHit CheckFreeSpaceMotions(const HybridAutomaton& a, const HandGeometry& ha
         near.push_back(p);
       }
       const double distance = (X.translation() - X_from.translation()).norm();
+      if (!(distance <= kMaxMotion_m)) {
+        throw std::invalid_argument("control::CheckFreeSpaceMotions: mode '" + mode.name +
+                                    "' moves the hand " + std::to_string(distance) +
+                                    " m (more than " + std::to_string(kMaxMotion_m) +
+                                    " m: not a motion of a robot arm)");
+      }
       const Eigen::Quaterniond q_from(X_from.linear()), q_to(X.linear());
       const double angle = q_from.angularDistance(q_to);
       const int steps =

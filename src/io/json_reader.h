@@ -152,6 +152,8 @@ inline json ParseObject(const Reader& r, const std::string& text, const std::str
     root = json::parse(text);
   } catch (const json::parse_error& e) {
     throw std::runtime_error(source + ": not valid JSON: " + e.what());
+  } catch (const json::exception& e) {  // a number out of range (1e400), ...
+    throw std::runtime_error(source + ": not valid JSON: " + e.what());
   }
   r.ExpectObject(root, "");
   return root;

@@ -84,6 +84,8 @@ TEST(EcgraspPlanAppTest, CheckCollisionsMarksEveryPlan) {
     }
     EXPECT_TRUE(on_a_primitive) << c.hit;
   }
+  // table_wall: one plan's F3 would reach into the wall (the check path above ran).
+  EXPECT_LT(free, static_cast<int>(file.plans.size()));
   EXPECT_NE(run.output.find("collision check: " + std::to_string(free) + " of " +
                             std::to_string(file.plans.size()) + " plans free"),
             std::string::npos)

@@ -173,7 +173,11 @@ TEST(BuildAutomatonTest, SwitchesAreContactsPosesAndStallsAsThePaperHasThem) {
           }
         }
       }
-      if (mode.kind == ModeKind::kPositioning || mode.kind == ModeKind::kCaging) {
+      const bool starts_in_contact =
+          m > 0 && (a.modes[m - 1].palm.force_axes[0] || a.modes[m - 1].palm.force_axes[1] ||
+                    a.modes[m - 1].palm.force_axes[2]);
+      if ((mode.kind == ModeKind::kPositioning || mode.kind == ModeKind::kCaging) &&
+          !mode.palm.force_axes[2] && !starts_in_contact) {
         bool guarded = false;
         for (const int s : a.SwitchesFrom(m)) {
           const ControlSwitch& sw = a.switches[static_cast<std::size_t>(s)];

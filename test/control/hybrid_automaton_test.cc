@@ -70,6 +70,9 @@ TEST(HybridAutomatonTest, IsValidNamesWhatIsWrong) {
   a.modes[0].palm.R_WT = 2.0 * Eigen::Matrix3d::Identity();
   EXPECT_EQ(problem(a), "modes[0]: R_WT is not a rotation");
   a = Minimal();
+  a.modes[1].name = "success";
+  EXPECT_EQ(problem(a), "modes[1]: 'success' names a switch target, not a mode");
+  a = Minimal();
   a.initial_mode = 2;
   EXPECT_EQ(problem(a), "initial_mode is not a mode");
   a = Minimal();

@@ -79,6 +79,15 @@ TEST(MotionCheckTest, PointsClearOfTheHandOrOnTheObjectAreNotHits) {
   EXPECT_FALSE(CheckFreeSpaceMotions(a, hand, {on_f3}, object).hit);
 }
 
+TEST(MotionCheckTest, MotionsNoArmMakesAndBadStepsAreRejected) {
+  const HandGeometry hand;
+  HybridAutomaton a = Descend(0.3);
+  EXPECT_THROW(CheckFreeSpaceMotions(a, hand, {}, kFarObject, 0.0), std::invalid_argument);
+  EXPECT_THROW(CheckFreeSpaceMotions(a, hand, {}, kFarObject, 0.01, -1.0), std::invalid_argument);
+  a.modes[1].palm.waypoints[0].X_WH.translation().x() = 1e5;  // a hand-edited start pose
+  EXPECT_THROW(CheckFreeSpaceMotions(a, hand, {}, kFarObject), std::invalid_argument);
+}
+
 // Distance of p_H from the hand at pre-shape q (0 inside the palm box), from the geometry
 // directly: the palm box and the fingers' two segments sampled finely.
 double DistanceToHand(const HandGeometry& hand, double q, const Vector3d& p_H) {

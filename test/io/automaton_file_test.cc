@@ -562,6 +562,15 @@ INSTANTIATE_TEST_SUITE_P(
                 {"modes[2]", "torque limit"}}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return param_info.param.name; });
 
+TEST(AutomatonFileTest, NumberOutOfRangeNamesTheSource) {
+  try {
+    ParseAutomaton("{\"format\": \"ecgrasp.automaton\", \"version\": 1e400}", "big.json");
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("big.json: not valid JSON", 0), 0u) << e.what();
+  }
+}
+
 TEST(AutomatonFileTest, TopLevelNotAnObjectIsRejected) {
   try {
     ParseAutomaton("[1, 2]", "bad.json");

@@ -111,7 +111,8 @@ std::vector<Eigen::Matrix3d> GraspOrientations(const planning::Plan& plan,
 /// height the fingers need, say).
 /// @param object_W the object box in W; gravity_W [m/s^2]; X_WH_start the hand at the start.
 /// @throws std::invalid_argument if a plan id is not in `eces`, the plan is empty, inputs are
-///   not finite, or options are not valid (names the field).
+///   not finite, options are not valid (names the field), or the ECEs give no valid automaton
+///   (a predicted wrench change of zero, say).
 HybridAutomaton BuildAutomaton(const planning::Plan& plan, const std::vector<ece::Ece>& eces,
                                const core::Obb& object_W, const Eigen::Vector3d& gravity_W,
                                const Eigen::Isometry3d& X_WH_start,

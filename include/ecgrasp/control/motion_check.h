@@ -29,7 +29,9 @@ struct MotionHit {
 /// from a contact), in steps of at most step_m and 0.05 rad, and returns the first of
 /// `points_W` (what the robot measured, e.g. the depth image's points in W) inside it. Points
 /// within margin_m of the object box are not obstacles (the hand is meant to reach it).
-/// Brute force over the points inside the motion's bounding box.
+/// Brute force over the points inside the motion's bounding box, culled by a sphere about the
+/// hand. @throws std::invalid_argument if step_m < 1e-4 or margin_m < 0, or a free-space
+/// motion is longer than 10 m (not a robot motion: a hand-edited start pose, say).
 MotionHit CheckFreeSpaceMotions(const HybridAutomaton& automaton, const HandGeometry& hand,
                                 const std::vector<Eigen::Vector3d>& points_W,
                                 const core::Obb& object_W, double step_m = 0.01,
