@@ -23,4 +23,5 @@ target_compile_definitions(sim_bench PRIVATE ECGRASP_DATA_DIR="${PROJECT_SOURCE_
 add_executable(execution_bench execution_bench.cc)
 ecgrasp_set_warnings(execution_bench)
 target_link_libraries(execution_bench PRIVATE ecgrasp::ecgrasp benchmark::benchmark)
+target_include_directories(execution_bench PRIVATE "${PROJECT_SOURCE_DIR}/test")
 target_compile_definitions(execution_bench PRIVATE ECGRASP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

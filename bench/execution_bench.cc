@@ -11,8 +11,8 @@
 
 #include "ecgrasp/control/motion_check.h"
 #include "ecgrasp/pipeline/plan_from_depth.h"
-#include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/sim/run_plans.h"
+#include "pipeline/rendered_inputs.h"
 
 namespace {
 
@@ -32,18 +32,7 @@ const Planned& Plan(const std::string& name) {
   if (it != cache.end()) return it->second;
   Planned p;
   p.scene = scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/" + name + "/scene.json");
-  const scene::RenderedFrame frame = scene::Render(p.scene);
-  pipeline::PlanInputs inputs;
-  inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
-  inputs.X_WC = p.scene.camera.X_WC;
-  inputs.object = core::Obb(p.scene.object.X_WO.translation(), p.scene.object.X_WO.linear(),
-                            0.5 * p.scene.object.extents_m);
-  inputs.object_in_camera_frame = false;
-  const pipeline::PlanResult r = pipeline::PlanFromDepth(inputs);
-  p.plans.gravity_source = r.environment.gravity_source;
-  p.plans.hand_pose = r.X_WH;
-  p.plans.eces = r.eces;
-  p.plans.plans = r.planner.search.plans;
+  p.plans = test::PlanFileOf(pipeline::PlanFromDepth(test::InputsOf(p.scene)));
   p.points = sim::MeasuredPoints(p.scene);
   return cache.emplace(name, std::move(p)).first->second;
 }

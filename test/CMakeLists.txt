@@ -7,6 +7,8 @@ function(ecgrasp_add_test name source)
   add_executable(${name} ${source})
   ecgrasp_set_warnings(${name})
   target_link_libraries(${name} PRIVATE ecgrasp::ecgrasp GTest::gtest GTest::gtest_main ${ARGN})
+  # Shared test helpers are included as "<module>/<name>.h".
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(${name} PRIVATE
     ECGRASP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     ECGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -82,6 +82,16 @@ Eigen::Isometry3d ResolveWaypoint(const Waypoint& waypoint, const Eigen::Isometr
   return X;
 }
 
+std::vector<Eigen::Isometry3d> NominalEnds(const HybridAutomaton& a) {
+  std::vector<Eigen::Isometry3d> ends;
+  Eigen::Isometry3d X = a.X_WH_start;
+  for (const ControlMode& mode : a.modes) {
+    for (const Waypoint& w : mode.palm.waypoints) X = ResolveWaypoint(w, X);
+    ends.push_back(X);
+  }
+  return ends;
+}
+
 bool IsMet(const JumpCondition& condition, const SensorReading& now, const ModeEntry& entry) {
   if (const auto* c = std::get_if<PoseReached>(&condition)) {
     return PositionError(*c, now, entry) <= c->position_tolerance_m &&

@@ -94,12 +94,12 @@ MotionHit CheckFreeSpaceMotions(const HybridAutomaton& a, const HandGeometry& ha
   MotionHit result;
   const double reach = hand.knuckle_lateral_m + hand.proximal_length_m + hand.distal_length_m +
                        hand.finger_half_width_m + kPalmDepth_m;
-  Isometry3d X = a.X_WH_start;
+  const std::vector<Isometry3d> ends = NominalEnds(a);
   double previous_q = a.modes.empty() ? 0.0 : a.modes.front().hand.proximal_rad;
   for (int m = 0; m < static_cast<int>(a.modes.size()); ++m) {
     const ControlMode& mode = a.modes[m];
-    const Isometry3d X_from = X;
-    for (const Waypoint& w : mode.palm.waypoints) X = ResolveWaypoint(w, X);
+    const Isometry3d& X_from = m == 0 ? a.X_WH_start : ends[static_cast<std::size_t>(m - 1)];
+    const Isometry3d& X = ends[static_cast<std::size_t>(m)];
     const double q_mode =
         mode.hand.action == HandCommand::Action::kOpen ? mode.hand.proximal_rad : previous_q;
     if (MovesInFreeSpace(a, m)) {

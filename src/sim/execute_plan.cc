@@ -60,18 +60,6 @@ class Trajectory {
   std::vector<double> times_;
 };
 
-// The nominal end pose of every mode: its waypoints resolved one after the other from the
-// start pose (relative waypoints from the previous mode's end).
-std::vector<Isometry3d> NominalEnds(const HybridAutomaton& a) {
-  std::vector<Isometry3d> ends;
-  Isometry3d X = a.X_WH_start;
-  for (const control::ControlMode& mode : a.modes) {
-    for (const control::Waypoint& w : mode.palm.waypoints) X = control::ResolveWaypoint(w, X);
-    ends.push_back(X);
-  }
-  return ends;
-}
-
 struct ArmPlan {
   Eigen::VectorXd q_start;
   std::vector<Eigen::VectorXd> q_mode;  // at each mode's nominal end
@@ -241,7 +229,7 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
   };
   const Isometry3d X_PalmH(Eigen::Translation3d(0.0, 0.0, automaton.palm_face_offset_m));
   const Isometry3d X_HPalm = X_PalmH.inverse();
-  const std::vector<Isometry3d> ends_WH = NominalEnds(automaton);
+  const std::vector<Isometry3d> ends_WH = control::NominalEnds(automaton);
   std::vector<Isometry3d> ends_WPalm;
   for (const Isometry3d& X : ends_WH) ends_WPalm.push_back(X * X_HPalm);
   const Isometry3d X_BW = world.LinkPose("wam_base").inverse();

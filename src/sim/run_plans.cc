@@ -32,6 +32,24 @@ ordered_json ModeJson(const ModeRecord& m) {
   return j;
 }
 
+// Plan `plan_index` of the file. @throws std::invalid_argument if there is none.
+const planning::Plan& PlanAt(const io::PlanFile& plans, int plan_index) {
+  ECGRASP_THROW_UNLESS(
+      plan_index >= 0 && plan_index < static_cast<int>(plans.plans.size()),
+      "plan " << plan_index << " does not exist (the file has " << plans.plans.size() << " plans)");
+  return plans.plans[static_cast<std::size_t>(plan_index)];
+}
+
+// A run of that plan, its result still to be filled in.
+PlanExecution RunOf(const io::PlanFile& plans, int plan_index) {
+  const planning::Plan& plan = PlanAt(plans, plan_index);
+  PlanExecution run;
+  run.plan_index = plan_index;
+  run.ece_ids = plan.ece_ids;
+  run.grasp_kind = ece::ToString(plan.grasp_kind);
+  return run;
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector3d> MeasuredPoints(const scene::Scene& scene) {
@@ -53,9 +71,7 @@ control::CheckedAutomaton AutomatonForPlan(const scene::Scene& scene, const io::
                                            int plan_index, const PhysicsParams& physics,
                                            const control::AutomatonOptions& options,
                                            const std::vector<Eigen::Vector3d>* points_W) {
-  ECGRASP_THROW_UNLESS(
-      plan_index >= 0 && plan_index < static_cast<int>(plans.plans.size()),
-      "plan " << plan_index << " does not exist (the file has " << plans.plans.size() << " plans)");
+  const planning::Plan& plan = PlanAt(plans, plan_index);
   ECGRASP_THROW_UNLESS(plans.frame == "world" && plans.gravity_source == "camera pose",
                        "the plans are not in the scene's world frame (frame '"
                            << plans.frame << "', gravity from '" << plans.gravity_source
@@ -63,7 +79,6 @@ control::CheckedAutomaton AutomatonForPlan(const scene::Scene& scene, const io::
   ECGRASP_THROW_UNLESS(plans.hand_pose.has_value(), "the plan file has no hand_pose");
   const core::Obb object_W(scene.object.X_WO.translation(), scene.object.X_WO.linear(),
                            0.5 * scene.object.extents_m);
-  const planning::Plan& plan = plans.plans[static_cast<std::size_t>(plan_index)];
   if (points_W != nullptr) {
     return control::BuildCollisionFreeAutomaton(plan, plans.eces, object_W, physics.gravity_W,
                                                 *plans.hand_pose, *points_W, options);
@@ -80,14 +95,7 @@ PlanExecution SimulatePlan(const scene::Scene& scene, const std::string& urdf_pa
                            const io::PlanFile& plans, int plan_index,
                            const control::HybridAutomaton& automaton,
                            const ExecutionOptions& options) {
-  ECGRASP_THROW_UNLESS(
-      plan_index >= 0 && plan_index < static_cast<int>(plans.plans.size()),
-      "plan " << plan_index << " does not exist (the file has " << plans.plans.size() << " plans)");
-  const planning::Plan& plan = plans.plans[static_cast<std::size_t>(plan_index)];
-  PlanExecution run;
-  run.plan_index = plan_index;
-  run.ece_ids = plan.ece_ids;
-  run.grasp_kind = ece::ToString(plan.grasp_kind);
+  PlanExecution run = RunOf(plans, plan_index);
   const std::unique_ptr<World> world = World::Create(scene, urdf_path, physics);
   run.result = ExecutePlan(*world, model, automaton, options);
   return run;
@@ -95,11 +103,7 @@ PlanExecution SimulatePlan(const scene::Scene& scene, const std::string& urdf_pa
 
 PlanExecution RejectedByCollisionCheck(const io::PlanFile& plans, int plan_index,
                                        const control::MotionHit& hit) {
-  const planning::Plan& plan = plans.plans.at(static_cast<std::size_t>(plan_index));
-  PlanExecution run;
-  run.plan_index = plan_index;
-  run.ece_ids = plan.ece_ids;
-  run.grasp_kind = ece::ToString(plan.grasp_kind);
+  PlanExecution run = RunOf(plans, plan_index);
   run.result.outcome = "collision";
   run.result.failed_mode = hit.mode;
   char where[160];

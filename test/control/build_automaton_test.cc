@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "ecgrasp/pipeline/plan_from_depth.h"
-#include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/scene/scene.h"
+#include "pipeline/rendered_inputs.h"
 
 namespace ecgrasp::control {
 namespace {
@@ -25,14 +25,8 @@ const Banana& GetBanana() {
   static const Banana* banana = [] {
     auto* b = new Banana;
     b->scene = scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/banana/scene.json");
-    const scene::RenderedFrame frame = scene::Render(b->scene);
-    pipeline::PlanInputs inputs;
-    inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
-    inputs.X_WC = b->scene.camera.X_WC;
-    b->object_W = core::Obb(b->scene.object.X_WO.translation(), b->scene.object.X_WO.linear(),
-                            0.5 * b->scene.object.extents_m);
-    inputs.object = b->object_W;
-    inputs.object_in_camera_frame = false;
+    const pipeline::PlanInputs inputs = test::InputsOf(b->scene);
+    b->object_W = inputs.object;
     b->plans = pipeline::PlanFromDepth(inputs);
     return b;
   }();

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/scene/scene.h"
+#include "pipeline/rendered_inputs.h"
 
 namespace ecgrasp::pipeline {
 namespace {
@@ -15,16 +15,7 @@ using ece::EceKind;
 
 const std::string kScenes = std::string(ECGRASP_DATA_DIR) + "/scenes/";
 
-PlanInputs InputsOf(const scene::Scene& s) {
-  const scene::RenderedFrame frame = scene::Render(s);
-  PlanInputs inputs;
-  inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
-  inputs.X_WC = s.camera.X_WC;
-  inputs.object =
-      core::Obb(s.object.X_WO.translation(), s.object.X_WO.linear(), 0.5 * s.object.extents_m);
-  inputs.object_in_camera_frame = false;
-  return inputs;
-}
+using test::InputsOf;
 
 std::set<EceKind> PlanKinds(const PlanResult& r) {
   std::set<EceKind> kinds;

@@ -9,8 +9,8 @@
 
 #include "ecgrasp/control/build_automaton.h"
 #include "ecgrasp/pipeline/plan_from_depth.h"
-#include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/sim/run_plans.h"
+#include "pipeline/rendered_inputs.h"
 
 namespace ecgrasp::sim {
 namespace {
@@ -29,14 +29,8 @@ const Planned& PlannedScene(const std::string& name) {
   if (it != cache.end()) return it->second;
   Planned p;
   p.scene = scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/" + name + "/scene.json");
-  const scene::RenderedFrame frame = scene::Render(p.scene);
-  pipeline::PlanInputs inputs;
-  inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
-  inputs.X_WC = p.scene.camera.X_WC;
-  p.object_W = core::Obb(p.scene.object.X_WO.translation(), p.scene.object.X_WO.linear(),
-                         0.5 * p.scene.object.extents_m);
-  inputs.object = p.object_W;
-  inputs.object_in_camera_frame = false;
+  const pipeline::PlanInputs inputs = test::InputsOf(p.scene);
+  p.object_W = inputs.object;
   p.result = pipeline::PlanFromDepth(inputs);
   return cache.emplace(name, std::move(p)).first->second;
 }
@@ -111,21 +105,9 @@ TEST(ExecutePlanTest, SurfaceGraspPlanLiftsTheObjectSwitchingOnContactsAndPoses)
 // amplifier's true box) and picks an orientation whose motions are free, and that plan lifts
 // the banana.
 TEST(ExecutePlanTest, CollisionCheckAvoidsTheAmplifierInBanana) {
-  scene::Scene s =
-      scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/banana/scene.json");
-  const scene::RenderedFrame frame = scene::Render(s);
-  pipeline::PlanInputs inputs;
-  inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
-  inputs.X_WC = s.camera.X_WC;
-  inputs.object =
-      core::Obb(s.object.X_WO.translation(), s.object.X_WO.linear(), 0.5 * s.object.extents_m);
-  inputs.object_in_camera_frame = false;
-  const pipeline::PlanResult result = pipeline::PlanFromDepth(inputs);
-  io::PlanFile file;
-  file.gravity_source = result.environment.gravity_source;
-  file.hand_pose = result.X_WH;
-  file.eces = result.eces;
-  file.plans = result.planner.search.plans;
+  const Planned& banana = PlannedScene("banana");
+  const scene::Scene& s = banana.scene;
+  const io::PlanFile file = test::PlanFileOf(banana.result);
   int surface = -1;
   for (std::size_t k = 0; k < file.plans.size() && surface < 0; ++k) {
     if (file.plans[k].grasp_kind == ece::EceKind::kSurfaceGrasp) surface = static_cast<int>(k);
@@ -136,7 +118,7 @@ TEST(ExecutePlanTest, CollisionCheckAvoidsTheAmplifierInBanana) {
   const PhysicsParams physics;
   const control::CheckedAutomaton unchecked = AutomatonForPlan(s, file, surface, physics);
   const control::MotionHit hit = control::CheckFreeSpaceMotions(
-      unchecked.automaton, control::HandGeometry{}, points, inputs.object);
+      unchecked.automaton, control::HandGeometry{}, points, banana.object_W);
   ASSERT_TRUE(hit.hit);
   const scene::Primitive* amplifier = nullptr;
   for (const scene::Primitive& p : s.primitives) {

@@ -42,6 +42,10 @@ struct ModeEntry {
 /// The goal of a waypoint or PoseReached resolved against the entry pose.
 Eigen::Isometry3d ResolveWaypoint(const Waypoint& waypoint, const Eigen::Isometry3d& X_WH_entry);
 
+/// The nominal X_WH at the end of every mode, in order: its waypoints resolved one after the
+/// other from the start pose (relative ones from the previous mode's end).
+std::vector<Eigen::Isometry3d> NominalEnds(const HybridAutomaton& automaton);
+
 /// Whether `condition` holds at this instant (a switch's hold time is applied by
 /// SwitchMonitor).
 bool IsMet(const JumpCondition& condition, const SensorReading& now, const ModeEntry& entry);
