@@ -35,6 +35,7 @@ find_package(PNG REQUIRED)  # PNGs are read with libpng itself: OpenCV lets it p
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
 find_package(PCL 1.13 REQUIRED COMPONENTS common features segmentation search)
 find_package(tinyxml2 REQUIRED)  # the hybrid automaton XML export (Debian: libtinyxml2-dev)
+find_package(fcl 0.7 REQUIRED)  # motion collision checks against an OctoMap octree (libfcl-dev)
 find_package(urdfdom REQUIRED)  # Debian: liburdfdom-dev, config in lib/<arch>/urdfdom/cmake
 # Bullet in double precision (Debian: libbullet-dev's bullet-float64.pc, -DBT_USE_DOUBLE_PRECISION);
 # its CMake config names only the single-precision libraries.

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -90,15 +91,15 @@ int RunPlans(const ecgrasp::cli::ArgParser& args, const ecgrasp::scene::Scene& s
   const ecgrasp::robot::RobotModel model = ecgrasp::robot::RobotModel::FromUrdfFile(urdf);
   const bool several = selected.size() > 1;
   const bool check = !args.Has("--no-collision-check");
-  const std::vector<Eigen::Vector3d> points =
-      check ? ecgrasp::sim::MeasuredPoints(scene) : std::vector<Eigen::Vector3d>{};
+  std::optional<ecgrasp::robot::MotionCollisionChecker> checker;
+  if (check) checker.emplace(ecgrasp::sim::SceneCollisionChecker(scene, model, urdf));
   std::vector<ecgrasp::sim::PlanExecution> runs;
   int rejected = 0;
   for (const int k : selected) {
     ecgrasp::control::CheckedAutomaton checked;
     try {
       checked = ecgrasp::sim::AutomatonForPlan(scene, plans, k, params, automaton_options,
-                                               check ? &points : nullptr);
+                                               checker ? &*checker : nullptr);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(args.Get("--plans") + ": plan " + std::to_string(k + 1) + ": " +
                                   e.what());
@@ -148,9 +149,11 @@ int Run(int argc, const char* const* argv) {
       "the grasp, lift 15 cm, hold 2 s), run on the scene's true geometry in a fresh world.\n"
       "One line per plan: its grasp kind, success (the object rose >= 10 cm, touched by >= 2\n"
       "fingers, slipped < 1 cm in the hold, no arm link touched the scene) or the failure, the\n"
-      "mode it happened in and why. Before running, the hand's free-space motions are checked\n"
-      "against the points the scene's camera measures: the first pre-grasp orientation that\n"
-      "misses them is used; a plan with none is reported as 'collision' (part and place).\n"
+      "mode it happened in and why. Before running, the free-space motions are checked with\n"
+      "FCL against an OctoMap octree (1 cm) of the points the scene's camera measures: the\n"
+      "hand, and the arm's links at the inverse kinematics along each straight motion. The\n"
+      "first pre-grasp orientation that is free is used; a plan with none is reported as\n"
+      "'collision', naming the hand part or arm link, the mode and the place.\n"
       "With --grasp it grasps the object from above (palm along gravity, fingers across its\n"
       "shorter side), lifts it 10 cm and holds it 2 s, and reports lift, slip and the F/T.\n"
       "Otherwise the arm holds --arm-q under joint PD with gravity compensation for --duration\n"

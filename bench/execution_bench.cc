@@ -3,9 +3,13 @@
 //   BH-262, from a fresh world; counters: simulated seconds, simulated seconds per wall second
 //   ("real_time_factor"; target: a ~10 s plan in <= 1 s, i.e. >= 10), success.
 // - BM_CollisionCheck/<scene>/<plan>: control::CheckFreeSpaceMotions of one automaton against
-//   the frame's measured points (target <= 5 ms).
+//   the frame's measured points, brute force (target <= 5 ms).
+// - BM_FclCollisionCheck/<scene>/<plan>: the same motions with FCL against the octree, hand and
+//   arm (robot::MotionCollisionChecker, what ecgrasp-sim runs; target <= 5 ms).
+// - BM_OccupancyMap/<scene>: the octree of the measured points (once per scene).
 // - BM_BuildAutomaton: control::BuildAutomaton of one plan.
 #include <map>
+#include <memory>
 
 #include <benchmark/benchmark.h>
 
@@ -24,6 +28,7 @@ struct Planned {
   scene::Scene scene;
   io::PlanFile plans;
   std::vector<Eigen::Vector3d> points;
+  std::shared_ptr<robot::MotionCollisionChecker> checker;  // FCL + OctoMap, hand and arm
 };
 
 const Planned& Plan(const std::string& name) {
@@ -34,6 +39,8 @@ const Planned& Plan(const std::string& name) {
   p.scene = scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/" + name + "/scene.json");
   p.plans = test::PlanFileOf(pipeline::PlanFromDepth(test::InputsOf(p.scene)));
   p.points = sim::MeasuredPoints(p.scene);
+  p.checker = std::make_shared<robot::MotionCollisionChecker>(
+      sim::SceneCollisionChecker(p.scene, robot::RobotModel::FromUrdfFile(kUrdf), kUrdf));
   return cache.emplace(name, std::move(p)).first->second;
 }
 
@@ -47,7 +54,7 @@ void BM_ExecutePlan(benchmark::State& state) {
     return;
   }
   const sim::PhysicsParams physics;
-  const auto automaton = sim::AutomatonForPlan(p.scene, p.plans, k, physics, {}, &p.points);
+  const auto automaton = sim::AutomatonForPlan(p.scene, p.plans, k, physics, {}, p.checker.get());
   const robot::RobotModel model = robot::RobotModel::FromUrdfFile(kUrdf);
   double simulated = 0.0;
   double wall = 0.0;
@@ -86,6 +93,35 @@ void BM_CollisionCheck(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(p.points.size());
 }
 BENCHMARK(BM_CollisionCheck)->Args({0, 6})->Args({1, 5})->Unit(benchmark::kMillisecond);
+
+// The same motions with FCL against the octree: the hand, and the arm at the inverse
+// kinematics of every step (what ecgrasp-sim runs).
+void BM_FclCollisionCheck(benchmark::State& state) {
+  const Planned& p = Plan(SceneName(state.range(0)));
+  const int k = static_cast<int>(state.range(1));
+  const auto checked = sim::AutomatonForPlan(p.scene, p.plans, k, sim::PhysicsParams(), {});
+  bool hit = false;
+  for (auto _ : state) {
+    const control::MotionHit h = p.checker->Check(checked.automaton);
+    hit = h.hit;
+    benchmark::DoNotOptimize(hit);
+  }
+  state.counters["hit"] = hit ? 1.0 : 0.0;
+  state.counters["occupied_leaves"] = static_cast<double>(p.checker->map().num_occupied_leaves());
+}
+BENCHMARK(BM_FclCollisionCheck)->Args({0, 6})->Args({1, 5})->Unit(benchmark::kMillisecond);
+
+// The octree of a scene's measured points (once per scene, before any plan is checked).
+void BM_OccupancyMap(benchmark::State& state) {
+  const Planned& p = Plan(SceneName(state.range(0)));
+  const core::Obb object(p.scene.object.X_WO.translation(), p.scene.object.X_WO.linear(),
+                         0.5 * p.scene.object.extents_m);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(robot::OccupancyMap::FromPoints(p.points, 0.01, object));
+  }
+  state.counters["points"] = static_cast<double>(p.points.size());
+}
+BENCHMARK(BM_OccupancyMap)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_BuildAutomaton(benchmark::State& state) {
   const Planned& p = Plan("banana");

@@ -43,6 +43,7 @@ add_library(ecgrasp
   planning/find_plans.cc
   planning/planner.cc
   planning/transition_rule.cc
+  robot/collision_check.cc
   robot/robot_model.cc
   robot/urdf_parse.cc
   sim/arm_controller.cc
@@ -72,6 +73,8 @@ target_link_libraries(ecgrasp
 target_include_directories(ecgrasp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # URDF parsing stays out of the public headers (robot/robot_model.h).
 target_link_libraries(ecgrasp PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2)
+# FCL and OctoMap stay behind robot::OccupancyMap's pimpl.
+target_link_libraries(ecgrasp PRIVATE fcl)
 # Bullet (double precision build, Debian's bullet-float64) stays behind sim::World's pimpl.
 target_link_libraries(ecgrasp PRIVATE PkgConfig::BulletFloat64)
 # Private headers of the library (src/<module>/*.h) are included as "<module>/<name>.h".

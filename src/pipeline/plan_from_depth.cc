@@ -18,6 +18,7 @@
 #include "ecgrasp/io/plan_file.h"
 #include "ecgrasp/io/png_image.h"
 #include "ecgrasp/perception/extract_features.h"
+#include "ecgrasp/robot/collision_check.h"
 
 namespace ecgrasp::pipeline {
 namespace {
@@ -515,10 +516,14 @@ std::vector<io::PlanCollisionCheck> CheckPlanCollisions(const PlanResult& result
     }
   }
   const Eigen::Vector3d gravity_W = -9.81 * result.environment.object_up_W();
+  const robot::MotionCollisionChecker checker(
+      robot::OccupancyMap::FromPoints(points_W, 0.01, result.environment.object_W, 0.01),
+      options.hand);
   std::vector<io::PlanCollisionCheck> checks;
   for (const planning::Plan& plan : result.planner.search.plans) {
-    const control::CheckedAutomaton checked = control::BuildCollisionFreeAutomaton(
-        plan, result.eces, result.environment.object_W, gravity_W, result.X_WH, points_W, options);
+    const control::CheckedAutomaton checked =
+        control::BuildCollisionFreeAutomaton(plan, result.eces, result.environment.object_W,
+                                             gravity_W, result.X_WH, checker.AsCheck(), options);
     io::PlanCollisionCheck c;
     c.free = checked.collision_free;
     c.grasp_orientation = checked.orientation;
@@ -526,8 +531,8 @@ std::vector<io::PlanCollisionCheck> CheckPlanCollisions(const PlanResult& result
       const control::MotionHit& hit = checked.first_hit;
       std::ostringstream what;
       what.precision(3);
-      what << std::fixed << hit.part << " would touch a measured point at (" << hit.p_W.x() << ", "
-           << hit.p_W.y() << ", " << hit.p_W.z() << ") m in mode '" << hit.mode << "'";
+      what << std::fixed << hit.part << " would touch the measured surface at (" << hit.p_W.x()
+           << ", " << hit.p_W.y() << ", " << hit.p_W.z() << ") m in mode '" << hit.mode << "'";
       c.hit = what.str();
     }
     checks.push_back(std::move(c));

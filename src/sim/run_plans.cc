@@ -67,10 +67,21 @@ std::vector<Eigen::Vector3d> MeasuredPoints(const scene::Scene& scene) {
   return points;
 }
 
+robot::MotionCollisionChecker SceneCollisionChecker(const scene::Scene& scene,
+                                                    const robot::RobotModel& model,
+                                                    const std::string& urdf_path,
+                                                    double resolution_m) {
+  const core::Obb object_W(scene.object.X_WO.translation(), scene.object.X_WO.linear(),
+                           0.5 * scene.object.extents_m);
+  return robot::MotionCollisionChecker(
+      robot::OccupancyMap::FromPoints(MeasuredPoints(scene), resolution_m, object_W, 0.01),
+      control::HandGeometry{}, model, urdf_path, scene.X_WRobotBase);
+}
+
 control::CheckedAutomaton AutomatonForPlan(const scene::Scene& scene, const io::PlanFile& plans,
                                            int plan_index, const PhysicsParams& physics,
                                            const control::AutomatonOptions& options,
-                                           const std::vector<Eigen::Vector3d>* points_W) {
+                                           const robot::MotionCollisionChecker* checker) {
   const planning::Plan& plan = PlanAt(plans, plan_index);
   ECGRASP_THROW_UNLESS(plans.frame == "world" && plans.gravity_source == "camera pose",
                        "the plans are not in the scene's world frame (frame '"
@@ -79,9 +90,9 @@ control::CheckedAutomaton AutomatonForPlan(const scene::Scene& scene, const io::
   ECGRASP_THROW_UNLESS(plans.hand_pose.has_value(), "the plan file has no hand_pose");
   const core::Obb object_W(scene.object.X_WO.translation(), scene.object.X_WO.linear(),
                            0.5 * scene.object.extents_m);
-  if (points_W != nullptr) {
+  if (checker != nullptr) {
     return control::BuildCollisionFreeAutomaton(plan, plans.eces, object_W, physics.gravity_W,
-                                                *plans.hand_pose, *points_W, options);
+                                                *plans.hand_pose, checker->AsCheck(), options);
   }
   control::CheckedAutomaton result;
   result.automaton = control::BuildAutomaton(plan, plans.eces, object_W, physics.gravity_W,
@@ -108,7 +119,7 @@ PlanExecution RejectedByCollisionCheck(const io::PlanFile& plans, int plan_index
   run.result.failed_mode = hit.mode;
   char where[160];
   std::snprintf(where, sizeof(where),
-                "%s would touch a measured point at (%.3f, %.3f, %.3f) m, the hand at (%.3f, "
+                "%s would touch the measured surface at (%.3f, %.3f, %.3f) m, the hand at (%.3f, "
                 "%.3f, %.3f) m, in every pre-grasp orientation; not run",
                 hit.part.c_str(), hit.p_W.x(), hit.p_W.y(), hit.p_W.z(), hit.p_WH.x(), hit.p_WH.y(),
                 hit.p_WH.z());

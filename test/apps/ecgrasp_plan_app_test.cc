@@ -53,8 +53,9 @@ TEST(EcgraspPlanAppTest, PlansARenderedSceneAndWritesItsFiles) {
 }
 
 // --check-collisions marks every plan in the listing and in plans.json. In table_wall a plan
-// whose hand would touch a measured point names it, and the point is on the scene's true wall
-// or table (the check sees real obstacles, not noise).
+// whose hand would touch the measured surface names the place, and it is on the scene's true
+// wall or table (the check sees real obstacles, not noise), within a 1 cm octree leaf's
+// diagonal.
 TEST(EcgraspPlanAppTest, CheckCollisionsMarksEveryPlan) {
   const std::string out = SceneDir() + "_checked";
   std::filesystem::create_directories(out);
@@ -80,7 +81,8 @@ TEST(EcgraspPlanAppTest, CheckCollisionsMarksEveryPlan) {
     bool on_a_primitive = false;
     for (const ecgrasp::scene::Primitive& p : scene.primitives) {
       const Eigen::Vector3d local = p.X_WP.inverse() * Eigen::Vector3d(x, y, z);
-      on_a_primitive |= ((local.cwiseAbs() - 0.5 * p.extents_m).array() <= 0.01).all();
+      on_a_primitive |=
+          ((local.cwiseAbs() - 0.5 * p.extents_m).array() <= 0.01 + std::sqrt(3.0) * 0.01).all();
     }
     EXPECT_TRUE(on_a_primitive) << c.hit;
   }

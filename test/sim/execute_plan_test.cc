@@ -128,13 +128,21 @@ TEST(ExecutePlanTest, CollisionCheckAvoidsTheAmplifierInBanana) {
   const core::Obb amplifier_box(amplifier->X_WP.translation(), amplifier->X_WP.linear(),
                                 0.5 * amplifier->extents_m);
   EXPECT_TRUE(amplifier_box.Contains(hit.p_W, 0.01)) << hit.p_W.transpose();
+  // The FCL/OctoMap check (hand and arm) finds the same obstacle, within a leaf's diagonal.
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(kUrdf);
+  const robot::MotionCollisionChecker checker = SceneCollisionChecker(s, model, kUrdf);
+  const control::MotionHit fcl_hit = checker.Check(unchecked.automaton);
+  ASSERT_TRUE(fcl_hit.hit);
+  EXPECT_EQ(fcl_hit.part, hit.part);
+  EXPECT_TRUE(amplifier_box.Contains(fcl_hit.p_W, 0.01 + std::sqrt(3.0) * 0.01))
+      << fcl_hit.p_W.transpose();
 
   const control::CheckedAutomaton checked =
-      AutomatonForPlan(s, file, surface, physics, {}, &points);
+      AutomatonForPlan(s, file, surface, physics, {}, &checker);
   ASSERT_TRUE(checked.collision_free);
   EXPECT_GT(checked.orientation, 0);
-  const PlanExecution run = SimulatePlan(s, kUrdf, physics, robot::RobotModel::FromUrdfFile(kUrdf),
-                                         file, surface, checked.automaton);
+  const PlanExecution run =
+      SimulatePlan(s, kUrdf, physics, model, file, surface, checked.automaton);
   EXPECT_TRUE(run.result.success) << run.result.failed_mode << ": " << run.result.reason << "\n"
                                   << FormatExecutionReport("banana", {run});
 }

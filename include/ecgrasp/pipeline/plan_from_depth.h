@@ -67,11 +67,13 @@ struct PlanResult {
 /// @throws std::invalid_argument on invalid parameters.
 PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params = PipelineParams());
 
-/// The free-space motions of every plan's hybrid automaton (control::BuildAutomaton with
-/// `options`, gravity along the environment's down) checked against the frame's measured
-/// points (control::BuildCollisionFreeAutomaton): per plan, in order, whether some pre-grasp
-/// orientation is free and which, or what the first one hits ("F3 would touch a measured
-/// point at (x, y, z) m in mode '1 positioning (ECE 0)'").
+/// The free-space hand motions of every plan's hybrid automaton (control::BuildAutomaton with
+/// `options`, gravity along the environment's down) checked with FCL against an OctoMap
+/// octree (1 cm leaves) of the frame's measured points, the object box left out
+/// (robot::MotionCollisionChecker, hand only: the planner does not know where the robot
+/// stands): per plan, in order, whether some pre-grasp orientation is free and which, or what
+/// the first one hits ("F3 would touch the measured surface at (x, y, z) m in mode
+/// '1 positioning (ECE 0)'").
 std::vector<io::PlanCollisionCheck> CheckPlanCollisions(
     const PlanResult& result, const control::AutomatonOptions& options = {});
 

@@ -6,6 +6,7 @@
 #include "ecgrasp/control/build_automaton.h"
 #include "ecgrasp/control/motion_check.h"
 #include "ecgrasp/io/plan_file.h"
+#include "ecgrasp/robot/collision_check.h"
 #include "ecgrasp/scene/scene.h"
 #include "ecgrasp/sim/execute_plan.h"
 #include "ecgrasp/sim/physics_params.h"
@@ -24,17 +25,26 @@ struct PlanExecution {
 /// its sensor model (what ecgrasp-render writes and ecgrasp-plan reads), deprojected.
 std::vector<Eigen::Vector3d> MeasuredPoints(const scene::Scene& scene);
 
+/// What the robot of the scene knows before it moves: MeasuredPoints(scene) as an occupancy
+/// octree of `resolution_m` leaves (the object box, grown by 1 cm, left out), checked against
+/// the hand and the arm (`model`, link shapes from `urdf_path`, base at scene.X_WRobotBase).
+/// @throws as robot::MotionCollisionChecker.
+robot::MotionCollisionChecker SceneCollisionChecker(const scene::Scene& scene,
+                                                    const robot::RobotModel& model,
+                                                    const std::string& urdf_path,
+                                                    double resolution_m = 0.01);
+
 /// The automaton of plan `plan_index` of `plans` (a plans.json planned on a depth image of
 /// `scene`, in the scene's world frame): the scene's object box, gravity from `physics`, the
-/// file's hand pose as the start. With `points_W` (MeasuredPoints) the first pre-grasp
-/// orientation whose free-space motions miss them (control::BuildCollisionFreeAutomaton);
+/// file's hand pose as the start. With a `checker` (SceneCollisionChecker) the first pre-grasp
+/// orientation whose free-space motions it finds free (control::BuildCollisionFreeAutomaton);
 /// without, options.grasp_orientation's (collision_free then false, first_hit empty).
 /// @throws std::invalid_argument if the index is out of range, the file's frame is not the
 ///   scene's world (planned without a camera pose) or it has no hand pose.
 control::CheckedAutomaton AutomatonForPlan(const scene::Scene& scene, const io::PlanFile& plans,
                                            int plan_index, const PhysicsParams& physics,
                                            const control::AutomatonOptions& options = {},
-                                           const std::vector<Eigen::Vector3d>* points_W = nullptr);
+                                           const robot::MotionCollisionChecker* checker = nullptr);
 
 /// Executes `automaton` (of plan `plan_index` of `plans`) in a fresh World of `scene` with the
 /// robot of `urdf_path` (`model` its arm chain, wam_base to bh_palm).
@@ -46,7 +56,7 @@ PlanExecution SimulatePlan(const scene::Scene& scene, const std::string& urdf_pa
                            const ExecutionOptions& options = {});
 
 /// A plan not run: every pre-grasp orientation's free-space motion hits a measured point
-/// (outcome "collision", the reason naming the hand part, the mode and the place).
+/// (outcome "collision", the reason naming the hand part or arm link, the mode and the place).
 PlanExecution RejectedByCollisionCheck(const io::PlanFile& plans, int plan_index,
                                        const control::MotionHit& hit);
 

@@ -1,0 +1,127 @@
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "ecgrasp/control/hand_geometry.h"
+#include "ecgrasp/control/hybrid_automaton.h"
+#include "ecgrasp/control/motion_check.h"
+#include "ecgrasp/core/obb.h"
+#include "ecgrasp/robot/robot_model.h"
+
+namespace ecgrasp::robot {
+
+/// What the robot knows of its surroundings: the measured points as an occupancy octree
+/// (OctoMap). Every leaf of `resolution_m` that holds a point is occupied; all other space is
+/// unknown and not an obstacle (a depth image says nothing behind its surfaces). Shapes are
+/// collided with it by FCL (Debian's libfcl is built with OctoMap). Cheap to copy (shared,
+/// immutable); thread-safe.
+class OccupancyMap {
+ public:
+  /// An empty map (nothing occupied) of 1 cm leaves.
+  OccupancyMap();
+
+  /// Points that are not finite, or inside `free_box` grown by `margin_m` (the object the hand
+  /// is meant to touch), are left out.
+  /// @throws std::invalid_argument if resolution_m is not in [1 mm, 1 m] or margin_m < 0.
+  static OccupancyMap FromPoints(const std::vector<Eigen::Vector3d>& points_W,
+                                 double resolution_m = 0.01,
+                                 const std::optional<core::Obb>& free_box = std::nullopt,
+                                 double margin_m = 0.01);
+
+  double resolution_m() const;
+  /// Occupied leaves (a pruned leaf of 8 occupied children counts once).
+  std::size_t num_occupied_leaves() const;
+
+  /// The first place (a point of the shape inside an occupied leaf, from FCL's contact) where
+  /// the shape touches an occupied leaf, or nothing. A box of half extents `h` at X_WS; a
+  /// capsule of radius r around the segment a → b; a cylinder of radius r and length l along
+  /// S's z, centred at S's origin; a sphere of radius r at S's origin.
+  std::optional<Eigen::Vector3d> CollideBox(const Eigen::Isometry3d& X_WS,
+                                            const Eigen::Vector3d& half_extents_m) const;
+  std::optional<Eigen::Vector3d> CollideCapsule(const Eigen::Vector3d& a_W,
+                                                const Eigen::Vector3d& b_W, double radius_m) const;
+  std::optional<Eigen::Vector3d> CollideCylinder(const Eigen::Isometry3d& X_WS, double radius_m,
+                                                 double length_m) const;
+  std::optional<Eigen::Vector3d> CollideSphere(const Eigen::Vector3d& p_W, double radius_m) const;
+
+  struct Impl;
+
+ private:
+  explicit OccupancyMap(std::shared_ptr<const Impl> impl);
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// One collision primitive of an arm link (a URDF <collision> of a box, cylinder or sphere).
+struct LinkShape {
+  enum class Type { kBox, kCylinder, kSphere };
+  Type type = Type::kBox;
+  int link_index = 0;  ///< into RobotModel::link_names()
+  std::string link;
+  Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d half_extents_m = Eigen::Vector3d::Zero();  ///< box
+  double radius_m = 0.0;                                     ///< cylinder, sphere
+  double length_m = 0.0;                                     ///< cylinder, along S's z
+};
+
+/// The collision primitives of the arm links of `model`'s chain in `urdf_path`: every chain link
+/// but the first (the base, mounted on its pedestal) and the last (the palm: the hand is
+/// control::HandShape). @throws std::runtime_error if the file is not a URDF;
+/// std::invalid_argument if a chain link has a mesh collision (names link and file).
+std::vector<LinkShape> ArmLinkShapes(const RobotModel& model, const std::string& urdf_path);
+
+/// The arm configurations ExecutePlan seeds its inverse kinematics with (the WAM's elbow-up
+/// branches: shoulder yaw 0, ±0.6 rad, wrist roll ±pi/2, 0).
+std::vector<Eigen::VectorXd> ArmIkSeeds();
+
+/// How MotionCollisionChecker steps along the motions.
+struct CollisionCheckOptions {
+  double step_m = 0.01;  ///< at most this far (and 0.05 rad) between checked hand poses
+  robot::IkOptions ik;   ///< of the arm along the motion (chained from step to step)
+};
+
+/// Checks the free-space motions of hybrid automata (control::FreeSpaceMotions) with FCL
+/// against an OccupancyMap: at every step, the hand (control::HandShape at the pre-shape before
+/// the mode and at the mode's own) and, when an arm is given, every arm link at the inverse
+/// kinematics of that hand pose, chained from the step before (the first from ArmIkSeeds).
+/// A step whose pose has no inverse kinematics is not checked for the arm (ExecutePlan reports
+/// it unreachable). Thread-safe after construction.
+class MotionCollisionChecker {
+ public:
+  /// The hand only.
+  MotionCollisionChecker(OccupancyMap map, control::HandGeometry hand,
+                         CollisionCheckOptions options = {});
+  /// The hand and the arm of `model` (chain wam_base → bh_palm) with the link shapes of
+  /// `urdf_path`, its base at X_WBase. @throws as ArmLinkShapes; std::invalid_argument if
+  /// options.step_m < 1e-4.
+  MotionCollisionChecker(OccupancyMap map, control::HandGeometry hand, const RobotModel& model,
+                         const std::string& urdf_path, const Eigen::Isometry3d& X_WBase,
+                         CollisionCheckOptions options = {});
+
+  /// The first collision along the automaton's free-space motions: part is "palm", "F1".."F3"
+  /// or the arm link's name, p_W the place, p_WH the hand's position then.
+  /// @throws as control::FreeSpaceMotions.
+  control::MotionHit Check(const control::HybridAutomaton& automaton) const;
+
+  /// As a control::MotionCheck (for control::BuildCollisionFreeAutomaton).
+  control::MotionCheck AsCheck() const;
+
+  const OccupancyMap& map() const { return map_; }
+  bool checks_arm() const { return model_ != nullptr; }
+
+ private:
+  OccupancyMap map_;
+  control::HandGeometry hand_;
+  CollisionCheckOptions options_;
+  std::shared_ptr<const RobotModel> model_;
+  std::vector<LinkShape> arm_shapes_;
+  Eigen::Isometry3d X_WBase_ = Eigen::Isometry3d::Identity();
+};
+
+}  // namespace ecgrasp::robot

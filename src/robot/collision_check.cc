@@ -1,0 +1,305 @@
+// The robot's free-space motions against an occupancy octree of the measured points, with FCL
+// (the "FCL + OctoMap" check; control::CheckFreeSpaceMotions is its brute-force twin).
+#include "ecgrasp/robot/collision_check.h"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <octomap/OcTree.h>
+#include <urdf_model/model.h>
+
+#include "ecgrasp/core/check.h"
+#include "robot/urdf_parse.h"
+
+namespace ecgrasp::robot {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+
+struct OccupancyMap::Impl {
+  std::shared_ptr<const octomap::OcTree> octree;
+  std::shared_ptr<fcl::OcTree<double>> geometry;
+  std::size_t occupied_leaves = 0;
+
+  // FCL's first contact of `shape` at X_WS with the octree, as its position.
+  std::optional<Vector3d> Collide(const std::shared_ptr<fcl::CollisionGeometry<double>>& shape,
+                                  const Isometry3d& X_WS) const {
+    if (occupied_leaves == 0) return std::nullopt;
+    fcl::CollisionObject<double> object(shape, X_WS);
+    fcl::CollisionObject<double> map(geometry, Isometry3d::Identity());
+    fcl::CollisionRequest<double> request(1, true);
+    fcl::CollisionResult<double> result;
+    fcl::collide(&object, &map, request, result);
+    if (!result.isCollision()) return std::nullopt;
+    Vector3d p = result.getContact(0).pos;
+    if (!p.allFinite()) p = X_WS.translation();
+    return p;
+  }
+};
+
+namespace {
+
+std::shared_ptr<OccupancyMap::Impl> MakeImpl(std::shared_ptr<octomap::OcTree> tree) {
+  tree->updateInnerOccupancy();
+  tree->prune();
+  auto impl = std::make_shared<OccupancyMap::Impl>();
+  for (auto it = tree->begin_leafs(); it != tree->end_leafs(); ++it) {
+    if (tree->isNodeOccupied(*it)) ++impl->occupied_leaves;
+  }
+  impl->octree = tree;
+  impl->geometry = std::make_shared<fcl::OcTree<double>>(impl->octree);
+  return impl;
+}
+
+// X_WS of a shape along a → b (its z axis), centred between them.
+Isometry3d AlongSegment(const Vector3d& a, const Vector3d& b) {
+  Isometry3d X = Isometry3d::Identity();
+  X.translation() = 0.5 * (a + b);
+  const Vector3d d = b - a;
+  if (d.norm() > 1e-12) {
+    X.linear() = Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), d).toRotationMatrix();
+  }
+  return X;
+}
+
+}  // namespace
+
+OccupancyMap::OccupancyMap() : impl_(MakeImpl(std::make_shared<octomap::OcTree>(0.01))) {}
+
+OccupancyMap::OccupancyMap(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+
+OccupancyMap OccupancyMap::FromPoints(const std::vector<Vector3d>& points_W, double resolution_m,
+                                      const std::optional<core::Obb>& free_box, double margin_m) {
+  ECGRASP_THROW_UNLESS(
+      std::isfinite(resolution_m) && resolution_m >= 1e-3 && resolution_m <= 1.0,
+      "robot::OccupancyMap: resolution_m must be in [0.001, 1] m, got " << resolution_m);
+  ECGRASP_THROW_UNLESS(std::isfinite(margin_m) && margin_m >= 0.0,
+                       "robot::OccupancyMap: margin_m must be >= 0, got " << margin_m);
+  auto tree = std::make_shared<octomap::OcTree>(resolution_m);
+  for (const Vector3d& p : points_W) {
+    if (!p.allFinite()) continue;
+    if (free_box && free_box->Contains(p, margin_m)) continue;
+    octomap::OcTreeKey key;
+    // Outside the octree's range (±32768 leaves) a point cannot be stored: not an obstacle near
+    // a robot either.
+    if (!tree->coordToKeyChecked(
+            octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                             static_cast<float>(p.z())),
+            key)) {
+      continue;
+    }
+    tree->updateNode(key, true, /*lazy_eval=*/true);
+  }
+  return OccupancyMap(MakeImpl(std::move(tree)));
+}
+
+double OccupancyMap::resolution_m() const { return impl_->octree->getResolution(); }
+
+std::size_t OccupancyMap::num_occupied_leaves() const { return impl_->occupied_leaves; }
+
+std::optional<Vector3d> OccupancyMap::CollideBox(const Isometry3d& X_WS,
+                                                 const Vector3d& half_extents_m) const {
+  return impl_->Collide(std::make_shared<fcl::Box<double>>(2.0 * half_extents_m), X_WS);
+}
+
+std::optional<Vector3d> OccupancyMap::CollideCapsule(const Vector3d& a_W, const Vector3d& b_W,
+                                                     double radius_m) const {
+  const double length = (b_W - a_W).norm();
+  if (length < 1e-9) return CollideSphere(a_W, radius_m);
+  return impl_->Collide(std::make_shared<fcl::Capsule<double>>(radius_m, length),
+                        AlongSegment(a_W, b_W));
+}
+
+std::optional<Vector3d> OccupancyMap::CollideCylinder(const Isometry3d& X_WS, double radius_m,
+                                                      double length_m) const {
+  return impl_->Collide(std::make_shared<fcl::Cylinder<double>>(radius_m, length_m), X_WS);
+}
+
+std::optional<Vector3d> OccupancyMap::CollideSphere(const Vector3d& p_W, double radius_m) const {
+  Isometry3d X = Isometry3d::Identity();
+  X.translation() = p_W;
+  return impl_->Collide(std::make_shared<fcl::Sphere<double>>(radius_m), X);
+}
+
+std::vector<LinkShape> ArmLinkShapes(const RobotModel& model, const std::string& urdf_path) {
+  const char* who = "robot::ArmLinkShapes";
+  const urdf::ModelInterfaceSharedPtr urdf =
+      internal::ParseUrdf(internal::ReadUrdfText(urdf_path, who), urdf_path, who);
+  std::vector<LinkShape> shapes;
+  const std::vector<std::string>& links = model.link_names();
+  for (int k = 1; k + 1 < static_cast<int>(links.size()); ++k) {
+    const urdf::LinkConstSharedPtr link = urdf->getLink(links[static_cast<std::size_t>(k)]);
+    ECGRASP_THROW_UNLESS(link != nullptr, who << ": no link '" << links[static_cast<std::size_t>(k)]
+                                              << "' in '" << urdf_path << "'");
+    for (const urdf::CollisionSharedPtr& collision : link->collision_array) {
+      if (collision == nullptr || collision->geometry == nullptr) continue;
+      LinkShape shape;
+      shape.link_index = k;
+      shape.link = link->name;
+      shape.X_LS = internal::ToIsometry(collision->origin);
+      switch (collision->geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto& box = static_cast<const urdf::Box&>(*collision->geometry);
+          shape.type = LinkShape::Type::kBox;
+          shape.half_extents_m = 0.5 * Vector3d(box.dim.x, box.dim.y, box.dim.z);
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& cylinder = static_cast<const urdf::Cylinder&>(*collision->geometry);
+          shape.type = LinkShape::Type::kCylinder;
+          shape.radius_m = cylinder.radius;
+          shape.length_m = cylinder.length;
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          shape.type = LinkShape::Type::kSphere;
+          shape.radius_m = static_cast<const urdf::Sphere&>(*collision->geometry).radius;
+          break;
+        }
+        default:
+          throw std::invalid_argument(std::string(who) + ": link '" + link->name + "' in '" +
+                                      urdf_path +
+                                      "' has a mesh collision; only boxes, cylinders and "
+                                      "spheres are checked");
+      }
+      shapes.push_back(shape);
+    }
+  }
+  return shapes;
+}
+
+std::vector<Eigen::VectorXd> ArmIkSeeds() {
+  std::vector<Eigen::VectorXd> seeds;
+  for (const double q7 : {1.57, -1.57, 0.0}) {
+    for (const double q1 : {0.0, 0.6, -0.6}) {
+      seeds.push_back((Eigen::VectorXd(7) << q1, 0.7, 0.0, 1.9, 0.0, 0.5, q7).finished());
+    }
+  }
+  return seeds;
+}
+
+MotionCollisionChecker::MotionCollisionChecker(OccupancyMap map, control::HandGeometry hand,
+                                               CollisionCheckOptions options)
+    : map_(std::move(map)), hand_(hand), options_(std::move(options)) {
+  ECGRASP_THROW_UNLESS(
+      std::isfinite(options_.step_m) && options_.step_m >= 1e-4,
+      "robot::MotionCollisionChecker: step_m must be >= 1e-4, got " << options_.step_m);
+}
+
+MotionCollisionChecker::MotionCollisionChecker(OccupancyMap map, control::HandGeometry hand,
+                                               const RobotModel& model,
+                                               const std::string& urdf_path,
+                                               const Isometry3d& X_WBase,
+                                               CollisionCheckOptions options)
+    : MotionCollisionChecker(std::move(map), hand, std::move(options)) {
+  model_ = std::make_shared<const RobotModel>(model);
+  arm_shapes_ = ArmLinkShapes(model, urdf_path);
+  X_WBase_ = X_WBase;
+}
+
+namespace {
+
+// The hand at X_WH and pre-shape `shape` against the map: the part and the place, or nothing.
+std::optional<std::pair<const char*, Vector3d>> HandCollision(const OccupancyMap& map,
+                                                              const control::HandShape& shape,
+                                                              const Isometry3d& X_WH) {
+  Isometry3d X_WPalm = X_WH;
+  X_WPalm.translation() = X_WH * shape.palm_center_H;
+  if (auto p = map.CollideBox(X_WPalm, shape.palm_half_extents_m)) return {{"palm", *p}};
+  static constexpr std::array<const char*, 3> kNames = {"F1", "F2", "F3"};
+  for (int f = 0; f < 3; ++f) {
+    const auto& s = shape.fingers[f];
+    for (int k = 0; k < 2; ++k) {
+      if (auto p = map.CollideCapsule(X_WH * s[k], X_WH * s[k + 1], shape.finger_radius_m)) {
+        return {{kNames[f], *p}};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<Vector3d> LinkCollision(const OccupancyMap& map, const LinkShape& shape,
+                                      const Isometry3d& X_WL) {
+  const Isometry3d X_WS = X_WL * shape.X_LS;
+  switch (shape.type) {
+    case LinkShape::Type::kBox:
+      return map.CollideBox(X_WS, shape.half_extents_m);
+    case LinkShape::Type::kCylinder:
+      return map.CollideCylinder(X_WS, shape.radius_m, shape.length_m);
+    case LinkShape::Type::kSphere:
+      return map.CollideSphere(X_WS.translation(), shape.radius_m);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+control::MotionHit MotionCollisionChecker::Check(const control::HybridAutomaton& a) const {
+  control::MotionHit hit;
+  const std::vector<control::FreeSpaceMotion> motions =
+      control::FreeSpaceMotions(a, options_.step_m);
+  if (map_.num_occupied_leaves() == 0) return hit;
+  const Isometry3d X_HPalm(Eigen::Translation3d(0.0, 0.0, -a.palm_face_offset_m));
+  const Isometry3d X_BaseW = X_WBase_.inverse();
+  IkOptions chained = options_.ik;
+  chained.num_restarts = 0;
+  Eigen::VectorXd q;  // the arm at the last checked step (empty: none yet)
+  auto record = [&](const control::FreeSpaceMotion& motion, const std::string& part,
+                    const Vector3d& p_W, const Isometry3d& X_WH) {
+    hit.hit = true;
+    hit.mode = a.modes[static_cast<std::size_t>(motion.mode)].name;
+    hit.part = part;
+    hit.p_W = p_W;
+    hit.p_WH = X_WH.translation();
+  };
+  for (const control::FreeSpaceMotion& motion : motions) {
+    const control::HandShape before(hand_, motion.proximal_before_rad);
+    const control::HandShape during(hand_, motion.proximal_rad);
+    for (int s = 0; s <= motion.steps; ++s) {
+      const Isometry3d X_WH = motion.At(s);
+      for (const control::HandShape* shape : {&before, &during}) {
+        if (const auto c = HandCollision(map_, *shape, X_WH)) {
+          record(motion, c->first, c->second, X_WH);
+          return hit;
+        }
+      }
+      if (model_ == nullptr) continue;
+      const Isometry3d X_BasePalm = X_BaseW * X_WH * X_HPalm;
+      IkResult ik;
+      if (q.size() == 0) {
+        for (const Eigen::VectorXd& seed : ArmIkSeeds()) {
+          ik = model_->SolveIk(X_BasePalm, seed, chained);
+          if (ik.success) break;
+        }
+      } else {
+        ik = model_->SolveIk(X_BasePalm, q, chained);
+      }
+      if (!ik.success) continue;
+      q = ik.q;
+      const std::vector<Isometry3d> X_BaseL = model_->ForwardKinematics(q);
+      for (const LinkShape& shape : arm_shapes_) {
+        const Isometry3d X_WL = X_WBase_ * X_BaseL[static_cast<std::size_t>(shape.link_index)];
+        if (const auto p = LinkCollision(map_, shape, X_WL)) {
+          record(motion, shape.link, *p, X_WH);
+          return hit;
+        }
+      }
+    }
+  }
+  return hit;
+}
+
+control::MotionCheck MotionCollisionChecker::AsCheck() const {
+  return [this](const control::HybridAutomaton& a) { return Check(a); };
+}
+
+}  // namespace ecgrasp::robot
