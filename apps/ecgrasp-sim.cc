@@ -20,6 +20,7 @@
 #include "ecgrasp/robot/robot_model.h"
 #include "ecgrasp/scene/scene.h"
 #include "ecgrasp/sim/arm_controller.h"
+#include "ecgrasp/sim/execution_frames.h"
 #include "ecgrasp/sim/hand_controller.h"
 #include "ecgrasp/sim/run_plans.h"
 #include "ecgrasp/sim/top_grasp.h"
@@ -80,6 +81,9 @@ int RunPlans(const ecgrasp::cli::ArgParser& args, const ecgrasp::scene::Scene& s
   }
   const int count = static_cast<int>(plans.plans.size());
   std::vector<int> selected;
+  if (args.Has("--plan") && args.Has("--all")) {
+    throw std::invalid_argument("--plan and --all exclude each other");
+  }
   if (args.Has("--plan")) {
     selected.push_back(args.GetInt("--plan", 1, 1, count) - 1);  // numbered from 1
   } else {
@@ -118,8 +122,18 @@ int RunPlans(const ecgrasp::cli::ArgParser& args, const ecgrasp::scene::Scene& s
       ++rejected;
       runs.push_back(ecgrasp::sim::RejectedByCollisionCheck(plans, k, checked.first_hit));
     } else {
-      runs.push_back(
-          ecgrasp::sim::SimulatePlan(scene, urdf, params, model, plans, k, checked.automaton));
+      ecgrasp::sim::ExecutionOptions options;
+      std::optional<ecgrasp::sim::FrameRecorder> frames;
+      if (args.Has("--frames")) {
+        frames.emplace(scene, args.Get("--frames"), "plan_" + std::to_string(k + 1) + "_");
+        options.on_frame = frames->AsCallback();
+      }
+      runs.push_back(ecgrasp::sim::SimulatePlan(scene, urdf, params, model, plans, k,
+                                                checked.automaton, options));
+      if (frames) {
+        std::printf("wrote %zu frames %s/plan_%d_*.png\n", frames->paths().size(),
+                    args.Get("--frames").c_str(), k + 1);
+      }
     }
     std::printf("%s\n", ecgrasp::sim::DescribeExecution(runs.back()).c_str());
     std::fflush(stdout);
@@ -139,7 +153,7 @@ int RunPlans(const ecgrasp::cli::ArgParser& args, const ecgrasp::scene::Scene& s
 
 int Run(int argc, const char* const* argv) {
   ecgrasp::cli::ArgParser args(
-      "ecgrasp-sim --scene SCENE.json [--plans PLANS.json [--plan K] | --grasp] [options]",
+      "ecgrasp-sim --scene SCENE.json [--plans PLANS.json [--plan K | --all] | --grasp] [options]",
       "Builds the Bullet world of a scene (every primitive static, the target box dynamic) with\n"
       "the Barrett WAM + BarrettHand BH-262 from URDF on its fixed base at the scene's\n"
       "robot_base pose, and simulates it.\n"
@@ -167,6 +181,8 @@ int Run(int argc, const char* const* argv) {
       "  ecgrasp-plan /tmp/edge --out /tmp/edge/plans.json\n"
       "  ecgrasp-sim --scene data/scenes/table_edge/scene.json --plans /tmp/edge/plans.json \\\n"
       "      --report /tmp/edge/report.json\n"
+      "  ecgrasp-sim --scene data/scenes/table_edge/scene.json --plans /tmp/edge/plans.json \\\n"
+      "      --plan 7 --frames /tmp/edge/frames\n"
       "  ecgrasp-sim --scene data/scenes/table_open/scene.json --duration 2\n"
       "  ecgrasp-sim --scene data/scenes/table_edge/scene.json --grasp --torque 2.0");
   args.AddOption("--scene", "FILE", "scene.json (required)");
@@ -181,7 +197,12 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--plan", "K",
                  "with --plans: execute only plan K (numbered from 1 as ecgrasp-plan prints them; "
                  "default all)");
+  args.AddFlag("--all", "with --plans: execute every plan (the default)");
   args.AddOption("--report", "FILE", "with --plans: write every run's mode log as JSON");
+  args.AddOption("--frames", "DIR",
+                 "with --plans: write a picture every 0.1 s of simulated time, from the scene's "
+                 "camera with the robot drawn in, the object and contacts highlighted "
+                 "(DIR/plan_K_NNNN.png)");
   args.AddOption("--automaton", "FILE",
                  "with --plans: write each plan's hybrid automaton as JSON (FILE.K.json for "
                  "plan K when several run)");
@@ -217,8 +238,8 @@ int Run(int argc, const char* const* argv) {
     if (args.Has("--grasp")) throw std::invalid_argument("--plans and --grasp exclude each other");
     return RunPlans(args, scene, params, urdf);
   }
-  for (const char* option :
-       {"--plan", "--report", "--automaton", "--automaton-xml", "--no-collision-check"}) {
+  for (const char* option : {"--plan", "--all", "--report", "--frames", "--automaton",
+                             "--automaton-xml", "--no-collision-check"}) {
     if (args.Has(option)) throw std::invalid_argument(std::string(option) + " needs --plans");
   }
   const auto world = ecgrasp::sim::World::Create(scene, urdf, params);

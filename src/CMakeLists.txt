@@ -49,6 +49,7 @@ add_library(ecgrasp
   sim/arm_controller.cc
   sim/control_loop.cc
   sim/execute_plan.cc
+  sim/execution_frames.cc
   sim/run_plans.cc
   sim/hand_controller.cc
   sim/physics_params.cc

@@ -18,13 +18,7 @@
 namespace ecgrasp::io {
 namespace {
 
-template <typename T>
-void Write(const std::string& path, const Image<T>& image, int cv_type) {
-  ECGRASP_THROW_UNLESS(
-      image.width > 0 && image.height > 0 &&
-          image.data.size() == static_cast<size_t>(image.width) * image.height,
-      path << ": image data does not match its size " << image.width << "x" << image.height);
-  const cv::Mat mat(image.height, image.width, cv_type, const_cast<T*>(image.data.data()));
+void WriteMat(const std::string& path, const cv::Mat& mat) {
   bool ok = false;
   try {
     ok = cv::imwrite(path, mat);
@@ -32,6 +26,15 @@ void Write(const std::string& path, const Image<T>& image, int cv_type) {
     throw std::runtime_error(path + ": cannot write PNG: " + e.what());
   }
   if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+}
+
+template <typename T>
+void Write(const std::string& path, const Image<T>& image, int cv_type) {
+  ECGRASP_THROW_UNLESS(
+      image.width > 0 && image.height > 0 &&
+          image.data.size() == static_cast<size_t>(image.width) * image.height,
+      path << ": image data does not match its size " << image.width << "x" << image.height);
+  WriteMat(path, cv::Mat(image.height, image.width, cv_type, const_cast<T*>(image.data.data())));
 }
 
 // libpng's error handler: keeps the reason and jumps back to ReadRows' setjmp.
@@ -149,6 +152,16 @@ void WritePng16(const std::string& path, const Image<std::uint16_t>& image) {
 
 void WritePng8(const std::string& path, const Image<std::uint8_t>& image) {
   Write(path, image, CV_8UC1);
+}
+
+void WritePngRgb(const std::string& path, const RgbImage& image) {
+  ECGRASP_THROW_UNLESS(
+      image.width > 0 && image.height > 0 &&
+          image.rgb.size() == 3 * static_cast<size_t>(image.width) * image.height,
+      path << ": RGB data does not match its size " << image.width << "x" << image.height);
+  Image<std::uint8_t> bgr{3 * image.width, image.height, image.rgb};
+  for (size_t i = 0; i + 2 < bgr.data.size(); i += 3) std::swap(bgr.data[i], bgr.data[i + 2]);
+  WriteMat(path, cv::Mat(image.height, image.width, CV_8UC3, bgr.data.data()));
 }
 
 Image<std::uint16_t> ReadPng16(const std::string& path) {

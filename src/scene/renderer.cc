@@ -170,6 +170,42 @@ PixelRect ScreenRect(const Shape& s, const core::CameraIntrinsics& k, const Eige
 
 // Counter-based generator: the noise of a pixel depends only on (seed, pixel, stream), never
 // on the order in which pixels are visited.
+// Z-buffer by ray casting each shape over the pixels of its screen rectangle: per pixel the
+// depth of the first hit (inf for none), the shape (label s + 1), the global face and the
+// outward normal in W. With the ray direction (x, y, 1) in C, the ray parameter is the depth z.
+void CastPrimaryRays(const Scene& scene, const std::vector<Shape>& shapes,
+                     std::vector<double>* t_best_out, std::vector<std::uint16_t>* labels,
+                     std::vector<std::int32_t>* faces, std::vector<Eigen::Vector3f>* normals) {
+  const core::CameraIntrinsics& k = scene.camera.intrinsics;
+  const Eigen::Matrix3d R_WC = scene.camera.X_WC.linear();
+  const Eigen::Vector3d p_WC = scene.camera.X_WC.translation();
+  const size_t n = static_cast<size_t>(k.width) * static_cast<size_t>(k.height);
+  std::vector<double>& t_best = *t_best_out;
+  t_best.assign(n, kInfinity);
+  labels->assign(n, 0);
+  faces->assign(n, -1);
+  normals->assign(n, Eigen::Vector3f::Zero());
+  for (int s = 0; s < static_cast<int>(shapes.size()); ++s) {
+    const PixelRect r = ScreenRect(shapes[s], k, R_WC, p_WC);
+    // In the shape frame the ray of pixel (u, v) is o_S + t (c + x a + y b), (x, y) = K⁻¹(u, v).
+    const Eigen::Vector3d o_S = shapes[s].R_WS.transpose() * (p_WC - shapes[s].p_WS);
+    const Eigen::Matrix3d R_SC = shapes[s].R_WS.transpose() * R_WC;
+    for (int v = r.v0; v <= r.v1; ++v) {
+      const Eigen::Vector3d row = R_SC.col(2) + ((v - k.cy) / k.fy) * R_SC.col(1);
+      for (int u = r.u0; u <= r.u1; ++u) {
+        const size_t i = static_cast<size_t>(v) * k.width + u;
+        Hit hit;
+        const Eigen::Vector3d d_S = row + ((u - k.cx) / k.fx) * R_SC.col(0);
+        if (!IntersectLocal(shapes[s], o_S, d_S, 1e-6, t_best[i], &hit)) continue;
+        t_best[i] = hit.t;
+        (*labels)[i] = static_cast<std::uint16_t>(s + 1);
+        (*faces)[i] = shapes[s].face_offset + hit.local_face;
+        (*normals)[i] = (shapes[s].R_WS * hit.normal_S).cast<float>();
+      }
+    }
+  }
+}
+
 std::uint64_t SplitMix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -290,29 +326,9 @@ RenderedFrame Render(const Scene& scene) {
   frame.faces.assign(n, -1);
   frame.boundaries.assign(n, static_cast<std::uint8_t>(PixelBoundary::kNone));
 
-  // Z-buffer by ray casting each shape over the pixels of its screen rectangle. With the ray
-  // direction (x, y, 1) in C, the ray parameter is the depth z itself.
-  std::vector<double> t_best(n, kInfinity);
-  std::vector<Eigen::Vector3f> normal_W(n, Eigen::Vector3f::Zero());
-  for (int s = 0; s < static_cast<int>(shapes.size()); ++s) {
-    const PixelRect r = ScreenRect(shapes[s], k, R_WC, p_WC);
-    // In the shape frame the ray of pixel (u, v) is o_S + t (c + x a + y b), (x, y) = K⁻¹(u, v).
-    const Eigen::Vector3d o_S = shapes[s].R_WS.transpose() * (p_WC - shapes[s].p_WS);
-    const Eigen::Matrix3d R_SC = shapes[s].R_WS.transpose() * R_WC;
-    for (int v = r.v0; v <= r.v1; ++v) {
-      const Eigen::Vector3d row = R_SC.col(2) + ((v - k.cy) / k.fy) * R_SC.col(1);
-      for (int u = r.u0; u <= r.u1; ++u) {
-        const size_t i = static_cast<size_t>(v) * k.width + u;
-        Hit hit;
-        const Eigen::Vector3d d_S = row + ((u - k.cx) / k.fx) * R_SC.col(0);
-        if (!IntersectLocal(shapes[s], o_S, d_S, 1e-6, t_best[i], &hit)) continue;
-        t_best[i] = hit.t;
-        frame.labels[i] = static_cast<std::uint16_t>(s + 1);
-        frame.faces[i] = shapes[s].face_offset + hit.local_face;
-        normal_W[i] = (shapes[s].R_WS * hit.normal_S).cast<float>();
-      }
-    }
-  }
+  std::vector<double> t_best;
+  std::vector<Eigen::Vector3f> normal_W;
+  CastPrimaryRays(scene, shapes, &t_best, &frame.labels, &frame.faces, &normal_W);
 
   // Projector shadows: geometry, marked in the boundary image whatever the sensor settings.
   const Eigen::Vector3d p_WProjector = p_WC + sensor.baseline_m * R_WC.col(0);
@@ -421,6 +437,22 @@ RenderedFrame Render(const Scene& scene) {
     }
   }
   return frame;
+}
+
+SurfaceImage RenderSurfaces(const Scene& scene) {
+  const std::vector<Shape> shapes = MakeShapes(scene);
+  SurfaceImage image;
+  image.intrinsics = scene.camera.intrinsics;
+  image.X_WC = scene.camera.X_WC;
+  std::vector<double> t_best;
+  std::vector<std::int32_t> faces;
+  CastPrimaryRays(scene, shapes, &t_best, &image.labels, &faces, &image.normal_W);
+  image.true_depth_m.resize(t_best.size());
+  for (size_t i = 0; i < t_best.size(); ++i) {
+    image.true_depth_m[i] = std::isfinite(t_best[i]) ? static_cast<float>(t_best[i])
+                                                     : std::numeric_limits<float>::quiet_NaN();
+  }
+  return image;
 }
 
 }  // namespace ecgrasp::scene

@@ -205,6 +205,7 @@ bool ExecutionOptions::IsValid(std::string* error) const {
   check(min_lift_m, "min_lift_m");
   check(max_slip_m, "max_slip_m");
   check(max_simulated_s, "max_simulated_s");
+  check(frame_period_s, "frame_period_s");
   if (message.empty() && (min_fingers_touching < 1 || min_fingers_touching > 3)) {
     message = "min_fingers_touching must be 1, 2 or 3";
   }
@@ -298,6 +299,14 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
     }
   };
   enter(mode);
+  double next_frame_s = 0.0;
+  auto frame = [&](bool last) {
+    const double t = world.time_s() - start_time;
+    if (!options.on_frame || (!last && t < next_frame_s - 1e-9)) return;
+    options.on_frame(world, t, automaton.modes[mode].name);
+    next_frame_s += options.frame_period_s;
+  };
+  frame(false);
 
   int end_target = control::kFailed;
   while (true) {
@@ -311,6 +320,7 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
     filtered.force_N += alpha * (raw.force_N - filtered.force_N);
     filtered.torque_Nm += alpha * (raw.torque_Nm - filtered.torque_Nm);
     hand_velocity += alpha_hand * (world.HandVelocities() - hand_velocity);
+    frame(false);
     if (!result.arm_touched_environment && world.ArmEnvironmentContacts() > 0) {
       result.arm_touched_environment = true;
       result.arm_contact = world.ArmEnvironmentContactPair();
@@ -353,6 +363,7 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
     enter(sw.target);
   }
 
+  frame(true);
   result.simulated_s = world.time_s() - start_time;
   result.object_rise_m = (world.ObjectPose().translation() - p_WO_start).dot(up);
   result.finger_contacts = world.FingerObjectContacts();

@@ -109,6 +109,8 @@ struct World::Impl {
   std::unordered_map<const btCollisionObject*, std::vector<std::string>> child_links;
   std::unordered_map<const btCollisionObject*, std::string> static_names;
   std::string robot_environment_pair;
+  // Per body, per shape of bodies[k].shapes: below the F/T sensor (the hand).
+  std::vector<std::vector<bool>> shape_below_sensor;
 
   // X_WI of every body, and the unit axis and origin in W of every arm joint, refreshed by
   // UpdateKinematics() (all pose, Jacobian, gravity and mass queries read them).
@@ -526,6 +528,8 @@ std::unique_ptr<World> World::Create(const scene::Scene& scene, const std::strin
     collider->setActivationState(DISABLE_DEACTIVATION);
     collider->setContactProcessingThreshold(params.contact_processing_threshold_m);
     s.hand_children[collider.get()] = below;
+    s.shape_below_sensor.resize(s.bodies.size());
+    s.shape_below_sensor[k] = below;
     s.is_robot[collider.get()] = true;
     for (const internal::BodyShape& shape : body.shapes) {
       s.child_links[collider.get()].push_back(shape.urdf_link);
@@ -768,5 +772,61 @@ int World::num_solved_contact_points() const {
 }
 
 int World::num_static_objects() const { return static_cast<int>(impl_->static_objects.size()); }
+
+std::vector<ContactPoint> World::ContactPoints() const {
+  const Impl& s = *impl_;
+  std::vector<ContactPoint> points;
+  for (int m = 0; m < s.dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = s.dispatcher->getManifoldByIndexInternal(m);
+    const btCollisionObject* ab[2] = {manifold->getBody0(), manifold->getBody1()};
+    const bool robot[2] = {s.is_robot.count(ab[0]) != 0, s.is_robot.count(ab[1]) != 0};
+    const bool object[2] = {ab[0] == s.object.get(), ab[1] == s.object.get()};
+    const bool fixed[2] = {s.is_static.count(ab[0]) != 0, s.is_static.count(ab[1]) != 0};
+    for (int c = 0; c < manifold->getNumContacts(); ++c) {
+      const btManifoldPoint& point = manifold->getContactPoint(c);
+      if (point.getDistance() > 1e-4) continue;
+      ContactPoint p;
+      p.p_W = 0.5 * (ToEigen(point.getPositionWorldOnA()) + ToEigen(point.getPositionWorldOnB()));
+      const int r = robot[0] ? 0 : robot[1] ? 1 : -1;
+      if (r >= 0 && (object[1 - r] || fixed[1 - r])) {
+        const bool hand = s.IsBelowSensor(s.hand_children.find(ab[r]), point, r);
+        p.pair = object[1 - r] ? ContactPoint::Pair::kHandObject
+                 : hand        ? ContactPoint::Pair::kHandEnvironment
+                               : ContactPoint::Pair::kArmEnvironment;
+      } else if ((object[0] && fixed[1]) || (object[1] && fixed[0])) {
+        p.pair = ContactPoint::Pair::kObjectEnvironment;
+      } else {
+        continue;
+      }
+      points.push_back(p);
+    }
+  }
+  return points;
+}
+
+std::vector<RobotShape> World::RobotShapes() const {
+  const Impl& s = *impl_;
+  std::vector<RobotShape> shapes;
+  for (std::size_t k = 0; k < s.bodies.size(); ++k) {
+    const internal::Body& body = s.bodies[k];
+    const Eigen::Isometry3d X_WB = s.BodyPose(static_cast<int>(k));
+    for (std::size_t i = 0; i < body.shapes.size(); ++i) {
+      const internal::BodyShape& b = body.shapes[i];
+      RobotShape shape;
+      shape.type = b.type == internal::BodyShape::Type::kBox        ? RobotShape::Type::kBox
+                   : b.type == internal::BodyShape::Type::kCylinder ? RobotShape::Type::kCylinder
+                                                                    : RobotShape::Type::kSphere;
+      shape.link = b.urdf_link;
+      shape.hand = k < s.shape_below_sensor.size() && i < s.shape_below_sensor[k].size() &&
+                   s.shape_below_sensor[k][i];
+      shape.X_WS = X_WB * b.X_BS;
+      shape.half_extents_m = b.half_extents_m;
+      shape.radius_m = b.radius_m;
+      shape.length_m = b.length_m;
+      shapes.push_back(shape);
+    }
+  }
+  return shapes;
+}
 
 }  // namespace ecgrasp::sim

@@ -1,6 +1,7 @@
 // Runs ecgrasp-sim as a user would: a statically stable scene stays put, a top grasp of a
 // reachable object holds and the F/T reads its weight, a blocked one says what blocks it,
 // and bad input gets exit code 2 with a message naming the problem.
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -11,6 +12,7 @@
 #include "app_runner.h"
 #include "ecgrasp/io/automaton_file.h"
 #include "ecgrasp/io/plan_file.h"
+#include "ecgrasp/io/png_image.h"
 #include "ecgrasp/io/text_file.h"
 #include "ecgrasp/scene/scene.h"
 #include "ecgrasp/sim/physics_params.h"
@@ -125,7 +127,8 @@ TEST(EcgraspSimAppTest, PlansFromEcgraspPlanExecuteWithAReportAndTheirAutomaton)
   const std::string k = std::to_string(surface + 1);  // numbered from 1
   const auto run = ecgrasp::test::RunApp(
       "ecgrasp-sim", "--scene " + scene + " --plans " + plans_path + " --plan " + k + " --report " +
-                         dir + "/report.json --automaton " + dir + "/a.json");
+                         dir + "/report.json --automaton " + dir + "/a.json --frames " + dir +
+                         "/frames");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("plan " + k + " [surface_grasp] success: object rose 0.1"),
             std::string::npos)
@@ -143,6 +146,17 @@ TEST(EcgraspSimAppTest, PlansFromEcgraspPlanExecuteWithAReportAndTheirAutomaton)
   for (std::size_t m = 0; m < automaton.modes.size(); ++m) {
     EXPECT_EQ(report["plans"][0]["modes"][m]["mode"], automaton.modes[m].name);
   }
+
+  // --frames: one picture every 0.1 s simulated, and the last one.
+  const double simulated = report["plans"][0]["simulated_s"].get<double>();
+  int frames = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/frames")) {
+    frames += entry.path().filename().string().rfind("plan_" + k + "_", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_NEAR(frames, simulated / 0.1 + 2, 2) << simulated;
+  EXPECT_NE(run.output.find("wrote " + std::to_string(frames) + " frames"), std::string::npos)
+      << run.output;
+  EXPECT_EQ(ecgrasp::io::ReadPng(dir + "/frames/plan_" + k + "_0000.png").channels, 3);
 
   // Bad input: exit 2, the file or option named.
   ecgrasp::io::PlanFile other_frame = plans;
@@ -163,6 +177,10 @@ TEST(EcgraspSimAppTest, PlansFromEcgraspPlanExecuteWithAReportAndTheirAutomaton)
       {"--scene " + scene + " --plans " + plans_path + " --grasp", "exclude each other"},
       {"--scene " + scene + " --plan 1", "--plan needs --plans"},
       {"--scene " + scene + " --report r.json", "--report needs --plans"},
+      {"--scene " + scene + " --frames f", "--frames needs --plans"},
+      {"--scene " + scene + " --plans " + plans_path + " --plan 1 --all", "exclude each other"},
+      {"--scene " + scene + " --plans " + plans_path + " --plan " + k + " --frames " + plans_path,
+       plans_path + ": cannot create the frames directory"},
       {"--scene " + scene + " --plans " + dir + "/other_frame.json --plan 1",
        "not in the scene's world frame"},
       {"--scene " + scene + " --plans " + dir + "/none.json", "none.json: has no plans (no goal)"},

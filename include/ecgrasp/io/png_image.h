@@ -14,6 +14,17 @@ struct Image {
   std::vector<T> data;
 };
 
+/// An 8-bit RGB image, row-major, 3 samples (r, g, b) per pixel.
+struct RgbImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;
+};
+
+/// Writes an 8-bit RGB PNG. @throws std::invalid_argument if rgb.size() != 3·width·height,
+/// std::runtime_error naming the path if it cannot be written.
+void WritePngRgb(const std::string& path, const RgbImage& image);
+
 /// Writes a 16-bit (depth, labels) or 8-bit single-channel PNG.
 /// @throws std::invalid_argument if data.size() != width·height, std::runtime_error naming
 /// the path if it cannot be written.

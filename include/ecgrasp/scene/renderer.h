@@ -44,6 +44,20 @@ struct RenderedFrame {
 /// projector to each surface point, invalid when any shape blocks it.
 RenderedFrame Render(const Scene& scene);
 
+/// What the camera sees without a sensor: per pixel the exact depth z [m] (NaN for nothing),
+/// the shape (labels as in RenderedFrame) and its outward unit normal in W (zero for nothing).
+struct SurfaceImage {
+  core::CameraIntrinsics intrinsics;
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  std::vector<float> true_depth_m;
+  std::vector<std::uint16_t> labels;
+  std::vector<Eigen::Vector3f> normal_W;
+};
+
+/// The first pass of Render alone (no projector, no noise): for pictures, e.g. a simulated
+/// execution's frames. Same depth and labels as Render's true_depth_m and labels.
+SurfaceImage RenderSurfaces(const Scene& scene);
+
 /// The shapes of a scene as the renderer sees them: primitives then the object.
 /// Faces are numbered globally: box faces +x, −x, +y, −y, +z, −z of its frame; cylinder
 /// side, top (+z) cap, bottom cap; plane one face.

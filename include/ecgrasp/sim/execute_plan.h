@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,11 @@ struct ExecutionOptions {
   double max_simulated_s = 120.0;
   /// Inverse kinematics of every target (the first target is tried from several seeds).
   robot::IkOptions ik;
+  /// Called with the world, the simulated time since the start [s] and the current mode's name
+  /// at the start, every frame_period_s [s] and at the end (a FrameRecorder writes pictures);
+  /// empty: not called.
+  std::function<void(const World&, double, const std::string&)> on_frame;
+  double frame_period_s = 0.1;
 
   /// Every field in range; otherwise *error names the field.
   bool IsValid(std::string* error = nullptr) const;

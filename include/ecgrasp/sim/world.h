@@ -3,6 +3,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -47,6 +48,25 @@ struct Wrench {
 /// sensor frame (`ft_sensor`: the palm and fingers), computed from the contact impulses of the
 /// last step / time step (Bullet 3.24's joint feedback is wrong on moving links, PITFALLS.md).
 /// It does not include the hand's own weight (an ideally tared sensor).
+/// One collision primitive of the robot where it is now (for pictures and checks).
+struct RobotShape {
+  enum class Type { kBox, kCylinder, kSphere };
+  Type type = Type::kBox;
+  std::string link;   ///< its URDF link
+  bool hand = false;  ///< below the F/T sensor (palm, fingers)
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d half_extents_m = Eigen::Vector3d::Zero();  ///< box
+  double radius_m = 0.0;                                     ///< cylinder (along S's z), sphere
+  double length_m = 0.0;                                     ///< cylinder
+};
+
+/// A contact point of the last step: where, and between what.
+struct ContactPoint {
+  enum class Pair { kHandObject, kHandEnvironment, kArmEnvironment, kObjectEnvironment };
+  Pair pair = Pair::kHandObject;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+};
+
 class World {
  public:
   /// Builds the world of `scene` with the robot of `urdf_path` (root link `wam_base` at
@@ -132,6 +152,11 @@ class World {
   /// Contact points between each finger (URDF links bh_f1_*, bh_f2_*, bh_f3_*) and the target
   /// object in the last step, in the order F1, F2, F3.
   std::array<int, 3> FingerObjectContacts() const;
+  /// Every touching contact point (distance <= 0.1 mm) of the last step between the robot, the
+  /// object and the static primitives (robot–pedestal contacts are not made).
+  std::vector<ContactPoint> ContactPoints() const;
+  /// Every robot collision primitive at its current pose (the base's included).
+  std::vector<RobotShape> RobotShapes() const;
 
   // --- Target object ---
   Eigen::Isometry3d ObjectPose() const;             ///< X_WO
