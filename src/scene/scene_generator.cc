@@ -787,24 +787,39 @@ std::optional<Placement> PlaceObject(Layout& layout, const SceneGeneratorOptions
   return placement;
 }
 
-// The robot base: a box in front of the supports (x < 0 in R), facing +R.x, near the object's
-// y. Returns X_R(top center) or nullopt when it does not fit.
-std::optional<Eigen::Isometry3d> PlaceRobotBase(Random& rng, const Eigen::Vector3d& p_RO,
+// The robot base: a pedestal (0.30 x 0.40 m, standing on the floor, its top 0-20 cm below the
+// object's support and at least 0.3 m high) in front of the object, facing it, its top centre
+// 0.45-0.70 m from the object horizontally and at most 0.6 rad off R's -x from it: where a WAM
+// on it reaches the object from above. The pedestal and the space above it up to 2.5 m (where
+// the arm works) meet no primitive's bounding box. Returns X_R(top centre), or nullopt when
+// none of 30 spots fits.
+std::optional<Eigen::Isometry3d> PlaceRobotBase(Random& rng, const Placement& object,
                                                 std::vector<Primitive>* primitives) {
-  const Eigen::Vector3d size(0.30, 0.40, rng.Uniform(0.6, 0.8));
-  const double y = p_RO.y() + rng.Uniform(-0.3, 0.3);
-  for (double x = -rng.Uniform(0.35, 0.55); x > -1.5; x -= 0.1) {
+  constexpr double kColumnTop_m = 2.5;
+  const Eigen::Vector3d p_RO = object.X_RO.translation();
+  const double support_z = p_RO.z() - 0.5 * object.extents.z();
+  const double height = std::max(0.3, support_z - rng.Uniform(0.0, 0.2));
+  for (int attempt = 0; attempt < 30; ++attempt) {
+    const double distance = rng.Uniform(0.45, 0.70);
+    const double bearing = rng.Uniform(-0.6, 0.6);
+    const Eigen::Vector2d top(p_RO.x() - distance * std::cos(bearing),
+                              p_RO.y() - distance * std::sin(bearing));
+    const Eigen::Matrix3d R = Yaw(bearing);
+    const core::Obb column(
+        Eigen::Vector3d(top.x(), top.y(), 0.5 * kColumnTop_m), R,
+        Eigen::Vector3d(0.15, 0.20, 0.5 * kColumnTop_m) - Eigen::Vector3d::Constant(0.001));
+    if (OverlapsAny(column, *primitives)) continue;
     Primitive base;
     base.name = "robot_base";
     base.label = "robot_base";
     base.type = PrimitiveType::kBox;
-    base.extents_m = size;
-    base.X_WP.translation() = Eigen::Vector3d(x - 0.5 * size.x(), y, 0.5 * size.z());
-    const core::Obb bounds(base.X_WP.translation(), Eigen::Matrix3d::Identity(),
-                           0.5 * size - Eigen::Vector3d::Constant(0.001));
-    if (OverlapsAny(bounds, *primitives)) continue;
+    base.extents_m = Eigen::Vector3d(0.30, 0.40, height);
+    base.X_WP = Eigen::Isometry3d::Identity();
+    base.X_WP.linear() = R;
+    base.X_WP.translation() = Eigen::Vector3d(top.x(), top.y(), 0.5 * height);
     Eigen::Isometry3d X_RB = Eigen::Isometry3d::Identity();
-    X_RB.translation() = base.X_WP.translation() + Eigen::Vector3d(0, 0, 0.5 * size.z());
+    X_RB.linear() = R;
+    X_RB.translation() = Eigen::Vector3d(top.x(), top.y(), height);
     primitives->push_back(std::move(base));
     return X_RB;
   }
@@ -988,8 +1003,7 @@ Scene GenerateClutterScene(ClutterSceneKind kind, std::uint64_t seed,
       const std::optional<Placement> object = PlaceObject(layout, options);
       if (!object) continue;
       std::vector<Primitive> primitives = layout.primitives();
-      const std::optional<Eigen::Isometry3d> X_RBase =
-          PlaceRobotBase(rng, object->X_RO.translation(), &primitives);
+      const std::optional<Eigen::Isometry3d> X_RBase = PlaceRobotBase(rng, *object, &primitives);
       if (!X_RBase) continue;
       const std::optional<Eigen::Isometry3d> X_RC = PlaceCamera(rng, *object, primitives, options);
       if (!X_RC) continue;

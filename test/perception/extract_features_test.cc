@@ -451,7 +451,10 @@ TEST(ExtractFeaturesTest, EdgePrecisionRecallAndNoShadowEdges) {
   EXPECT_GE(scores.recall(Criterion::kLocallyWide, kConcaveType), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, kConvexType), 0.9);
   EXPECT_GE(scores.recall(Criterion::kLocallyWideFine, kConcaveType), 0.9);
-  EXPECT_GE(scores.recall(Criterion::kBothSides), 0.85);
+  // The earlier, looser rule (README.md): 0.893 on the generated scenes of seed 1 before their
+  // robot pedestal stood within the WAM's reach of the object (0.45-0.70 m, issue 15), 0.841
+  // since: the nearer pedestal hides more of some faces beside their creases.
+  EXPECT_GE(scores.recall(Criterion::kBothSides), 0.8);
   for (const EdgeKind kind : {EdgeKind::kConvex, EdgeKind::kConcave}) {
     EXPECT_GE(used.precision(kind), 0.9) << static_cast<int>(kind);
   }

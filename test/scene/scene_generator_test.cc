@@ -164,7 +164,7 @@ TEST(SceneGeneratorTest, EveryObjectIsVisibleInTheRenderedImage) {
   }
 }
 
-TEST(SceneGeneratorTest, RobotBaseStandsAtTheOriginOnTheFloor) {
+TEST(SceneGeneratorTest, RobotBaseStandsAtTheOriginOnTheFloorWithinReach) {
   for (const Scene& scene : Scenes()) {
     SCOPED_TRACE(scene.name);
     const Eigen::Vector3d p_WB = scene.X_WRobotBase.translation();
@@ -180,9 +180,29 @@ TEST(SceneGeneratorTest, RobotBaseStandsAtTheOriginOnTheFloor) {
       EXPECT_NEAR(p.X_WP.translation().z() - 0.5 * p.extents_m.z(), 0.0, 1e-9);
     }
     EXPECT_EQ(bases, 1);
-    // The object is within reach-ish distance in front of the base.
+    // The object is within a WAM's reach: 0.45-0.70 m in front of the base (along its x), its
+    // support 0-20 cm above the pedestal's top (or the pedestal at its 0.3 m minimum).
     const Eigen::Vector3d p_BO = scene.X_WRobotBase.inverse() * scene.object.X_WO.translation();
-    EXPECT_LT(p_BO.head<2>().norm(), 2.0);
+    EXPECT_GE(p_BO.head<2>().norm(), 0.45 - 1e-9);
+    EXPECT_LE(p_BO.head<2>().norm(), 0.70 + 1e-9);
+    EXPECT_GT(p_BO.x(), 0.0);
+    const double support_above_top = p_BO.z() - 0.5 * scene.object.extents_m.z();
+    EXPECT_LE(support_above_top, 0.2 + 1e-9);
+    if (p_WB.z() > 0.3 + 1e-9) {
+      EXPECT_GE(support_above_top, -1e-9);
+    }
+    // Nothing stands over the pedestal's footprint up to 2.5 m.
+    for (const Primitive& p : scene.primitives) {
+      if (p.label == "robot_base" || p.type == PrimitiveType::kPlane) continue;
+      for (double z = p_WB.z() + 0.05; z < 2.5; z += 0.05) {
+        const Eigen::Vector3d local = p.X_WP.inverse() * Eigen::Vector3d(p_WB.x(), p_WB.y(), z);
+        const bool inside =
+            p.type == PrimitiveType::kBox
+                ? ((local.cwiseAbs() - 0.5 * p.extents_m).array() < 0).all()
+                : local.head<2>().norm() < p.radius_m && std::abs(local.z()) < 0.5 * p.length_m;
+        EXPECT_FALSE(inside) << p.name << " above the base at z " << z;
+      }
+    }
   }
 }
 

@@ -88,10 +88,13 @@ struct SceneGeneratorOptions {
 /// Clutter is placed anywhere, against walls and along front edges. Then a target box is put
 /// on a free part of a support top face (bottom face on the face, footprint inside it,
 /// clearance to every other primitive), so CheckStaticStability(scene) is "". The robot base
-/// (a box labelled robot_base, X_WRobotBase at the center of its top face) stands in front
-/// of the support, at the origin of W, facing the support; the whole layout has a random yaw
-/// about W.z. The camera (options.intrinsics, options.sensor) sees the object's top face from
-/// above. scene.name is "<ToString(kind)>_<seed>", scene.seed = seed.
+/// (a box labelled robot_base, 0.30 × 0.40 m, X_WRobotBase at the center of its top face, its
+/// x axis toward the object) stands on the floor at the origin of W where a WAM on it reaches
+/// the object: 0.45–0.70 m from it horizontally, on the supports' front side, its top 0–20 cm
+/// below the object's support (at least 0.3 m high), nothing above its footprint up to 2.5 m;
+/// the whole layout has a random yaw about W.z. The camera (options.intrinsics, options.sensor)
+/// sees the object's top face from above. scene.name is "<ToString(kind)>_<seed>", scene.seed =
+/// seed.
 ///
 /// Deterministic: every random choice comes from one std::mt19937_64 seeded with `seed`,
 /// through arithmetic fixed by the standard, so a seed gives the same scene on every platform.
