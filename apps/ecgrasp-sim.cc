@@ -164,7 +164,7 @@ int Run(int argc, const char* const* argv) {
       "One line per plan: its grasp kind, success (the object rose >= 10 cm, touched by >= 2\n"
       "fingers, slipped < 1 cm in the hold, no arm link touched the scene) or the failure, the\n"
       "mode it happened in and why. Before running, the free-space motions are checked with\n"
-      "FCL against an OctoMap octree (1 cm) of the points the scene's camera measures: the\n"
+      "FCL against an OctoMap octree (5 mm) of the points the scene's camera measures: the\n"
       "hand, and the arm's links at the inverse kinematics along each straight motion. The\n"
       "first pre-grasp orientation that is free is used; a plan with none is reported as\n"
       "'collision', naming the hand part or arm link, the mode and the place.\n"

@@ -117,7 +117,7 @@ void BM_OccupancyMap(benchmark::State& state) {
   const core::Obb object(p.scene.object.X_WO.translation(), p.scene.object.X_WO.linear(),
                          0.5 * p.scene.object.extents_m);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(robot::OccupancyMap::FromPoints(p.points, 0.01, object));
+    benchmark::DoNotOptimize(robot::OccupancyMap::FromPoints(p.points, 0.005, object));
   }
   state.counters["points"] = static_cast<double>(p.points.size());
 }

@@ -561,7 +561,9 @@ class Builder {
     if (next != nullptr && next->kind == ece::EceKind::kWallGrasp) {
       object_target = ObjectAtWall(*next, &direction);
       overshoot = o_.push_overshoot_m;
-      conditions.push_back(WrenchSwitch(Minus(next->wrench, e.wrench)));
+      WrenchChange wall_pushes_back = WrenchSwitch(Minus(next->wrench, e.wrench));
+      wall_pushes_back.force_threshold_N = o_.wall_contact_force_N;
+      conditions.push_back(wall_pushes_back);
     } else if (next != nullptr && next->kind == ece::EceKind::kEdgeGrasp) {
       // The fingers pass the edge about when the object's front reaches it.
       object_target = ObjectOverEdge(*next, 0.0, &direction);
@@ -886,6 +888,7 @@ bool AutomatonOptions::IsValid(std::string* error) const {
     message = "max_protrusion_fraction must be < 0.5 (the object would fall off the edge)";
   }
   check(contact_force_threshold_N, "contact_force_threshold_N", false);
+  check(wall_contact_force_N, "wall_contact_force_N", false);
   check(contact_torque_threshold_Nm, "contact_torque_threshold_Nm", false);
   check(wrench_hold_s, "wrench_hold_s", true);
   check(collision_force_N, "collision_force_N", false);

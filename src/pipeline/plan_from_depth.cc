@@ -517,7 +517,7 @@ std::vector<io::PlanCollisionCheck> CheckPlanCollisions(const PlanResult& result
   }
   const Eigen::Vector3d gravity_W = -9.81 * result.environment.object_up_W();
   const robot::MotionCollisionChecker checker(
-      robot::OccupancyMap::FromPoints(points_W, 0.01, result.environment.object_W, 0.01),
+      robot::OccupancyMap::FromPoints(points_W, 0.005, result.environment.object_W, 0.01),
       options.hand);
   std::vector<io::PlanCollisionCheck> checks;
   for (const planning::Plan& plan : result.planner.search.plans) {

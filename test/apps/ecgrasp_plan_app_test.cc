@@ -54,7 +54,7 @@ TEST(EcgraspPlanAppTest, PlansARenderedSceneAndWritesItsFiles) {
 
 // --check-collisions marks every plan in the listing and in plans.json. In table_wall a plan
 // whose hand would touch the measured surface names the place, and it is on the scene's true
-// wall or table (the check sees real obstacles, not noise), within a 1 cm octree leaf's
+// wall or table (the check sees real obstacles, not noise), within a 5 mm octree leaf's
 // diagonal.
 TEST(EcgraspPlanAppTest, CheckCollisionsMarksEveryPlan) {
   const std::string out = SceneDir() + "_checked";
@@ -82,7 +82,7 @@ TEST(EcgraspPlanAppTest, CheckCollisionsMarksEveryPlan) {
     for (const ecgrasp::scene::Primitive& p : scene.primitives) {
       const Eigen::Vector3d local = p.X_WP.inverse() * Eigen::Vector3d(x, y, z);
       on_a_primitive |=
-          ((local.cwiseAbs() - 0.5 * p.extents_m).array() <= 0.01 + std::sqrt(3.0) * 0.01).all();
+          ((local.cwiseAbs() - 0.5 * p.extents_m).array() <= 0.01 + std::sqrt(3.0) * 0.005).all();
     }
     EXPECT_TRUE(on_a_primitive) << c.hit;
   }

@@ -61,8 +61,19 @@ TEST(EcgraspSimAppTest, BlockedOrUnreachableGraspsSayWhy) {
       ecgrasp::test::RunApp("ecgrasp-sim", "--scene " + kScenes + "banana/scene.json --grasp");
   EXPECT_EQ(blocked.exit_code, 1) << blocked.output;
   EXPECT_NE(blocked.output.find("touches 'amplifier'"), std::string::npos) << blocked.output;
-  const auto far =
+  const auto wall =
       ecgrasp::test::RunApp("ecgrasp-sim", "--scene " + kScenes + "table_wall/scene.json --grasp");
+  EXPECT_EQ(wall.exit_code, 1) << wall.output;
+  EXPECT_NE(wall.output.find("touches 'wall'"), std::string::npos) << wall.output;
+  // table_open with the robot 1 m further back: the object is out of reach.
+  ecgrasp::scene::Scene back = ecgrasp::scene::ReadSceneFile(kScenes + "table_open/scene.json");
+  back.X_WRobotBase.translation().x() -= 1.0;
+  for (ecgrasp::scene::Primitive& p : back.primitives) {
+    if (p.label == "robot_base") p.X_WP.translation().x() -= 1.0;
+  }
+  const std::string back_path = ::testing::TempDir() + "/table_open_robot_back.json";
+  ecgrasp::scene::WriteSceneFile(back, back_path);
+  const auto far = ecgrasp::test::RunApp("ecgrasp-sim", "--scene " + back_path + " --grasp");
   EXPECT_EQ(far.exit_code, 1) << far.output;
   EXPECT_NE(far.output.find("out of the arm's reach"), std::string::npos) << far.output;
 }

@@ -2,6 +2,7 @@
 // into a hybrid automaton and executed on the simulated WAM + BH-262.
 #include "ecgrasp/sim/execute_plan.h"
 
+#include <iostream>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -100,6 +101,74 @@ TEST(ExecutePlanTest, SurfaceGraspPlanLiftsTheObjectSwitchingOnContactsAndPoses)
   EXPECT_EQ(DescribeExecution(run).find("plan 1 [surface_grasp] success: object rose"), 0u);
 }
 
+// wall_120's wall grasp, forced onto a 170° crease: the same plan (planned on wall_120's depth
+// image) run where the wall is a ramp rising 10° from the table at the same line. On the wall it
+// lifts the box; on the ramp the box is never stopped (the jump to the close needs the wall to
+// push back), and the run fails with the mode and the reason, not as a success or a crash.
+TEST(ExecutePlanTest, WallGraspForcedOntoA170DegreeCreaseFailsWithAReason) {
+  const Planned& p = PlannedScene("wall_120");
+  const io::PlanFile file = test::PlanFileOf(p.result);
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(kUrdf);
+  const PhysicsParams physics;
+  const robot::MotionCollisionChecker checker = SceneCollisionChecker(p.scene, model, kUrdf);
+  int wall = -1;
+  control::CheckedAutomaton a;
+  std::string runs;
+  for (std::size_t k = 0; k < file.plans.size() && wall < 0; ++k) {
+    if (file.plans[k].grasp_kind != ece::EceKind::kWallGrasp) continue;
+    a = AutomatonForPlan(p.scene, file, static_cast<int>(k), physics, {}, &checker);
+    if (!a.collision_free) continue;
+    const PlanExecution run =
+        SimulatePlan(p.scene, kUrdf, physics, model, file, static_cast<int>(k), a.automaton);
+    runs += DescribeExecution(run) + "\n";
+    if (run.result.success) wall = static_cast<int>(k);
+  }
+  ASSERT_GE(wall, 0) << "no wall grasp of wall_120 succeeds:\n" << runs;
+
+  // The wall (a 6 cm slab, its face through the crease line with the table at 120°) turned
+  // about that line until its face is 10° above the table: a 170° crease.
+  scene::Scene ramp = p.scene;
+  scene::Primitive* slab = nullptr;
+  for (scene::Primitive& q : ramp.primitives) {
+    if (q.name == "wall") slab = &q;
+  }
+  ASSERT_NE(slab, nullptr);
+  const double table_top = 0.72;
+  const Eigen::Vector3d x_wall = slab->X_WP.linear().col(0);  // the slab's thin axis
+  const Eigen::Vector3d z_wall = slab->X_WP.linear().col(2);  // along its face, upward
+  const Eigen::Vector3d face = slab->X_WP.translation() - 0.5 * slab->extents_m.x() * x_wall;
+  const double t = (table_top - face.z()) / z_wall.z();
+  const Eigen::Vector3d crease = face + t * z_wall;  // on the table's top
+  const double angle = 80.0 * M_PI / 180.0;          // the slab's thin axis 10° off -z
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  slab->X_WP.linear() = R;
+  slab->X_WP.translation() =
+      crease + 0.5 * slab->extents_m.x() * R.col(0) + 0.5 * slab->extents_m.z() * R.col(2);
+  const Eigen::Vector3d n_face = -R.col(0);
+  EXPECT_NEAR(std::acos(n_face.dot(Eigen::Vector3d::UnitZ())) * 180.0 / M_PI, 10.0, 1e-9);
+
+  const PlanExecution run = SimulatePlan(ramp, kUrdf, physics, model, file, wall, a.automaton);
+  std::cout << "on the wall: " << runs << "on the 170 deg crease: " << DescribeExecution(run)
+            << "\n";
+  EXPECT_FALSE(run.result.success) << FormatExecutionReport("ramp", {run});
+  EXPECT_EQ(run.result.outcome, "failure");
+  EXPECT_FALSE(run.result.reason.empty());
+  EXPECT_FALSE(run.result.failed_mode.empty());
+  // It fails where the wall should have pushed back or the fingers closed on the stopped box,
+  // i.e. in the wall grasp or the push toward the wall, not before.
+  bool in_wall_part = false;
+  for (std::size_t m = 0; m < a.automaton.modes.size(); ++m) {
+    const control::ControlMode& mode = a.automaton.modes[m];
+    if (mode.name != run.result.failed_mode) continue;
+    in_wall_part = mode.kind == control::ModeKind::kWallGrasp ||
+                   mode.kind == control::ModeKind::kSliding ||
+                   mode.kind == control::ModeKind::kLift || mode.kind == control::ModeKind::kHold;
+  }
+  EXPECT_TRUE(in_wall_part) << run.result.failed_mode << ": " << run.result.reason;
+  EXPECT_NE(DescribeExecution(run).find("failure in '" + run.result.failed_mode + "': "),
+            std::string::npos);
+}
+
 // banana: fingers closing across the banana's 4 cm side reach 16 cm out, into the amplifier
 // 3.5 cm beside it. The collision check finds that on the measured points (the hit is on the
 // amplifier's true box) and picks an orientation whose motions are free, and that plan lifts
@@ -134,7 +203,7 @@ TEST(ExecutePlanTest, CollisionCheckAvoidsTheAmplifierInBanana) {
   const control::MotionHit fcl_hit = checker.Check(unchecked.automaton);
   ASSERT_TRUE(fcl_hit.hit);
   EXPECT_EQ(fcl_hit.part, hit.part);
-  EXPECT_TRUE(amplifier_box.Contains(fcl_hit.p_W, 0.01 + std::sqrt(3.0) * 0.01))
+  EXPECT_TRUE(amplifier_box.Contains(fcl_hit.p_W, 0.01 + std::sqrt(3.0) * 0.005))
       << fcl_hit.p_W.transpose();
 
   const control::CheckedAutomaton checked =

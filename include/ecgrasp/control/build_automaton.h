@@ -43,6 +43,10 @@ struct AutomatonOptions {
   double max_protrusion_fraction = 0.45;
   /// Wrench-change switches: the projected change that counts as the predicted contact.
   double contact_force_threshold_N = 2.0;
+  /// The push toward a wall waits for the wall to push back: a change along the wall's normal
+  /// of at least this [N]. Higher than a contact with the support, so that the box's friction
+  /// or a gentle slope (a 170° crease the box climbs) does not count as a wall.
+  double wall_contact_force_N = 4.0;
   double contact_torque_threshold_Nm = 0.1;
   double wrench_hold_s = 0.01;
   /// A mode in free space (positioning, caging) fails when the F/T force changes by this much

@@ -69,7 +69,7 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params 
 
 /// The free-space hand motions of every plan's hybrid automaton (control::BuildAutomaton with
 /// `options`, gravity along the environment's down) checked with FCL against an OctoMap
-/// octree (1 cm leaves) of the frame's measured points, the object box left out
+/// octree (5 mm leaves) of the frame's measured points, the object box left out
 /// (robot::MotionCollisionChecker, hand only: the planner does not know where the robot
 /// stands): per plan, in order, whether some pre-grasp orientation is free and which, or what
 /// the first one hits ("F3 would touch the measured surface at (x, y, z) m in mode

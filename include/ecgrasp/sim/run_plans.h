@@ -32,7 +32,7 @@ std::vector<Eigen::Vector3d> MeasuredPoints(const scene::Scene& scene);
 robot::MotionCollisionChecker SceneCollisionChecker(const scene::Scene& scene,
                                                     const robot::RobotModel& model,
                                                     const std::string& urdf_path,
-                                                    double resolution_m = 0.01);
+                                                    double resolution_m = 0.005);
 
 /// The automaton of plan `plan_index` of `plans` (a plans.json planned on a depth image of
 /// `scene`, in the scene's world frame): the scene's object box, gravity from `physics`, the
