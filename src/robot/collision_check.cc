@@ -2,8 +2,10 @@
 // (the "FCL + OctoMap" check; control::CheckFreeSpaceMotions is its brute-force twin).
 #include "ecgrasp/robot/collision_check.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -17,6 +19,7 @@
 #include <octomap/OcTree.h>
 #include <urdf_model/model.h>
 
+#include "ecgrasp/control/jump_condition.h"
 #include "ecgrasp/core/check.h"
 #include "robot/urdf_parse.h"
 
@@ -187,6 +190,56 @@ std::vector<Eigen::VectorXd> ArmIkSeeds() {
   return seeds;
 }
 
+namespace {
+
+double LimitMargin(const RobotModel& model, const Eigen::VectorXd& q) {
+  // Keep off the joint limits and off the q6 = 0 wrist singularity (J5 and J7 aligned).
+  return std::min({(q - model.lower_limits()).minCoeff(), (model.upper_limits() - q).minCoeff(),
+                   std::abs(q[5]) - 0.1});
+}
+
+}  // namespace
+
+ArmBranch SolveArmBranch(const RobotModel& model, const Isometry3d& X_BE_start,
+                         const std::vector<Isometry3d>& X_BE_targets, const IkOptions& ik) {
+  ECGRASP_THROW_UNLESS(model.num_joints() == 7, "robot::SolveArmBranch: the model has "
+                                                    << model.num_joints()
+                                                    << " joints, the WAM's seeds 7");
+  ArmBranch best;
+  double best_margin = -std::numeric_limits<double>::infinity();
+  std::size_t best_reached = 0;
+  IkOptions chained = ik;
+  chained.num_restarts = 0;
+  for (const Eigen::VectorXd& seed : ArmIkSeeds()) {
+    IkResult start = model.SolveIk(X_BE_start, seed, chained);
+    if (!start.success) start = model.SolveIk(X_BE_start, seed, ik);
+    if (!start.success) continue;
+    ArmBranch branch;
+    branch.q_start = start.q;
+    double margin = LimitMargin(model, start.q);
+    Eigen::VectorXd q = start.q;
+    for (std::size_t m = 0; m < X_BE_targets.size(); ++m) {
+      IkResult r = model.SolveIk(X_BE_targets[m], q, chained);
+      if (!r.success) r = model.SolveIk(X_BE_targets[m], q, ik);
+      if (!r.success) {
+        branch.first_unreached = static_cast<int>(m);
+        break;
+      }
+      q = r.q;
+      branch.q_targets.push_back(q);
+      margin = std::min(margin, LimitMargin(model, q));
+    }
+    const std::size_t reached = branch.q_targets.size();
+    if (best.q_start.size() == 0 || reached > best_reached ||
+        (reached == best_reached && margin > best_margin)) {
+      best = branch;
+      best_margin = margin;
+      best_reached = reached;
+    }
+  }
+  return best;
+}
+
 MotionCollisionChecker::MotionCollisionChecker(OccupancyMap map, control::HandGeometry hand,
                                                CollisionCheckOptions options)
     : map_(std::move(map)), hand_(hand), options_(std::move(options)) {
@@ -252,7 +305,16 @@ control::MotionHit MotionCollisionChecker::Check(const control::HybridAutomaton&
   const Isometry3d X_BaseW = X_WBase_.inverse();
   IkOptions chained = options_.ik;
   chained.num_restarts = 0;
-  Eigen::VectorXd q;  // the arm at the last checked step (empty: none yet)
+  // The branch ExecutePlan runs: the arm at the start and at every mode's nominal end.
+  ArmBranch branch;
+  if (model_ != nullptr) {
+    std::vector<Isometry3d> targets;
+    for (const Isometry3d& X_WH : control::NominalEnds(a)) {
+      targets.push_back(X_BaseW * X_WH * X_HPalm);
+    }
+    branch = SolveArmBranch(*model_, X_BaseW * a.X_WH_start * X_HPalm, targets, options_.ik);
+  }
+  Eigen::VectorXd q;  // the arm at the last checked step (empty: not known)
   auto record = [&](const control::FreeSpaceMotion& motion, const std::string& part,
                     const Vector3d& p_W, const Isometry3d& X_WH) {
     hit.hit = true;
@@ -262,6 +324,11 @@ control::MotionHit MotionCollisionChecker::Check(const control::HybridAutomaton&
     hit.p_WH = X_WH.translation();
   };
   for (const control::FreeSpaceMotion& motion : motions) {
+    // Where ExecutePlan's arm is when the motion starts (empty: that mode is not reached).
+    const std::size_t before_mode = static_cast<std::size_t>(motion.mode);
+    q = motion.mode == 0                            ? branch.q_start
+        : before_mode - 1 < branch.q_targets.size() ? branch.q_targets[before_mode - 1]
+                                                    : Eigen::VectorXd();
     const control::HandShape before(hand_, motion.proximal_before_rad);
     const control::HandShape during(hand_, motion.proximal_rad);
     for (int s = 0; s <= motion.steps; ++s) {
@@ -274,15 +341,8 @@ control::MotionHit MotionCollisionChecker::Check(const control::HybridAutomaton&
       }
       if (model_ == nullptr) continue;
       const Isometry3d X_BasePalm = X_BaseW * X_WH * X_HPalm;
-      IkResult ik;
-      if (q.size() == 0) {
-        for (const Eigen::VectorXd& seed : ArmIkSeeds()) {
-          ik = model_->SolveIk(X_BasePalm, seed, chained);
-          if (ik.success) break;
-        }
-      } else {
-        ik = model_->SolveIk(X_BasePalm, q, chained);
-      }
+      if (q.size() == 0) continue;  // ExecutePlan reports the mode unreachable
+      const IkResult ik = model_->SolveIk(X_BasePalm, q, chained);
       if (!ik.success) continue;
       q = ik.q;
       const std::vector<Isometry3d> X_BaseL = model_->ForwardKinematics(q);

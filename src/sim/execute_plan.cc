@@ -9,6 +9,7 @@
 
 #include "ecgrasp/control/jump_condition.h"
 #include "ecgrasp/core/check.h"
+#include "ecgrasp/robot/collision_check.h"
 #include "ecgrasp/sim/arm_controller.h"
 
 namespace ecgrasp::sim {
@@ -59,63 +60,6 @@ class Trajectory {
   std::vector<Isometry3d> poses_;
   std::vector<double> times_;
 };
-
-struct ArmPlan {
-  Eigen::VectorXd q_start;
-  std::vector<Eigen::VectorXd> q_mode;  // at each mode's nominal end
-  std::string unreachable;              // the first mode no branch reaches ("" when all reach)
-};
-
-double LimitMargin(const robot::RobotModel& model, const Eigen::VectorXd& q) {
-  // Keep off the joint limits and off the q6 = 0 wrist singularity (J5 and J7 aligned).
-  return std::min({(q - model.lower_limits()).minCoeff(), (model.upper_limits() - q).minCoeff(),
-                   std::abs(q[5]) - 0.1});
-}
-
-// Inverse kinematics of every mode's nominal end (and the start), from one arm branch: the
-// seeds of TopGrasp, each chained through the modes; the branch where every target is reached
-// with the largest joint-limit margin wins.
-ArmPlan SolveArm(const robot::RobotModel& model, const Isometry3d& X_BW,
-                 const std::vector<Isometry3d>& ends_WPalm, const Isometry3d& X_WPalm_start,
-                 const HybridAutomaton& a, const robot::IkOptions& ik) {
-  ArmPlan best;
-  double best_margin = -std::numeric_limits<double>::infinity();
-  std::size_t best_reached = 0;
-  robot::IkOptions chained = ik;
-  chained.num_restarts = 0;
-  for (const double q7 : {1.57, -1.57, 0.0}) {
-    for (const double q1 : {0.0, 0.6, -0.6}) {
-      const Eigen::VectorXd seed =
-          (Eigen::VectorXd(7) << q1, 0.7, 0.0, 1.9, 0.0, 0.5, q7).finished();
-      ArmPlan plan;
-      robot::IkResult start = model.SolveIk(X_BW * X_WPalm_start, seed, chained);
-      if (!start.success) start = model.SolveIk(X_BW * X_WPalm_start, seed, ik);
-      if (!start.success) continue;
-      plan.q_start = start.q;
-      double margin = LimitMargin(model, start.q);
-      Eigen::VectorXd q = start.q;
-      for (std::size_t m = 0; m < ends_WPalm.size(); ++m) {
-        robot::IkResult r = model.SolveIk(X_BW * ends_WPalm[m], q, chained);
-        if (!r.success) r = model.SolveIk(X_BW * ends_WPalm[m], q, ik);
-        if (!r.success) {
-          plan.unreachable = a.modes[m].name;
-          break;
-        }
-        q = r.q;
-        plan.q_mode.push_back(q);
-        margin = std::min(margin, LimitMargin(model, q));
-      }
-      const std::size_t reached = plan.q_mode.size();
-      if (reached > best_reached || (reached == best_reached && margin > best_margin)) {
-        best = plan;
-        best_margin = margin;
-        best_reached = reached;
-      }
-    }
-  }
-  if (best.q_start.size() == 0) best.unreachable = "the start pose";
-  return best;
-}
 
 // The sensors as the jump conditions read them; `hand_velocity` is the filtered velocity of the
 // hand joints (HandJoint order).
@@ -234,12 +178,18 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
   std::vector<Isometry3d> ends_WPalm;
   for (const Isometry3d& X : ends_WH) ends_WPalm.push_back(X * X_HPalm);
   const Isometry3d X_BW = world.LinkPose("wam_base").inverse();
-  const ArmPlan arm_plan =
-      SolveArm(model, X_BW, ends_WPalm, automaton.X_WH_start * X_HPalm, automaton, options.ik);
-  if (!arm_plan.unreachable.empty()) {
+  std::vector<Isometry3d> targets_B;
+  for (const Isometry3d& X : ends_WPalm) targets_B.push_back(X_BW * X);
+  const robot::ArmBranch arm_plan =
+      robot::SolveArmBranch(model, X_BW * automaton.X_WH_start * X_HPalm, targets_B, options.ik);
+  if (!arm_plan.reached_all()) {
+    const std::string unreachable =
+        arm_plan.q_start.size() == 0
+            ? std::string("the start pose")
+            : automaton.modes[static_cast<std::size_t>(arm_plan.first_unreached)].name;
     result.outcome = "unreachable";
-    result.failed_mode = arm_plan.unreachable;
-    result.reason = "no inverse kinematics for the target of mode '" + arm_plan.unreachable + "'";
+    result.failed_mode = unreachable;
+    result.reason = "no inverse kinematics for the target of mode '" + unreachable + "'";
     return finish(result);
   }
 
@@ -284,7 +234,7 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
     entry.distal_rad = now.distal_rad;
     trajectory.emplace(now.X_WH, cm.palm);
     monitor.emplace(automaton, m, entry);
-    HybridCommand command = CommandFor(cm, arm_plan.q_mode[static_cast<std::size_t>(m)]);
+    HybridCommand command = CommandFor(cm, arm_plan.q_targets[static_cast<std::size_t>(m)]);
     command.X_WPalm_desired = now.X_WH * X_HPalm;
     arm.SetHybrid(command);
     CommandHand(cm.hand, hand);

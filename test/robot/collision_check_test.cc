@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "ecgrasp/control/jump_condition.h"
 #include "ecgrasp/control/motion_check.h"
 
 namespace ecgrasp::robot {
@@ -201,18 +202,20 @@ TEST(MotionCollisionCheckerTest, ArmLinkInAnObstacleIsNamed) {
   Isometry3d X_WBase = Isometry3d::Identity();
   X_WBase.translation() = Vector3d(0.2, 0.1, 0.0);
   const control::HybridAutomaton a = Descend(Vector3d(0.8, 0.1, 0.45), 0.25, 0.3);
-  // The elbow (wam_link4's origin) at the start pose.
+  // The elbow (wam_link4's origin) at the start pose, in the branch ExecutePlan runs.
   const Isometry3d X_HPalm(Eigen::Translation3d(0, 0, -a.palm_face_offset_m));
-  IkOptions ik;
-  ik.num_restarts = 0;
-  IkResult start;
-  for (const Eigen::VectorXd& seed : ArmIkSeeds()) {
-    start = model.SolveIk(X_WBase.inverse() * a.X_WH_start * X_HPalm, seed, ik);
-    if (start.success) break;
+  std::vector<Isometry3d> targets;
+  for (const Isometry3d& X : control::NominalEnds(a)) {
+    targets.push_back(X_WBase.inverse() * X * X_HPalm);
   }
-  ASSERT_TRUE(start.success);
+  const ArmBranch branch =
+      SolveArmBranch(model, X_WBase.inverse() * a.X_WH_start * X_HPalm, targets);
+  ASSERT_TRUE(branch.reached_all());
+  ASSERT_EQ(branch.q_targets.size(), a.modes.size());
+  // Each configuration puts the palm where asked (forward kinematics, independently).
+  EXPECT_TRUE(model.EndPose(branch.q_targets.back()).isApprox(targets.back(), 1e-3));
   const Vector3d elbow =
-      X_WBase * model.ForwardKinematics(start.q)[model.LinkIndex("wam_link4")].translation();
+      X_WBase * model.ForwardKinematics(branch.q_start)[model.LinkIndex("wam_link4")].translation();
   ASSERT_GT((elbow - a.X_WH_start.translation()).norm(), 0.3);
   std::vector<Vector3d> cube;
   for (int i = -2; i <= 2; ++i) {

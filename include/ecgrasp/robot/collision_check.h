@@ -76,9 +76,28 @@ struct LinkShape {
 /// std::invalid_argument if a chain link has a mesh collision (names link and file).
 std::vector<LinkShape> ArmLinkShapes(const RobotModel& model, const std::string& urdf_path);
 
-/// The arm configurations ExecutePlan seeds its inverse kinematics with (the WAM's elbow-up
+/// The arm configurations SolveArmBranch seeds its inverse kinematics with (the WAM's elbow-up
 /// branches: shoulder yaw 0, ±0.6 rad, wrist roll ±pi/2, 0).
 std::vector<Eigen::VectorXd> ArmIkSeeds();
+
+/// One arm branch through a sequence of end-link poses: a start configuration and one per
+/// target, each solved from the one before.
+struct ArmBranch {
+  Eigen::VectorXd q_start;                 ///< empty when the start pose has no solution
+  std::vector<Eigen::VectorXd> q_targets;  ///< of the targets reached, in order
+  /// Index of the first target not reached (-1: all reached, or the start has no solution).
+  int first_unreached = -1;
+  bool reached_all() const { return q_start.size() > 0 && first_unreached < 0; }
+};
+
+/// Inverse kinematics of `X_BE_start` and then every target (end-link poses in the model's base
+/// frame), each chained from the last (a restart-free attempt first, `ik` if that fails), for
+/// every seed of ArmIkSeeds; the branch that reaches the most targets, then the one with the
+/// largest margin to the joint limits and to the q6 = 0 wrist singularity, wins. What
+/// ExecutePlan runs and MotionCollisionChecker checks. Deterministic.
+ArmBranch SolveArmBranch(const RobotModel& model, const Eigen::Isometry3d& X_BE_start,
+                         const std::vector<Eigen::Isometry3d>& X_BE_targets,
+                         const IkOptions& ik = {});
 
 /// How MotionCollisionChecker steps along the motions.
 struct CollisionCheckOptions {
@@ -89,7 +108,8 @@ struct CollisionCheckOptions {
 /// Checks the free-space motions of hybrid automata (control::FreeSpaceMotions) with FCL
 /// against an OccupancyMap: at every step, the hand (control::HandShape at the pre-shape before
 /// the mode and at the mode's own) and, when an arm is given, every arm link at the inverse
-/// kinematics of that hand pose, chained from the step before (the first from ArmIkSeeds).
+/// kinematics of that hand pose, chained from the step before, starting each motion from the
+/// configuration ExecutePlan will have there (SolveArmBranch over the modes' nominal ends).
 /// A step whose pose has no inverse kinematics is not checked for the arm (ExecutePlan reports
 /// it unreachable). Thread-safe after construction.
 class MotionCollisionChecker {
