@@ -143,55 +143,46 @@ void Close3x3(std::vector<char>* grid, int nx, int ny) {
   }
 }
 
-}  // namespace
-
-Environment MakeEnvironment(const perception::SceneFeatures& features,
-                            const std::optional<Eigen::Isometry3d>& X_WC, const core::Obb& object,
-                            bool object_in_camera_frame, double support_max_tilt_rad,
-                            double rectangle_cell_m) {
-  Environment env;
-  env.features = &features;
-  const double cos_tilt = std::cos(support_max_tilt_rad);
-
+// Where gravity comes from: the camera pose when given; otherwise (a camera frame) the plane
+// the object stands on: the largest segment whose normal is within 30° of the box's z axis
+// (object.json's convention: box z = support normal) and whose plane passes within 3 cm of the
+// box's lowest point. The largest, not the nearest: a small face under the box (a strip of table
+// between two items) is as near, and its normal is fitted from far fewer points. When none is
+// seen (the support hidden by the object or clutter), the box's z axis itself.
+void SetGravityFrame(const perception::SceneFeatures& features,
+                     const std::optional<Eigen::Isometry3d>& X_WC, const core::Obb& box_C,
+                     Environment* env) {
   if (X_WC) {
-    env.X_WC = *X_WC;
-    env.gravity_source = "camera pose";
-  } else {
-    // Gravity from the plane the object stands on (camera frame): the largest segment whose
-    // normal is within 30° of the box's z axis (object.json's convention: box z = support
-    // normal) and whose plane passes within 3 cm of the box's lowest point. The largest, not the
-    // nearest: a small face under the box (a strip of table between two items) is as near, and
-    // its normal is fitted from far fewer points. When none is seen (the support hidden by the
-    // object or clutter), the box's z axis itself.
-    const core::Obb& box_C = object;  // the object is in the camera frame then
-    int largest = 0;
-    std::optional<Eigen::Vector3d> up_C;
-    Eigen::Vector3d box_z = box_C.rotation().col(2);
-    for (const perception::PlanarSegment& s : features.segments) {
-      if (std::abs(s.normal_C.dot(box_z)) < std::cos(M_PI / 6)) continue;
-      if (s.normal_C.dot(box_C.center()) + s.offset_m <= 0.0) continue;  // object behind it
-      if (std::abs(BottomDistance(box_C, s.normal_C, s.offset_m)) >= 0.03) continue;
-      if (s.pixel_count > largest) {
-        largest = s.pixel_count;
-        up_C = s.normal_C;
-      }
-    }
-    env.gravity_source = "support plane under the object";
-    if (!up_C) {
-      // Up is the box axis pointing toward the camera's side (the box is seen from above).
-      up_C = box_z.dot(-box_C.center()) >= 0.0 ? box_z : Eigen::Vector3d(-box_z);
-      env.gravity_source = "object box z axis (no support plane seen under the object)";
-    }
-    env.X_WC = Eigen::Isometry3d::Identity();
-    env.X_WC.linear() =
-        Eigen::Quaterniond::FromTwoVectors(*up_C, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    env->X_WC = *X_WC;
+    env->gravity_source = "camera pose";
+    return;
   }
-  const Eigen::Matrix3d& R_WC = env.X_WC.linear();
-  env.object_W = object_in_camera_frame ? core::Obb(env.X_WC * object.center(),
-                                                    R_WC * object.rotation(), object.half_extents())
-                                        : object;
+  int largest = 0;
+  std::optional<Eigen::Vector3d> up_C;
+  const Eigen::Vector3d box_z = box_C.rotation().col(2);
+  for (const perception::PlanarSegment& s : features.segments) {
+    if (std::abs(s.normal_C.dot(box_z)) < std::cos(M_PI / 6)) continue;
+    if (s.normal_C.dot(box_C.center()) + s.offset_m <= 0.0) continue;  // object behind it
+    if (std::abs(BottomDistance(box_C, s.normal_C, s.offset_m)) >= 0.03) continue;
+    if (s.pixel_count > largest) {
+      largest = s.pixel_count;
+      up_C = s.normal_C;
+    }
+  }
+  env->gravity_source = "support plane under the object";
+  if (!up_C) {
+    // Up is the box axis pointing toward the camera's side (the box is seen from above).
+    up_C = box_z.dot(-box_C.center()) >= 0.0 ? box_z : Eigen::Vector3d(-box_z);
+    env->gravity_source = "object box z axis (no support plane seen under the object)";
+  }
+  env->X_WC = Eigen::Isometry3d::Identity();
+  env->X_WC.linear() =
+      Eigen::Quaterniond::FromTwoVectors(*up_C, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
 
-  // Surfaces with their inscribed rectangles.
+// The points of every segment, in W.
+std::vector<std::vector<Eigen::Vector3d>> SegmentPoints(const perception::SceneFeatures& features,
+                                                        const Eigen::Isometry3d& X_WC) {
   std::vector<std::vector<Eigen::Vector3d>> points(features.segments.size());
   for (size_t s = 0; s < points.size(); ++s) {
     points[s].reserve(static_cast<size_t>(features.segments[s].pixel_count));
@@ -199,112 +190,142 @@ Environment MakeEnvironment(const perception::SceneFeatures& features,
   for (size_t i = 0; i < features.segment_of_pixel.size(); ++i) {
     const int s = features.segment_of_pixel[i];
     if (s >= 0)
-      points[static_cast<size_t>(s)].push_back(env.X_WC * features.points_C[i].cast<double>());
+      points[static_cast<size_t>(s)].push_back(X_WC * features.points_C[i].cast<double>());
   }
-  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  // The support under the object: the nearest upward plane to the box's lowest point (within
-  // 3 cm). The nearest, unlike for gravity above: an object on a book on a table stands on the
-  // book, while the table's normal, fitted from more points, is as good an "up" or better.
+  return points;
+}
+
+// The support under the object: the nearest upward plane to the box's lowest point (within
+// 3 cm). The nearest, unlike for gravity: an object on a book on a table stands on the book,
+// while the table's normal, fitted from more points, is as good an "up" or better.
+std::optional<int> ObjectSupport(const perception::SceneFeatures& features, const Environment& env,
+                                 double cos_tilt) {
+  std::optional<int> support;
   double best_gap = 0.03;
+  const Eigen::Matrix3d& R_WC = env.X_WC.linear();
   for (size_t s = 0; s < features.segments.size(); ++s) {
     const Eigen::Vector3d n = R_WC * features.segments[s].normal_C;
-    if (n.dot(up) < cos_tilt) continue;
+    if (n.dot(Eigen::Vector3d::UnitZ()) < cos_tilt) continue;
     const Eigen::Vector3d c = env.X_WC * features.segments[s].centroid_C;
     const double gap = std::abs(BottomDistance(env.object_W, n, -n.dot(c)));
     if (gap < best_gap) {
       best_gap = gap;
-      env.object_support = static_cast<int>(s);
+      support = static_cast<int>(s);
     }
   }
+  return support;
+}
+
+// The occupancy grid of a surface's points in its principal axes (a1, a2), cells of c metres
+// from (lo1, lo2).
+struct SurfaceGrid {
+  Eigen::Vector3d a1, a2;
+  double lo1 = 1e9, hi1 = -1e9, lo2 = 1e9, hi2 = -1e9;
+  int nx = 1, ny = 1;
+  std::vector<char> cells;
+
+  Eigen::Vector3d Center(const Eigen::Vector3d& origin, int x, int y, double c) const {
+    return origin + (lo1 + (x + 0.5) * c) * a1 + (lo2 + (y + 0.5) * c) * a2;
+  }
+};
+
+SurfaceGrid GridOf(const Surface& surface, const std::vector<Eigen::Vector3d>& points, double c) {
+  const Eigen::Vector3d& n = surface.normal_W;
+  // In-plane axes: principal directions of the segment's points.
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  const Eigen::Vector3d e1 = n.unitOrthogonal();
+  const Eigen::Vector3d e2 = n.cross(e1);
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector2d q((p - surface.centroid_W).dot(e1), (p - surface.centroid_W).dot(e2));
+    cov += q * q.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(cov);
+  const Eigen::Vector2d major = solver.eigenvectors().col(1);
+  SurfaceGrid g;
+  g.a1 = (major.x() * e1 + major.y() * e2).normalized();
+  g.a2 = n.cross(g.a1);
+  for (const Eigen::Vector3d& p : points) {
+    const double x = (p - surface.centroid_W).dot(g.a1);
+    const double y = (p - surface.centroid_W).dot(g.a2);
+    g.lo1 = std::min(g.lo1, x);
+    g.hi1 = std::max(g.hi1, x);
+    g.lo2 = std::min(g.lo2, y);
+    g.hi2 = std::max(g.hi2, y);
+  }
+  g.nx = std::clamp(static_cast<int>((g.hi1 - g.lo1) / c) + 1, 1, 2000);
+  g.ny = std::clamp(static_cast<int>((g.hi2 - g.lo2) / c) + 1, 1, 2000);
+  g.cells.assign(static_cast<size_t>(g.nx) * g.ny, 0);
+  for (const Eigen::Vector3d& p : points) {
+    const int x =
+        std::clamp(static_cast<int>(((p - surface.centroid_W).dot(g.a1) - g.lo1) / c), 0, g.nx - 1);
+    const int y =
+        std::clamp(static_cast<int>(((p - surface.centroid_W).dot(g.a2) - g.lo2) / c), 0, g.ny - 1);
+    g.cells[static_cast<size_t>(y) * g.nx + x] = 1;
+  }
+  return g;
+}
+
+// One segment as a surface with its inscribed rectangle; on the object's support the object's
+// footprint and the part of the plane it hides from the camera count as surface, and the
+// rectangle is the largest that holds the object (the one it can be slid on).
+Surface MakeSurface(const perception::SceneFeatures& features, const Environment& env, size_t s,
+                    const std::vector<Eigen::Vector3d>& points, double c) {
+  const perception::PlanarSegment& seg = features.segments[s];
+  Surface surface;
+  surface.segment = static_cast<int>(s);
+  surface.normal_W = env.X_WC.linear() * seg.normal_C;
+  surface.centroid_W = env.X_WC * seg.centroid_C;
+  SurfaceGrid g = GridOf(surface, points, c);
   const core::Obb object_inflated(env.object_W.center(), env.object_W.rotation(),
                                   env.object_W.half_extents() + Eigen::Vector3d::Constant(0.01));
-  for (size_t s = 0; s < features.segments.size(); ++s) {
-    const perception::PlanarSegment& seg = features.segments[s];
-    Surface surface;
-    surface.segment = static_cast<int>(s);
-    surface.normal_W = R_WC * seg.normal_C;
-    surface.centroid_W = env.X_WC * seg.centroid_C;
-    const Eigen::Vector3d& n = surface.normal_W;
-    // In-plane axes: principal directions of the segment's points.
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    Eigen::Vector3d e1 = n.unitOrthogonal();
-    Eigen::Vector3d e2 = n.cross(e1);
-    for (const Eigen::Vector3d& p : points[s]) {
-      const Eigen::Vector2d q((p - surface.centroid_W).dot(e1), (p - surface.centroid_W).dot(e2));
-      cov += q * q.transpose();
-    }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(cov);
-    const Eigen::Vector2d major = solver.eigenvectors().col(1);
-    const Eigen::Vector3d a1 = (major.x() * e1 + major.y() * e2).normalized();
-    const Eigen::Vector3d a2 = n.cross(a1);
-    double lo1 = 1e9, hi1 = -1e9, lo2 = 1e9, hi2 = -1e9;
-    for (const Eigen::Vector3d& p : points[s]) {
-      const double x = (p - surface.centroid_W).dot(a1);
-      const double y = (p - surface.centroid_W).dot(a2);
-      lo1 = std::min(lo1, x);
-      hi1 = std::max(hi1, x);
-      lo2 = std::min(lo2, y);
-      hi2 = std::max(hi2, y);
-    }
-    const double c = rectangle_cell_m;
-    const int nx = std::clamp(static_cast<int>((hi1 - lo1) / c) + 1, 1, 2000);
-    const int ny = std::clamp(static_cast<int>((hi2 - lo2) / c) + 1, 1, 2000);
-    std::vector<char> grid(static_cast<size_t>(nx) * ny, 0);
-    int inside_object = 0;
-    for (const Eigen::Vector3d& p : points[s]) {
-      const int x =
-          std::clamp(static_cast<int>(((p - surface.centroid_W).dot(a1) - lo1) / c), 0, nx - 1);
-      const int y =
-          std::clamp(static_cast<int>(((p - surface.centroid_W).dot(a2) - lo2) / c), 0, ny - 1);
-      grid[static_cast<size_t>(y) * nx + x] = 1;
-      inside_object += object_inflated.Contains(p, 0.0);
-    }
-    surface.on_object = 2 * inside_object > static_cast<int>(points[s].size());
-    if (env.object_support && static_cast<int>(s) == *env.object_support) {
-      // The object stands on this surface: its footprint, and the part of the plane it hides
-      // from the camera, are surface too.
-      const Eigen::Vector3d h = env.object_W.half_extents() + Eigen::Vector3d::Constant(0.02);
-      const Eigen::Vector3d camera_W = env.X_WC.translation();
-      for (int y = 0; y < ny; ++y) {
-        for (int x = 0; x < nx; ++x) {
-          const Eigen::Vector3d q =
-              surface.centroid_W + (lo1 + (x + 0.5) * c) * a1 + (lo2 + (y + 0.5) * c) * a2;
-          const Eigen::Vector3d local =
-              env.object_W.rotation().transpose() * (q - env.object_W.center());
-          if ((local.cwiseAbs() - h).maxCoeff() <= 0.0 ||
-              SegmentHitsBox(camera_W, q, env.object_W, 0.02)) {
-            grid[static_cast<size_t>(y) * nx + x] = 1;
-          }
+  int inside_object = 0;
+  for (const Eigen::Vector3d& p : points) inside_object += object_inflated.Contains(p, 0.0);
+  surface.on_object = 2 * inside_object > static_cast<int>(points.size());
+  const bool supports_object = env.object_support && static_cast<int>(s) == *env.object_support;
+  if (supports_object) {
+    const Eigen::Vector3d h = env.object_W.half_extents() + Eigen::Vector3d::Constant(0.02);
+    const Eigen::Vector3d camera_W = env.X_WC.translation();
+    for (int y = 0; y < g.ny; ++y) {
+      for (int x = 0; x < g.nx; ++x) {
+        const Eigen::Vector3d q = g.Center(surface.centroid_W, x, y, c);
+        const Eigen::Vector3d local =
+            env.object_W.rotation().transpose() * (q - env.object_W.center());
+        if ((local.cwiseAbs() - h).maxCoeff() <= 0.0 ||
+            SegmentHitsBox(camera_W, q, env.object_W, 0.02)) {
+          g.cells[static_cast<size_t>(y) * g.nx + x] = 1;
         }
       }
     }
-    // Close one-cell gaps between the (perspective-sparse) samples: dilate, then erode.
-    Close3x3(&grid, nx, ny);
-    const auto occupied = std::count(grid.begin(), grid.end(), 1);
-    surface.area_m2 = static_cast<double>(occupied) * c * c;
-    // On the object's support, the largest rectangle that holds the object: the one it can be
-    // slid on.
-    Rect r;
-    if (env.object_support && static_cast<int>(s) == *env.object_support) {
-      const Eigen::Vector3d d = env.object_W.center() - surface.centroid_W;
-      r = MaximalRectangleContaining(grid, nx, ny, static_cast<int>((d.dot(a1) - lo1) / c),
-                                     static_cast<int>((d.dot(a2) - lo2) / c));
-    } else {
-      r = MaximalRectangle(grid, nx, ny);
-    }
-    if (r.area() > 0) {
-      const double cx = lo1 + 0.5 * (r.x0 + r.x1 + 1) * c;
-      const double cy = lo2 + 0.5 * (r.y0 + r.y1 + 1) * c;
-      Eigen::Matrix3d R;
-      R << a1, a2, n;
-      surface.inscribed_rectangle_W =
-          core::Obb(surface.centroid_W + cx * a1 + cy * a2, R,
-                    Eigen::Vector3d(0.5 * (r.x1 - r.x0 + 1) * c, 0.5 * (r.y1 - r.y0 + 1) * c, 0.0));
-    }
-    env.surfaces.push_back(std::move(surface));
   }
+  // Close one-cell gaps between the (perspective-sparse) samples: dilate, then erode.
+  Close3x3(&g.cells, g.nx, g.ny);
+  const auto occupied = std::count(g.cells.begin(), g.cells.end(), 1);
+  surface.area_m2 = static_cast<double>(occupied) * c * c;
+  Rect r;
+  if (supports_object) {
+    const Eigen::Vector3d d = env.object_W.center() - surface.centroid_W;
+    r = MaximalRectangleContaining(g.cells, g.nx, g.ny, static_cast<int>((d.dot(g.a1) - g.lo1) / c),
+                                   static_cast<int>((d.dot(g.a2) - g.lo2) / c));
+  } else {
+    r = MaximalRectangle(g.cells, g.nx, g.ny);
+  }
+  if (r.area() > 0) {
+    const double cx = g.lo1 + 0.5 * (r.x0 + r.x1 + 1) * c;
+    const double cy = g.lo2 + 0.5 * (r.y0 + r.y1 + 1) * c;
+    Eigen::Matrix3d R;
+    R << g.a1, g.a2, surface.normal_W;
+    surface.inscribed_rectangle_W =
+        core::Obb(surface.centroid_W + cx * g.a1 + cy * g.a2, R,
+                  Eigen::Vector3d(0.5 * (r.x1 - r.x0 + 1) * c, 0.5 * (r.y1 - r.y0 + 1) * c, 0.0));
+  }
+  return surface;
+}
 
-  // Edges with a support face.
+// The perceived edges with a support face (one face within the tilt of up), not the object's.
+std::vector<EnvironmentEdge> EdgesWithSupport(const perception::SceneFeatures& features,
+                                              const Environment& env, double cos_tilt) {
+  std::vector<EnvironmentEdge> edges;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   for (const perception::SceneEdge& e : features.edges) {
     EnvironmentEdge edge;
     edge.kind = e.kind;
@@ -321,8 +342,32 @@ Environment MakeEnvironment(const perception::SceneFeatures& features,
     }
     edge.support = up_a >= up_b ? e.segment_a : e.segment_b;
     edge.wall = up_a >= up_b ? e.segment_b : e.segment_a;
-    env.edges.push_back(edge);
+    edges.push_back(edge);
   }
+  return edges;
+}
+
+}  // namespace
+
+Environment MakeEnvironment(const perception::SceneFeatures& features,
+                            const std::optional<Eigen::Isometry3d>& X_WC, const core::Obb& object,
+                            bool object_in_camera_frame, double support_max_tilt_rad,
+                            double rectangle_cell_m) {
+  Environment env;
+  env.features = &features;
+  const double cos_tilt = std::cos(support_max_tilt_rad);
+  // Without a camera pose the object is in the camera frame.
+  SetGravityFrame(features, X_WC, object, &env);
+  env.object_W = object_in_camera_frame
+                     ? core::Obb(env.X_WC * object.center(), env.X_WC.linear() * object.rotation(),
+                                 object.half_extents())
+                     : object;
+  const std::vector<std::vector<Eigen::Vector3d>> points = SegmentPoints(features, env.X_WC);
+  env.object_support = ObjectSupport(features, env, cos_tilt);
+  for (size_t s = 0; s < features.segments.size(); ++s) {
+    env.surfaces.push_back(MakeSurface(features, env, s, points[s], rectangle_cell_m));
+  }
+  env.edges = EdgesWithSupport(features, env, cos_tilt);
   return env;
 }
 
