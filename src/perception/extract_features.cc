@@ -246,6 +246,109 @@ std::vector<std::int32_t> Cluster(const std::vector<Eigen::Vector3f>& points,
   return cluster_of_pixel;
 }
 
+// 1. Small holes filled, then the organized cloud (NaN where no depth); a PCL copy of it only
+// for the PCL backend (nullptr otherwise).
+std::shared_ptr<Cloud> OrganizedPoints(const DepthImage& depth, const PerceptionParams& params,
+                                       SceneFeatures* features) {
+  const core::CameraIntrinsics& k = depth.intrinsics;
+  const int width = k.width;
+  const int height = k.height;
+  const size_t n = depth.depth_m.size();
+  std::vector<float> z = depth.depth_m;
+  for (float& value : z) {
+    if (!(value > 0.0f) || !std::isfinite(value)) value = kNaN;
+  }
+  FillHoles(&z, width, height, Scaled(params.hole_fill_max_px_vga, width),
+            params.depth_discontinuity_factor);
+  // Rays x/z and y/z per column and row.
+  std::vector<float> ray_x(static_cast<size_t>(width));
+  std::vector<float> ray_y(static_cast<size_t>(height));
+  for (int u = 0; u < width; ++u)
+    ray_x[static_cast<size_t>(u)] = static_cast<float>((u - k.cx) / k.fx);
+  for (int v = 0; v < height; ++v)
+    ray_y[static_cast<size_t>(v)] = static_cast<float>((v - k.cy) / k.fy);
+  features->points_C.resize(n);
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const size_t i = static_cast<size_t>(v) * width + u;
+      features->points_C[i] = std::isnan(z[i])
+                                  ? Eigen::Vector3f::Constant(kNaN)
+                                  : Eigen::Vector3f(ray_x[static_cast<size_t>(u)] * z[i],
+                                                    ray_y[static_cast<size_t>(v)] * z[i], z[i]);
+    }
+  }
+  if (params.backend != PerceptionParams::Backend::kPcl) return nullptr;
+  auto cloud = std::make_shared<Cloud>(static_cast<std::uint32_t>(width),
+                                       static_cast<std::uint32_t>(height));
+  cloud->is_dense = false;
+  for (size_t i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = features->points_C[i];
+  return cloud;
+}
+
+// One pass's clusters of min_px to max_px (excluded) pixels with their plane fits: those planar
+// and wide enough become segments (their pixels labelled with them).
+void AddPlanarSegments(const PerceptionParams& params, const std::vector<std::int32_t>& clusters,
+                       const std::vector<PlaneFit>& fits, const std::vector<int>& sizes,
+                       double min_width_px, bool fine, int min_px, int max_px,
+                       SceneFeatures* features) {
+  const double fx = features->intrinsics.fx;
+  std::vector<int> segment_of_cluster(fits.size(), -1);
+  for (size_t c = 0; c < fits.size(); ++c) {
+    const PlaneFit& fit = fits[c];
+    if (sizes[c] < min_px || sizes[c] >= max_px) continue;
+    if (fit.rms > internal::ToleranceAtDepth(params.max_plane_rms_at_1m_m, fit.centroid.z()))
+      continue;
+    if (2.0 * fit.thinnest_m * fx / fit.centroid.z() < min_width_px) continue;
+    PlanarSegment segment;
+    segment.id = static_cast<int>(features->segments.size());
+    segment.normal_C = fit.normal;
+    segment.offset_m = fit.offset;
+    segment.centroid_C = fit.centroid;
+    segment.pixel_count = sizes[c];
+    segment.rms_m = fit.rms;
+    segment.covariance_C = fit.covariance;
+    segment.fine = fine;
+    segment_of_cluster[c] = segment.id;
+    features->segments.push_back(segment);
+  }
+  for (size_t i = 0; i < clusters.size() && !fits.empty(); ++i) {
+    const int c = clusters[i];
+    if (c >= 0 && segment_of_cluster[static_cast<size_t>(c)] >= 0) {
+      features->segment_of_pixel[i] = segment_of_cluster[static_cast<size_t>(c)];
+    }
+  }
+}
+
+// 4. Depth edges: NaN boundaries, occluding and occluded pixels (ours, or PCL's organized edges).
+std::vector<std::uint8_t> PixelEdges(const SceneFeatures& features,
+                                     const std::shared_ptr<Cloud>& cloud,
+                                     const PerceptionParams& params) {
+  const int width = features.intrinsics.width;
+  const int height = features.intrinsics.height;
+  const float jump = static_cast<float>(params.depth_discontinuity_factor);
+  if (params.backend == PerceptionParams::Backend::kOrganized) {
+    return internal::ClassifyDepthEdges(features.points_C, width, height, jump, Scaled(50, width));
+  }
+  std::vector<std::uint8_t> pixel_edges(features.points_C.size(),
+                                        static_cast<std::uint8_t>(PixelEdge::kNone));
+  pcl::OrganizedEdgeBase<pcl::PointXYZ, pcl::Label> edges;
+  edges.setInputCloud(cloud);
+  edges.setDepthDisconThreshold(jump);
+  edges.setMaxSearchNeighbors(Scaled(50, width));
+  edges.setEdgeType(edges.EDGELABEL_NAN_BOUNDARY | edges.EDGELABEL_OCCLUDING |
+                    edges.EDGELABEL_OCCLUDED);
+  pcl::PointCloud<pcl::Label> labels;
+  std::vector<pcl::PointIndices> label_indices;
+  edges.compute(labels, label_indices);
+  const PixelEdge kinds[] = {PixelEdge::kNanBoundary, PixelEdge::kOccluding, PixelEdge::kOccluded};
+  for (size_t kind = 0; kind < 3 && kind < label_indices.size(); ++kind) {
+    for (pcl::index_t i : label_indices[kind].indices) {
+      pixel_edges[static_cast<size_t>(i)] = static_cast<std::uint8_t>(kinds[kind]);
+    }
+  }
+  return pixel_edges;
+}
+
 }  // namespace
 
 SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& params) {
@@ -259,43 +362,11 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   const int width = k.width;
   const int height = k.height;
   const size_t n = depth.depth_m.size();
-  const double jump = params.depth_discontinuity_factor;
 
   SceneFeatures features;
   features.intrinsics = k;
-
-  // 1. Small holes.
   auto t0 = std::chrono::steady_clock::now();
-  std::vector<float> z = depth.depth_m;
-  for (float& value : z) {
-    if (!(value > 0.0f) || !std::isfinite(value)) value = kNaN;
-  }
-  FillHoles(&z, width, height, Scaled(params.hole_fill_max_px_vga, width), jump);
-  // Rays x/z and y/z per column and row.
-  std::vector<float> ray_x(static_cast<size_t>(width));
-  std::vector<float> ray_y(static_cast<size_t>(height));
-  for (int u = 0; u < width; ++u)
-    ray_x[static_cast<size_t>(u)] = static_cast<float>((u - k.cx) / k.fx);
-  for (int v = 0; v < height; ++v)
-    ray_y[static_cast<size_t>(v)] = static_cast<float>((v - k.cy) / k.fy);
-  features.points_C.resize(n);
-  for (int v = 0; v < height; ++v) {
-    for (int u = 0; u < width; ++u) {
-      const size_t i = static_cast<size_t>(v) * width + u;
-      features.points_C[i] = std::isnan(z[i])
-                                 ? Eigen::Vector3f::Constant(kNaN)
-                                 : Eigen::Vector3f(ray_x[static_cast<size_t>(u)] * z[i],
-                                                   ray_y[static_cast<size_t>(v)] * z[i], z[i]);
-    }
-  }
-  // A PCL copy of the organized cloud only for the PCL backend.
-  std::shared_ptr<Cloud> cloud;
-  if (params.backend == PerceptionParams::Backend::kPcl) {
-    cloud = std::make_shared<Cloud>(static_cast<std::uint32_t>(width),
-                                    static_cast<std::uint32_t>(height));
-    cloud->is_dense = false;
-    for (size_t i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = features.points_C[i];
-  }
+  const std::shared_ptr<Cloud> cloud = OrganizedPoints(depth, params, &features);
   features.hole_fill_s = Seconds(t0);
 
   // 2.–3. Normals and region growing over pixels with finite normals and curvature, then a
@@ -307,41 +378,11 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   features.segment_of_pixel.assign(n, -1);
   features.normals_s = 0.0;
   features.segmentation_s = 0.0;
-  // Planar segments from the clusters of one pass with min_px to max_px (excluded) pixels: a
-  // plane fit each, kept when planar and wide enough.
-  auto add_segments = [&](const std::vector<std::int32_t>& clusters,
-                          const std::vector<PlaneFit>& fits, const std::vector<int>& sizes,
-                          double min_width_px, bool fine, int min_px, int max_px) {
-    std::vector<int> segment_of_cluster(fits.size(), -1);
-    for (size_t c = 0; c < fits.size(); ++c) {
-      const PlaneFit& fit = fits[c];
-      if (sizes[c] < min_px || sizes[c] >= max_px) continue;
-      if (fit.rms > internal::ToleranceAtDepth(params.max_plane_rms_at_1m_m, fit.centroid.z()))
-        continue;
-      if (2.0 * fit.thinnest_m * k.fx / fit.centroid.z() < min_width_px) continue;
-      PlanarSegment segment;
-      segment.id = static_cast<int>(features.segments.size());
-      segment.normal_C = fit.normal;
-      segment.offset_m = fit.offset;
-      segment.centroid_C = fit.centroid;
-      segment.pixel_count = sizes[c];
-      segment.rms_m = fit.rms;
-      segment.covariance_C = fit.covariance;
-      segment.fine = fine;
-      segment_of_cluster[c] = segment.id;
-      features.segments.push_back(segment);
-    }
-    for (size_t i = 0; i < n && !fits.empty(); ++i) {
-      const int c = clusters[i];
-      if (c >= 0 && segment_of_cluster[static_cast<size_t>(c)] >= 0) {
-        features.segment_of_pixel[i] = segment_of_cluster[static_cast<size_t>(c)];
-      }
-    }
-  };
   const double main_window_px = params.normal_smoothing_px_vga * width / 640.0;
   const double min_width_px = params.min_segment_width_px_vga * width / 640.0;
   const double fine_window_px = params.fine_normal_smoothing_px_vga * width / 640.0;
   const double fine_min_width_px = min_width_px * fine_window_px / main_window_px;
+  constexpr int kNoMax = std::numeric_limits<int>::max();
   int count = 0;
   std::vector<std::int16_t> distance;  // to depth discontinuities, shared by the two passes
   std::vector<int> sizes;
@@ -350,7 +391,7 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
               &distance, &count, &features.normals_s, &features.segmentation_s);
   t0 = std::chrono::steady_clock::now();
   std::vector<PlaneFit> fits = FitPlanes(features.points_C, clusters, count, &sizes);
-  add_segments(clusters, fits, sizes, min_width_px, false, 0, std::numeric_limits<int>::max());
+  AddPlanarSegments(params, clusters, fits, sizes, min_width_px, false, 0, kNoMax, &features);
   features.segmentation_s += Seconds(t0);
   // The fine pass keeps clusters from min_small_segment_px up. Those smaller than min_segment
   // (a small box's top) join the segments only after the creases between the others are found
@@ -363,35 +404,13 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
                        &features.normals_s, &features.segmentation_s);
     t0 = std::chrono::steady_clock::now();
     fits = FitPlanes(features.points_C, clusters, count, &sizes);
-    add_segments(clusters, fits, sizes, fine_min_width_px, true, min_segment,
-                 std::numeric_limits<int>::max());
+    AddPlanarSegments(params, clusters, fits, sizes, fine_min_width_px, true, min_segment, kNoMax,
+                      &features);
     features.segmentation_s += Seconds(t0);
   }
 
-  // 4. PCL's organized edges: NaN boundaries, occluding and occluded pixels.
   t0 = std::chrono::steady_clock::now();
-  if (params.backend == PerceptionParams::Backend::kOrganized) {
-    features.pixel_edges = internal::ClassifyDepthEdges(
-        features.points_C, width, height, static_cast<float>(jump), Scaled(50, width));
-  } else {
-    features.pixel_edges.assign(n, static_cast<std::uint8_t>(PixelEdge::kNone));
-    pcl::OrganizedEdgeBase<pcl::PointXYZ, pcl::Label> edges;
-    edges.setInputCloud(cloud);
-    edges.setDepthDisconThreshold(static_cast<float>(jump));
-    edges.setMaxSearchNeighbors(Scaled(50, width));
-    edges.setEdgeType(edges.EDGELABEL_NAN_BOUNDARY | edges.EDGELABEL_OCCLUDING |
-                      edges.EDGELABEL_OCCLUDED);
-    pcl::PointCloud<pcl::Label> labels;
-    std::vector<pcl::PointIndices> label_indices;
-    edges.compute(labels, label_indices);
-    const PixelEdge kinds[] = {PixelEdge::kNanBoundary, PixelEdge::kOccluding,
-                               PixelEdge::kOccluded};
-    for (size_t kind = 0; kind < 3 && kind < label_indices.size(); ++kind) {
-      for (pcl::index_t i : label_indices[kind].indices) {
-        features.pixel_edges[static_cast<size_t>(i)] = static_cast<std::uint8_t>(kinds[kind]);
-      }
-    }
-  }
+  features.pixel_edges = PixelEdges(features, cloud, params);
 
   // 5. Creases between the segments; then the small fine-pass segments join, and the convex
   // creases they form are added. Among the labels before the first creases, they would take the
@@ -400,7 +419,8 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   internal::AddCreases(params, &features);
   const int first_small = static_cast<int>(features.segments.size());
   const auto t_small = std::chrono::steady_clock::now();
-  add_segments(clusters, fits, sizes, fine_min_width_px, true, small_segment, min_segment);
+  AddPlanarSegments(params, clusters, fits, sizes, fine_min_width_px, true, small_segment,
+                    min_segment, &features);
   const double small_segments_s = Seconds(t_small);
   features.segmentation_s += small_segments_s;
   if (static_cast<int>(features.segments.size()) > first_small) {
