@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -24,6 +25,17 @@ double SegmentDistance(const Vector3d& p, const Vector3d& a, const Vector3d& b) 
 }
 
 }  // namespace
+
+std::string DescribeHit(const MotionHit& hit) {
+  if (!hit.hit) return "";
+  char text[200];
+  std::snprintf(text, sizeof(text),
+                "%s would touch the measured surface at (%.3f, %.3f, %.3f) m, the hand at (%.3f, "
+                "%.3f, %.3f) m",
+                hit.part.c_str(), hit.p_W.x(), hit.p_W.y(), hit.p_W.z(), hit.p_WH.x(), hit.p_WH.y(),
+                hit.p_WH.z());
+  return text;
+}
 
 HandShape::HandShape(const HandGeometry& hand, double proximal_rad)
     : palm_half_extents_m(hand.palm_half_x_m, hand.palm_half_y_m, 0.5 * kPalmDepth_m),

@@ -528,12 +528,7 @@ std::vector<io::PlanCollisionCheck> CheckPlanCollisions(const PlanResult& result
     c.free = checked.collision_free;
     c.grasp_orientation = checked.orientation;
     if (!c.free) {
-      const control::MotionHit& hit = checked.first_hit;
-      std::ostringstream what;
-      what.precision(3);
-      what << std::fixed << hit.part << " would touch the measured surface at (" << hit.p_W.x()
-           << ", " << hit.p_W.y() << ", " << hit.p_W.z() << ") m in mode '" << hit.mode << "'";
-      c.hit = what.str();
+      c.hit = control::DescribeHit(checked.first_hit) + " in mode '" + checked.first_hit.mode + "'";
     }
     checks.push_back(std::move(c));
   }

@@ -117,13 +117,7 @@ PlanExecution RejectedByCollisionCheck(const io::PlanFile& plans, int plan_index
   PlanExecution run = RunOf(plans, plan_index);
   run.result.outcome = "collision";
   run.result.failed_mode = hit.mode;
-  char where[160];
-  std::snprintf(where, sizeof(where),
-                "%s would touch the measured surface at (%.3f, %.3f, %.3f) m, the hand at (%.3f, "
-                "%.3f, %.3f) m, in every pre-grasp orientation; not run",
-                hit.part.c_str(), hit.p_W.x(), hit.p_W.y(), hit.p_W.z(), hit.p_WH.x(), hit.p_WH.y(),
-                hit.p_WH.z());
-  run.result.reason = where;
+  run.result.reason = control::DescribeHit(hit) + ", in every pre-grasp orientation; not run";
   return run;
 }
 

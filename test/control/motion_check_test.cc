@@ -48,6 +48,9 @@ TEST(MotionCheckTest, PointOnTheFingertipPathIsHitByThatFinger) {
   EXPECT_EQ(hit.part, "F3");
   EXPECT_EQ(hit.mode, "positioning");
   EXPECT_TRUE(hit.p_W.isApprox(on_f3));
+  EXPECT_EQ(DescribeHit(hit).rfind("F3 would touch the measured surface at (", 0), 0u)
+      << DescribeHit(hit);
+  EXPECT_EQ(DescribeHit(MotionHit{}), "");
   EXPECT_LT(std::abs(hit.p_WH.z() - 0.85), 0.02);
   // F1 and F2 at H's -y (W's +y) and x = -/+ finger_offset_x_m (H's x = W's x).
   const Vector3d on_f2(hand.finger_offset_x_m, tip.x(), 0.85 - tip.y());

@@ -24,6 +24,10 @@ struct MotionHit {
   Eigen::Vector3d p_WH = Eigen::Vector3d::Zero();  ///< where the hand was then
 };
 
+/// "F3 would touch the measured surface at (x, y, z) m, the hand at (x, y, z) m" (mm
+/// precision), for messages; "" when there is no hit.
+std::string DescribeHit(const MotionHit& hit);
+
 /// The hand as CheckFreeSpaceMotions sweeps it, in H at one pre-shape: the palm housing (a box
 /// of half sizes palm_half_x × palm_half_y × kPalmDepth_m / 2 centred kPalmDepth_m / 2 behind
 /// the face) and each finger as two capsules of radius finger_half_width_m, knuckle → distal

@@ -72,8 +72,8 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params 
 /// octree (5 mm leaves) of the frame's measured points, the object box left out
 /// (robot::MotionCollisionChecker, hand only: the planner does not know where the robot
 /// stands): per plan, in order, whether some pre-grasp orientation is free and which, or what
-/// the first one hits ("F3 would touch the measured surface at (x, y, z) m in mode
-/// '1 positioning (ECE 0)'").
+/// the first one hits (control::DescribeHit and the mode: "F3 would touch the measured surface
+/// at (x, y, z) m, the hand at (x, y, z) m in mode '1 positioning (ECE 0)'").
 std::vector<io::PlanCollisionCheck> CheckPlanCollisions(
     const PlanResult& result, const control::AutomatonOptions& options = {});
 
