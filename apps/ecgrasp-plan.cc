@@ -175,18 +175,8 @@ int Run(int argc, const char* const* argv) {
     }
   }
   if (args.Has("--out")) {
-    ecgrasp::io::PlanFile file;
-    file.frame = "world";
-    file.pose_world_camera = result.environment.X_WC;
-    file.gravity_source = result.environment.gravity_source;
-    file.so3_level = params.eces.so3_level;
-    file.hand_pose = result.X_WH;
-    file.eces = result.eces;
-    ecgrasp::io::SetGraph(graph, result.planner.start_vertex, &file);
-    ecgrasp::io::SetPlans(result.planner.search, &file);
-    file.collision_checks = checks;
-    file.timings_s = result.timings_s;
-    ecgrasp::io::WritePlanFile(file, args.Get("--out"));
+    ecgrasp::io::WritePlanFile(ecgrasp::pipeline::ToPlanFile(result, params.eces.so3_level, checks),
+                               args.Get("--out"));
     std::printf("wrote %s\n", args.Get("--out").c_str());
   }
   if (args.Has("--graph")) {

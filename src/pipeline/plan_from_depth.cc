@@ -506,6 +506,22 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
   return result;
 }
 
+io::PlanFile ToPlanFile(const PlanResult& result, int so3_level,
+                        std::vector<io::PlanCollisionCheck> checks) {
+  io::PlanFile file;
+  file.frame = "world";
+  file.pose_world_camera = result.environment.X_WC;
+  file.gravity_source = result.environment.gravity_source;
+  file.so3_level = so3_level;
+  file.hand_pose = result.X_WH;
+  file.eces = result.eces;
+  io::SetGraph(result.planner.graph, result.planner.start_vertex, &file);
+  io::SetPlans(result.planner.search, &file);
+  file.collision_checks = std::move(checks);
+  file.timings_s = result.timings_s;
+  return file;
+}
+
 std::vector<io::PlanCollisionCheck> CheckPlanCollisions(const PlanResult& result,
                                                         const control::AutomatonOptions& options) {
   std::vector<Eigen::Vector3d> points_W;

@@ -22,15 +22,9 @@ inline pipeline::PlanInputs InputsOf(const scene::Scene& s) {
   return inputs;
 }
 
-/// What sim::AutomatonForPlan reads of a plans.json: frame, hand pose, ECEs, plans.
+/// The plans.json ecgrasp-plan writes of a result (pipeline::ToPlanFile, default SO(3) level).
 inline io::PlanFile PlanFileOf(const pipeline::PlanResult& r) {
-  io::PlanFile file;
-  file.gravity_source = r.environment.gravity_source;
-  file.hand_pose = r.X_WH;
-  file.eces = r.eces;
-  file.has_plans = true;
-  file.plans = r.planner.search.plans;
-  return file;
+  return pipeline::ToPlanFile(r, ece::EceParams().so3_level);
 }
 
 }  // namespace ecgrasp::test

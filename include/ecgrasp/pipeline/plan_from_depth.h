@@ -67,6 +67,12 @@ struct PlanResult {
 /// @throws std::invalid_argument on invalid parameters.
 PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params = PipelineParams());
 
+/// The plans.json of a result (what ecgrasp-plan --out writes): world frame with the camera
+/// pose, gravity's source, `so3_level` (params.eces.so3_level), the hand pose, the ECEs, graph,
+/// plans and search, `checks` (CheckPlanCollisions, or empty) and the timings.
+io::PlanFile ToPlanFile(const PlanResult& result, int so3_level,
+                        std::vector<io::PlanCollisionCheck> checks = {});
+
 /// The free-space hand motions of every plan's hybrid automaton (control::BuildAutomaton with
 /// `options`, gravity along the environment's down) checked with FCL against an OctoMap
 /// octree (5 mm leaves) of the frame's measured points, the object box left out
