@@ -610,7 +610,9 @@ class Builder {
   }
 
   // The object's centre once pushed over the convex edge of an edge-grasp ECE until `fraction`
-  // of its extent across the edge protrudes; *direction is "out" (past the edge).
+  // of its extent across the edge protrudes; *direction is "out" (past the edge). Only along
+  // "out": a push cannot move the object along the edge (a target shifted along it had the hand
+  // slide sideways off the object it pushed).
   Vector3d ObjectOverEdge(const ece::Ece& edge_ece, double fraction, Vector3d* direction) const {
     const Vector3d n = edge_ece.wrench.force_N.normalized();
     const Vector3d out = Tangent(edge_ece.wrench.torque_Nm.normalized().cross(n), up_);
@@ -618,7 +620,9 @@ class Builder {
     const Vector3d edge = edge_ece.obb.center() - edge_ece.obb.half_extents().z() * R.col(2);
     *direction = out;
     const double extent = 2.0 * object_.HalfExtentAlong(out);
-    return PlaceAgainst(edge, R.col(0), edge_ece.obb.half_extents().x(), out, fraction * extent);
+    const Vector3d placed =
+        PlaceAgainst(edge, R.col(0), edge_ece.obb.half_extents().x(), out, fraction * extent);
+    return object_center_ + (placed - object_center_).dot(out) * out;
   }
 
   // The object's centre with its side facing `toward` at `beyond_m` past the line through
