@@ -804,7 +804,15 @@ class Builder {
       // over the edge (its centre of mass is a few cm inside it).
       ControlMode mode =
           NewMode(ModeKind::kEdgeGrasp, &e, "onto the protrusion", Open(wrap_preshape));
-      const Waypoint down{Pose(R, over - (o_.clearance_m - kWrapGap_m) * up_), false};
+      // A tilted palm plate reaches below H's origin: its lowest corner stays kWrapGap_m above.
+      double dip = 0.0;
+      for (const double sx : {-1.0, 1.0}) {
+        for (const double sy : {-1.0, 1.0}) {
+          const Vector3d corner(sx * o_.hand.palm_half_x_m, sy * o_.hand.palm_half_y_m, 0.0);
+          dip = std::max(dip, -(R * corner).dot(up_));
+        }
+      }
+      const Waypoint down{Pose(R, over - (o_.clearance_m - kWrapGap_m - dip) * up_), false};
       mode.palm = Motion({down}, o_.contact_speed_m_per_s);
       AddMode(std::move(mode), {PoseSwitch(down)}, 0.0, 0.0,
               "the palm did not come down over the object's top");

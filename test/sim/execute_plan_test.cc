@@ -101,6 +101,43 @@ TEST(ExecutePlanTest, SurfaceGraspPlanLiftsTheObjectSwitchingOnContactsAndPoses)
   EXPECT_EQ(DescribeExecution(run).find("plan 1 [surface_grasp] success: object rose"), 0u);
 }
 
+// banana, the paper's Fig. 9: an edge-grasp plan (with the collision check, as ecgrasp-sim runs
+// it) pushes the banana over the table's front edge, wraps the protruding part and lifts it;
+// every mode is left by its contact or pose switch (the hold by its 2 s clock), none by a
+// timeout.
+TEST(ExecutePlanTest, BananaEdgeGraspWrapsTheProtrudingPartAndLiftsIt) {
+  const Planned& p = PlannedScene("banana");
+  const io::PlanFile file = test::PlanFileOf(p.result);
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(kUrdf);
+  const PhysicsParams physics;
+  const robot::MotionCollisionChecker checker = SceneCollisionChecker(p.scene, model, kUrdf);
+  std::string runs;
+  for (std::size_t k = 0; k < file.plans.size(); ++k) {
+    if (file.plans[k].grasp_kind != ece::EceKind::kEdgeGrasp) continue;
+    const control::CheckedAutomaton a =
+        AutomatonForPlan(p.scene, file, static_cast<int>(k), physics, {}, &checker);
+    if (!a.collision_free) continue;
+    const PlanExecution run =
+        SimulatePlan(p.scene, kUrdf, physics, model, file, static_cast<int>(k), a.automaton);
+    runs += DescribeExecution(run) + "\n";
+    if (!run.result.success) continue;
+    EXPECT_GE(run.result.object_rise_m, 0.10);
+    EXPECT_LT(run.result.slip_hold_m, 0.01);
+    ASSERT_EQ(run.result.modes.size(), a.automaton.modes.size());
+    bool wrapped = false;
+    for (const ModeRecord& m : run.result.modes) {
+      EXPECT_EQ(m.ended_by.find("timeout"), std::string::npos) << m.name << ": " << m.ended_by;
+      EXPECT_EQ(m.condition.find("clock"),
+                m.name.find("hold") != std::string::npos ? 0u : std::string::npos)
+          << m.name << ": " << m.condition;
+      wrapped |= m.name.find("onto the protrusion") != std::string::npos;
+    }
+    EXPECT_TRUE(wrapped) << "the plan wrapped the protruding part";
+    return;
+  }
+  FAIL() << "no banana edge grasp succeeds:\n" << runs;
+}
+
 // wall_120's wall grasp, forced onto a 170° crease: the same plan (planned on wall_120's depth
 // image) run where the wall is a ramp rising 10° from the table at the same line. On the wall it
 // lifts the box; on the ramp the box is never stopped (the jump to the close needs the wall to
