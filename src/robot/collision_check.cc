@@ -146,34 +146,12 @@ std::vector<LinkShape> ArmLinkShapes(const RobotModel& model, const std::string&
     for (const urdf::CollisionSharedPtr& collision : link->collision_array) {
       if (collision == nullptr || collision->geometry == nullptr) continue;
       LinkShape shape;
+      static_cast<CollisionPrimitive&>(shape) =
+          internal::ToCollisionPrimitive(*collision->geometry, link->name, urdf_path, who,
+                                         "boxes, cylinders and spheres are checked");
       shape.link_index = k;
       shape.link = link->name;
       shape.X_LS = internal::ToIsometry(collision->origin);
-      switch (collision->geometry->type) {
-        case urdf::Geometry::BOX: {
-          const auto& box = static_cast<const urdf::Box&>(*collision->geometry);
-          shape.type = LinkShape::Type::kBox;
-          shape.half_extents_m = 0.5 * Vector3d(box.dim.x, box.dim.y, box.dim.z);
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto& cylinder = static_cast<const urdf::Cylinder&>(*collision->geometry);
-          shape.type = LinkShape::Type::kCylinder;
-          shape.radius_m = cylinder.radius;
-          shape.length_m = cylinder.length;
-          break;
-        }
-        case urdf::Geometry::SPHERE: {
-          shape.type = LinkShape::Type::kSphere;
-          shape.radius_m = static_cast<const urdf::Sphere&>(*collision->geometry).radius;
-          break;
-        }
-        default:
-          throw std::invalid_argument(std::string(who) + ": link '" + link->name + "' in '" +
-                                      urdf_path +
-                                      "' has a mesh collision; only boxes, cylinders and "
-                                      "spheres are checked");
-      }
       shapes.push_back(shape);
     }
   }

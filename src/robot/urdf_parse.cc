@@ -76,4 +76,32 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   return X;
 }
 
+CollisionPrimitive ToCollisionPrimitive(const urdf::Geometry& geometry, const std::string& link,
+                                        const std::string& source, const std::string& who,
+                                        const std::string& supported) {
+  CollisionPrimitive primitive;
+  switch (geometry.type) {
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(geometry);
+      primitive.type = CollisionPrimitive::Type::kBox;
+      primitive.half_extents_m = 0.5 * Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+      return primitive;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(geometry);
+      primitive.type = CollisionPrimitive::Type::kCylinder;
+      primitive.radius_m = cylinder.radius;
+      primitive.length_m = cylinder.length;
+      return primitive;
+    }
+    case urdf::Geometry::SPHERE:
+      primitive.type = CollisionPrimitive::Type::kSphere;
+      primitive.radius_m = static_cast<const urdf::Sphere&>(geometry).radius;
+      return primitive;
+    default:
+      throw std::invalid_argument(who + ": link '" + link + "' in '" + source +
+                                  "' has a mesh collision; only " + supported);
+  }
+}
+
 }  // namespace ecgrasp::robot::internal

@@ -6,6 +6,8 @@
 #include <urdf_world/types.h>
 #include <Eigen/Geometry>
 
+#include "ecgrasp/robot/collision_primitive.h"
+
 namespace ecgrasp::robot::internal {
 
 /// The whole text of `path`. @throws std::runtime_error naming `who` and the file if it cannot
@@ -20,5 +22,12 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::
 
 /// The URDF pose as X_PC (rotation from the normalised quaternion).
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose);
+
+/// The primitive of a <collision> geometry of `link` (in file `source`).
+/// @throws std::invalid_argument "<who>: link '<link>' in '<source>' has a mesh collision; only
+///   <supported>" for anything but a box, a cylinder or a sphere.
+CollisionPrimitive ToCollisionPrimitive(const urdf::Geometry& geometry, const std::string& link,
+                                        const std::string& source, const std::string& who,
+                                        const std::string& supported);
 
 }  // namespace ecgrasp::robot::internal

@@ -36,33 +36,11 @@ void AddShapes(const urdf::Link& link, const Eigen::Isometry3d& X_BL, const std:
   for (const urdf::CollisionSharedPtr& collision : link.collision_array) {
     if (collision == nullptr || collision->geometry == nullptr) continue;
     BodyShape shape;
+    static_cast<robot::CollisionPrimitive&>(shape) =
+        robot::internal::ToCollisionPrimitive(*collision->geometry, link.name, source, "sim",
+                                              "box, cylinder and sphere collisions are simulated");
     shape.urdf_link = link.name;
     shape.X_BS = X_BL * ToIsometry(collision->origin);
-    switch (collision->geometry->type) {
-      case urdf::Geometry::BOX: {
-        const auto& box = static_cast<const urdf::Box&>(*collision->geometry);
-        shape.type = BodyShape::Type::kBox;
-        shape.half_extents_m = 0.5 * Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
-        break;
-      }
-      case urdf::Geometry::CYLINDER: {
-        const auto& cylinder = static_cast<const urdf::Cylinder&>(*collision->geometry);
-        shape.type = BodyShape::Type::kCylinder;
-        shape.radius_m = cylinder.radius;
-        shape.length_m = cylinder.length;
-        break;
-      }
-      case urdf::Geometry::SPHERE: {
-        const auto& sphere = static_cast<const urdf::Sphere&>(*collision->geometry);
-        shape.type = BodyShape::Type::kSphere;
-        shape.radius_m = sphere.radius;
-        break;
-      }
-      default:
-        throw std::invalid_argument("sim: link '" + link.name + "' in '" + source +
-                                    "' has a mesh collision; only box, cylinder and sphere "
-                                    "collisions are simulated");
-    }
     body->shapes.push_back(shape);
   }
 }

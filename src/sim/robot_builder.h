@@ -7,17 +7,14 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "ecgrasp/robot/collision_primitive.h"
+
 namespace ecgrasp::sim::internal {
 
 /// One collision primitive of a URDF link, in the frame of the rigid body it ends up on.
-struct BodyShape {
-  enum class Type { kBox, kCylinder, kSphere };
-  Type type = Type::kBox;
-  Eigen::Vector3d half_extents_m = Eigen::Vector3d::Zero();  ///< box
-  double radius_m = 0.0;                                     ///< cylinder (axis z), sphere
-  double length_m = 0.0;                                     ///< cylinder, full length
-  Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();    ///< in the body frame B
-  std::string urdf_link;                                     ///< the link it comes from
+struct BodyShape : robot::CollisionPrimitive {
+  Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();  ///< in the body frame B
+  std::string urdf_link;                                   ///< the link it comes from
 };
 
 /// A rigid body of the multibody: one URDF link with every link fixed to it merged in.

@@ -813,16 +813,11 @@ std::vector<RobotShape> World::RobotShapes() const {
     for (std::size_t i = 0; i < body.shapes.size(); ++i) {
       const internal::BodyShape& b = body.shapes[i];
       RobotShape shape;
-      shape.type = b.type == internal::BodyShape::Type::kBox        ? RobotShape::Type::kBox
-                   : b.type == internal::BodyShape::Type::kCylinder ? RobotShape::Type::kCylinder
-                                                                    : RobotShape::Type::kSphere;
+      static_cast<robot::CollisionPrimitive&>(shape) = b;
       shape.link = b.urdf_link;
       shape.hand = k < s.shape_below_sensor.size() && i < s.shape_below_sensor[k].size() &&
                    s.shape_below_sensor[k][i];
       shape.X_WS = X_WB * b.X_BS;
-      shape.half_extents_m = b.half_extents_m;
-      shape.radius_m = b.radius_m;
-      shape.length_m = b.length_m;
       shapes.push_back(shape);
     }
   }

@@ -13,6 +13,7 @@
 #include "ecgrasp/control/hybrid_automaton.h"
 #include "ecgrasp/control/motion_check.h"
 #include "ecgrasp/core/obb.h"
+#include "ecgrasp/robot/collision_primitive.h"
 #include "ecgrasp/robot/robot_model.h"
 
 namespace ecgrasp::robot {
@@ -59,15 +60,10 @@ class OccupancyMap {
 };
 
 /// One collision primitive of an arm link (a URDF <collision> of a box, cylinder or sphere).
-struct LinkShape {
-  enum class Type { kBox, kCylinder, kSphere };
-  Type type = Type::kBox;
+struct LinkShape : CollisionPrimitive {
   int link_index = 0;  ///< into RobotModel::link_names()
   std::string link;
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d half_extents_m = Eigen::Vector3d::Zero();  ///< box
-  double radius_m = 0.0;                                     ///< cylinder, sphere
-  double length_m = 0.0;                                     ///< cylinder, along S's z
 };
 
 /// The collision primitives of the arm links of `model`'s chain in `urdf_path`: every chain link

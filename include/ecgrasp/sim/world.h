@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "ecgrasp/robot/collision_primitive.h"
 #include "ecgrasp/scene/scene.h"
 #include "ecgrasp/sim/physics_params.h"
 
@@ -33,6 +34,20 @@ struct Wrench {
   Eigen::Vector3d torque_Nm = Eigen::Vector3d::Zero();
 };
 
+/// One collision primitive of the robot where it is now (for pictures and checks).
+struct RobotShape : robot::CollisionPrimitive {
+  std::string link;   ///< its URDF link
+  bool hand = false;  ///< below the F/T sensor (palm, fingers)
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+};
+
+/// A contact point of the last step: where, and between what.
+struct ContactPoint {
+  enum class Pair { kHandObject, kHandEnvironment, kArmEnvironment, kObjectEnvironment };
+  Pair pair = Pair::kHandObject;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+};
+
 /// One Bullet multibody world: the WAM + BarrettHand from URDF on a fixed base at the scene's
 /// robot pose, every scene primitive as a static collision object, and the target box as a
 /// dynamic rigid body. W is the scene's world frame (z up).
@@ -48,25 +63,6 @@ struct Wrench {
 /// sensor frame (`ft_sensor`: the palm and fingers), computed from the contact impulses of the
 /// last step / time step (Bullet 3.24's joint feedback is wrong on moving links, PITFALLS.md).
 /// It does not include the hand's own weight (an ideally tared sensor).
-/// One collision primitive of the robot where it is now (for pictures and checks).
-struct RobotShape {
-  enum class Type { kBox, kCylinder, kSphere };
-  Type type = Type::kBox;
-  std::string link;   ///< its URDF link
-  bool hand = false;  ///< below the F/T sensor (palm, fingers)
-  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d half_extents_m = Eigen::Vector3d::Zero();  ///< box
-  double radius_m = 0.0;                                     ///< cylinder (along S's z), sphere
-  double length_m = 0.0;                                     ///< cylinder
-};
-
-/// A contact point of the last step: where, and between what.
-struct ContactPoint {
-  enum class Pair { kHandObject, kHandEnvironment, kArmEnvironment, kObjectEnvironment };
-  Pair pair = Pair::kHandObject;
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
-};
-
 class World {
  public:
   /// Builds the world of `scene` with the robot of `urdf_path` (root link `wam_base` at
