@@ -101,41 +101,57 @@ TEST(ExecutePlanTest, SurfaceGraspPlanLiftsTheObjectSwitchingOnContactsAndPoses)
   EXPECT_EQ(DescribeExecution(run).find("plan 1 [surface_grasp] success: object rose"), 0u);
 }
 
+// The first plan of `kind` in scene `name` whose collision-checked automaton (as ecgrasp-sim
+// runs it) succeeds in the scene; plan -1 when none does. `tried` lists every run.
+struct FirstSuccess {
+  int plan = -1;
+  control::CheckedAutomaton checked;
+  PlanExecution run;
+  std::string tried;
+};
+
+FirstSuccess FirstSuccessfulPlan(const std::string& name, ece::EceKind kind) {
+  const Planned& p = PlannedScene(name);
+  const io::PlanFile file = test::PlanFileOf(p.result);
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(kUrdf);
+  const PhysicsParams physics;
+  const robot::MotionCollisionChecker checker = SceneCollisionChecker(p.scene, model, kUrdf);
+  FirstSuccess first;
+  for (std::size_t k = 0; k < file.plans.size(); ++k) {
+    if (file.plans[k].grasp_kind != kind) continue;
+    first.checked = AutomatonForPlan(p.scene, file, static_cast<int>(k), physics, {}, &checker);
+    if (!first.checked.collision_free) continue;
+    first.run = SimulatePlan(p.scene, kUrdf, physics, model, file, static_cast<int>(k),
+                             first.checked.automaton);
+    first.tried += DescribeExecution(first.run) + "\n";
+    if (first.run.result.success) {
+      first.plan = static_cast<int>(k);
+      return first;
+    }
+  }
+  return first;
+}
+
 // banana, the paper's Fig. 9: an edge-grasp plan (with the collision check, as ecgrasp-sim runs
 // it) pushes the banana over the table's front edge, wraps the protruding part and lifts it;
 // every mode is left by its contact or pose switch (the hold by its 2 s clock), none by a
 // timeout.
 TEST(ExecutePlanTest, BananaEdgeGraspWrapsTheProtrudingPartAndLiftsIt) {
-  const Planned& p = PlannedScene("banana");
-  const io::PlanFile file = test::PlanFileOf(p.result);
-  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(kUrdf);
-  const PhysicsParams physics;
-  const robot::MotionCollisionChecker checker = SceneCollisionChecker(p.scene, model, kUrdf);
-  std::string runs;
-  for (std::size_t k = 0; k < file.plans.size(); ++k) {
-    if (file.plans[k].grasp_kind != ece::EceKind::kEdgeGrasp) continue;
-    const control::CheckedAutomaton a =
-        AutomatonForPlan(p.scene, file, static_cast<int>(k), physics, {}, &checker);
-    if (!a.collision_free) continue;
-    const PlanExecution run =
-        SimulatePlan(p.scene, kUrdf, physics, model, file, static_cast<int>(k), a.automaton);
-    runs += DescribeExecution(run) + "\n";
-    if (!run.result.success) continue;
-    EXPECT_GE(run.result.object_rise_m, 0.10);
-    EXPECT_LT(run.result.slip_hold_m, 0.01);
-    ASSERT_EQ(run.result.modes.size(), a.automaton.modes.size());
-    bool wrapped = false;
-    for (const ModeRecord& m : run.result.modes) {
-      EXPECT_EQ(m.ended_by.find("timeout"), std::string::npos) << m.name << ": " << m.ended_by;
-      EXPECT_EQ(m.condition.find("clock"),
-                m.name.find("hold") != std::string::npos ? 0u : std::string::npos)
-          << m.name << ": " << m.condition;
-      wrapped |= m.name.find("onto the protrusion") != std::string::npos;
-    }
-    EXPECT_TRUE(wrapped) << "the plan wrapped the protruding part";
-    return;
+  const FirstSuccess edge = FirstSuccessfulPlan("banana", ece::EceKind::kEdgeGrasp);
+  ASSERT_GE(edge.plan, 0) << "no banana edge grasp succeeds:\n" << edge.tried;
+  const ExecutionResult& r = edge.run.result;
+  EXPECT_GE(r.object_rise_m, 0.10);
+  EXPECT_LT(r.slip_hold_m, 0.01);
+  ASSERT_EQ(r.modes.size(), edge.checked.automaton.modes.size());
+  bool wrapped = false;
+  for (const ModeRecord& m : r.modes) {
+    EXPECT_EQ(m.ended_by.find("timeout"), std::string::npos) << m.name << ": " << m.ended_by;
+    EXPECT_EQ(m.condition.find("clock"),
+              m.name.find("hold") != std::string::npos ? 0u : std::string::npos)
+        << m.name << ": " << m.condition;
+    wrapped |= m.name.find("onto the protrusion") != std::string::npos;
   }
-  FAIL() << "no banana edge grasp succeeds:\n" << runs;
+  EXPECT_TRUE(wrapped) << "the plan wrapped the protruding part";
 }
 
 // wall_120's wall grasp, forced onto a 170° crease: the same plan (planned on wall_120's depth
@@ -143,24 +159,9 @@ TEST(ExecutePlanTest, BananaEdgeGraspWrapsTheProtrudingPartAndLiftsIt) {
 // lifts the box; on the ramp the box is never stopped (the jump to the close needs the wall to
 // push back), and the run fails with the mode and the reason, not as a success or a crash.
 TEST(ExecutePlanTest, WallGraspForcedOntoA170DegreeCreaseFailsWithAReason) {
+  const FirstSuccess on_wall = FirstSuccessfulPlan("wall_120", ece::EceKind::kWallGrasp);
+  ASSERT_GE(on_wall.plan, 0) << "no wall grasp of wall_120 succeeds:\n" << on_wall.tried;
   const Planned& p = PlannedScene("wall_120");
-  const io::PlanFile file = test::PlanFileOf(p.result);
-  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(kUrdf);
-  const PhysicsParams physics;
-  const robot::MotionCollisionChecker checker = SceneCollisionChecker(p.scene, model, kUrdf);
-  int wall = -1;
-  control::CheckedAutomaton a;
-  std::string runs;
-  for (std::size_t k = 0; k < file.plans.size() && wall < 0; ++k) {
-    if (file.plans[k].grasp_kind != ece::EceKind::kWallGrasp) continue;
-    a = AutomatonForPlan(p.scene, file, static_cast<int>(k), physics, {}, &checker);
-    if (!a.collision_free) continue;
-    const PlanExecution run =
-        SimulatePlan(p.scene, kUrdf, physics, model, file, static_cast<int>(k), a.automaton);
-    runs += DescribeExecution(run) + "\n";
-    if (run.result.success) wall = static_cast<int>(k);
-  }
-  ASSERT_GE(wall, 0) << "no wall grasp of wall_120 succeeds:\n" << runs;
 
   // The wall (a 6 cm slab, its face through the crease line with the table at 120°) turned
   // about that line until its face is 10° above the table: a 170° crease.
@@ -184,9 +185,12 @@ TEST(ExecutePlanTest, WallGraspForcedOntoA170DegreeCreaseFailsWithAReason) {
   const Eigen::Vector3d n_face = -R.col(0);
   EXPECT_NEAR(std::acos(n_face.dot(Eigen::Vector3d::UnitZ())) * 180.0 / M_PI, 10.0, 1e-9);
 
-  const PlanExecution run = SimulatePlan(ramp, kUrdf, physics, model, file, wall, a.automaton);
-  std::cout << "on the wall: " << runs << "on the 170 deg crease: " << DescribeExecution(run)
-            << "\n";
+  const control::HybridAutomaton& a = on_wall.checked.automaton;
+  const PlanExecution run =
+      SimulatePlan(ramp, kUrdf, PhysicsParams(), robot::RobotModel::FromUrdfFile(kUrdf),
+                   test::PlanFileOf(p.result), on_wall.plan, a);
+  std::cout << "on the wall: " << on_wall.tried
+            << "on the 170 deg crease: " << DescribeExecution(run) << "\n";
   EXPECT_FALSE(run.result.success) << FormatExecutionReport("ramp", {run});
   EXPECT_EQ(run.result.outcome, "failure");
   EXPECT_FALSE(run.result.reason.empty());
@@ -194,8 +198,7 @@ TEST(ExecutePlanTest, WallGraspForcedOntoA170DegreeCreaseFailsWithAReason) {
   // It fails where the wall should have pushed back or the fingers closed on the stopped box,
   // i.e. in the wall grasp or the push toward the wall, not before.
   bool in_wall_part = false;
-  for (std::size_t m = 0; m < a.automaton.modes.size(); ++m) {
-    const control::ControlMode& mode = a.automaton.modes[m];
+  for (const control::ControlMode& mode : a.modes) {
     if (mode.name != run.result.failed_mode) continue;
     in_wall_part = mode.kind == control::ModeKind::kWallGrasp ||
                    mode.kind == control::ModeKind::kSliding ||
