@@ -327,7 +327,8 @@ class Builder {
                              (mode.kind == ModeKind::kCaging && !mode.palm.force_axes[2])) &&
                             !starts_in_contact;
     const double expected = Duration(mode.palm) + extra_expected_s;
-    for (const Waypoint& w : mode.palm.waypoints) X_hand_ = ResolveWaypoint(w, X_hand_);
+    const Isometry3d entry = X_hand_;  // relative waypoints are relative to it
+    for (const Waypoint& w : mode.palm.waypoints) X_hand_ = ResolveWaypoint(w, entry);
     a_.modes.push_back(std::move(mode));
     ControlSwitch next;
     next.name = a_.modes.back().name + " done";

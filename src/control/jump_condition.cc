@@ -86,7 +86,9 @@ std::vector<Eigen::Isometry3d> NominalEnds(const HybridAutomaton& a) {
   std::vector<Eigen::Isometry3d> ends;
   Eigen::Isometry3d X = a.X_WH_start;
   for (const ControlMode& mode : a.modes) {
-    for (const Waypoint& w : mode.palm.waypoints) X = ResolveWaypoint(w, X);
+    // Relative waypoints are relative to the mode's entry pose (as ExecutePlan runs them).
+    const Eigen::Isometry3d entry = X;
+    for (const Waypoint& w : mode.palm.waypoints) X = ResolveWaypoint(w, entry);
     ends.push_back(X);
   }
   return ends;

@@ -107,24 +107,33 @@ std::vector<FreeSpaceMotion> FreeSpaceMotions(const HybridAutomaton& a, double s
     const double q_mode =
         mode.hand.action == HandCommand::Action::kOpen ? mode.hand.proximal_rad : previous_q;
     if (MovesInFreeSpace(a, m)) {
-      FreeSpaceMotion motion;
-      motion.mode = m;
-      motion.X_from = m == 0 ? a.X_WH_start : ends[static_cast<std::size_t>(m - 1)];
-      motion.X_to = ends[static_cast<std::size_t>(m)];
-      motion.proximal_before_rad = previous_q;
-      motion.proximal_rad = q_mode;
-      const double distance = (motion.X_to.translation() - motion.X_from.translation()).norm();
-      if (!(distance <= kMaxMotion_m)) {
-        throw std::invalid_argument("control::CheckFreeSpaceMotions: mode '" + mode.name +
-                                    "' moves the hand " + std::to_string(distance) +
-                                    " m (more than " + std::to_string(kMaxMotion_m) +
-                                    " m: not a motion of a robot arm)");
+      const Isometry3d entry = m == 0 ? a.X_WH_start : ends[static_cast<std::size_t>(m - 1)];
+      std::vector<Isometry3d> poses;
+      for (const Waypoint& w : mode.palm.waypoints) poses.push_back(ResolveWaypoint(w, entry));
+      if (poses.empty()) poses.push_back(entry);
+      Isometry3d from = entry;
+      for (std::size_t k = 0; k < poses.size(); ++k) {
+        FreeSpaceMotion motion;
+        motion.mode = m;
+        motion.segment = static_cast<int>(k);
+        motion.X_from = from;
+        motion.X_to = poses[k];
+        motion.proximal_before_rad = previous_q;
+        motion.proximal_rad = q_mode;
+        const double distance = (motion.X_to.translation() - motion.X_from.translation()).norm();
+        if (!(distance <= kMaxMotion_m)) {
+          throw std::invalid_argument("control::CheckFreeSpaceMotions: mode '" + mode.name +
+                                      "' moves the hand " + std::to_string(distance) +
+                                      " m (more than " + std::to_string(kMaxMotion_m) +
+                                      " m: not a motion of a robot arm)");
+        }
+        const double angle = Eigen::Quaterniond(motion.X_from.linear())
+                                 .angularDistance(Eigen::Quaterniond(motion.X_to.linear()));
+        motion.steps =
+            std::max(1, static_cast<int>(std::ceil(std::max(distance / step_m, angle / 0.05))));
+        motions.push_back(motion);
+        from = poses[k];
       }
-      const double angle = Eigen::Quaterniond(motion.X_from.linear())
-                               .angularDistance(Eigen::Quaterniond(motion.X_to.linear()));
-      motion.steps =
-          std::max(1, static_cast<int>(std::ceil(std::max(distance / step_m, angle / 0.05))));
-      motions.push_back(motion);
     }
     previous_q = q_mode;
   }

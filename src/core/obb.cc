@@ -1,5 +1,6 @@
 #include "ecgrasp/core/obb.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -67,6 +68,28 @@ std::array<Eigen::Vector3d, 8> Obb::Corners() const {
 bool Obb::Contains(const Eigen::Vector3d& p_W, double tolerance_m) const {
   const Eigen::Vector3d p_B = R_WB_.transpose() * (p_W - p_WBo_);
   return (p_B.cwiseAbs() - half_extents_m_).maxCoeff() <= tolerance_m;
+}
+
+bool Obb::IntersectsSegment(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+                            double margin_m) const {
+  const Eigen::Vector3d a = R_WB_.transpose() * (a_W - p_WBo_);
+  const Eigen::Vector3d d = R_WB_.transpose() * (b_W - a_W);
+  const Eigen::Vector3d half = half_extents_m_.array() + margin_m + kObbTolerance_m;
+  // The segment a + t d, t in [0, 1], clipped by each slab |x_k| <= half_k.
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-15) {
+      if (std::abs(a[k]) > half[k]) return false;
+      continue;
+    }
+    double lo = (-half[k] - a[k]) / d[k];
+    double hi = (half[k] - a[k]) / d[k];
+    if (lo > hi) std::swap(lo, hi);
+    t0 = std::max(t0, lo);
+    t1 = std::min(t1, hi);
+    if (t0 > t1) return false;
+  }
+  return true;
 }
 
 bool Obb::Overlaps(const Obb& other) const {

@@ -347,6 +347,66 @@ std::vector<EnvironmentEdge> EdgesWithSupport(const perception::SceneFeatures& f
   return edges;
 }
 
+// Perception ends an edge's run where its votes stop, and the object itself hides the part of
+// an edge behind or under it from the camera: an object standing in front of a wall splits the
+// table-wall edge into runs on either side of it. Two edges of one kind between the same faces,
+// on one line (within 5 mm and 2 degrees), are joined when every point of the gap between them
+// (every 5 mm) is hidden from the camera by the object's box grown by kHiddenMargin_m.
+constexpr double kHiddenMargin_m = 0.02;
+
+bool GapHiddenByObject(const Eigen::Vector3d& g0, const Eigen::Vector3d& g1,
+                       const Eigen::Vector3d& camera_W, const core::Obb& object) {
+  const int steps = std::max(1, static_cast<int>(std::ceil((g1 - g0).norm() / 0.005)));
+  for (int i = 0; i <= steps; ++i) {
+    const Eigen::Vector3d q = g0 + (g1 - g0) * (static_cast<double>(i) / steps);
+    if (!object.IntersectsSegment(camera_W, q, kHiddenMargin_m)) return false;
+  }
+  return true;
+}
+
+// Joins b into a when they are one edge split by the object (above); returns whether it did.
+bool JoinIfSplitByObject(const EnvironmentEdge& b, const Eigen::Vector3d& camera_W,
+                         const core::Obb& object, EnvironmentEdge* a) {
+  if (a->kind != b.kind || a->support != b.support || a->wall != b.wall) return false;
+  const Eigen::Vector3d along = a->p1_W - a->p0_W;
+  const double length = along.norm();
+  const Eigen::Vector3d u_b = b.p1_W - b.p0_W;
+  if (length < 1e-9 || u_b.norm() < 1e-9) return false;
+  const Eigen::Vector3d u = along / length;
+  if (std::abs(u.dot(u_b.normalized())) < std::cos(2.0 * M_PI / 180.0)) return false;
+  for (const Eigen::Vector3d& p : {b.p0_W, b.p1_W}) {
+    const Eigen::Vector3d off = p - a->p0_W;
+    if ((off - off.dot(u) * u).norm() > 0.005) return false;
+  }
+  const double s0 = (b.p0_W - a->p0_W).dot(u), s1 = (b.p1_W - a->p0_W).dot(u);
+  const double b_lo = std::min(s0, s1), b_hi = std::max(s0, s1);
+  // The gap between the two intervals [0, length] and [b_lo, b_hi] (none when they overlap).
+  const double g_lo = b_lo > length ? length : b_hi;
+  const double g_hi = b_lo > length ? b_lo : 0.0;
+  if (g_hi > g_lo && !GapHiddenByObject(a->p0_W + g_lo * u, a->p0_W + g_hi * u, camera_W, object)) {
+    return false;
+  }
+  const double lo = std::min(0.0, b_lo), hi = std::max(length, b_hi);
+  const Eigen::Vector3d origin = a->p0_W;
+  a->p0_W = origin + lo * u;
+  a->p1_W = origin + hi * u;
+  return true;
+}
+
+void JoinEdgesSplitByObject(const Eigen::Vector3d& camera_W, const core::Obb& object,
+                            std::vector<EnvironmentEdge>* edges) {
+  for (size_t i = 0; i < edges->size(); ++i) {
+    for (size_t j = i + 1; j < edges->size();) {
+      if (JoinIfSplitByObject((*edges)[j], camera_W, object, &(*edges)[i])) {
+        edges->erase(edges->begin() + static_cast<std::ptrdiff_t>(j));
+        j = i + 1;  // a's new extent may now reach an edge passed over before
+      } else {
+        ++j;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Environment MakeEnvironment(const perception::SceneFeatures& features,
@@ -368,6 +428,7 @@ Environment MakeEnvironment(const perception::SceneFeatures& features,
     env.surfaces.push_back(MakeSurface(features, env, s, points[s], rectangle_cell_m));
   }
   env.edges = EdgesWithSupport(features, env, cos_tilt);
+  JoinEdgesSplitByObject(env.X_WC.translation(), env.object_W, &env.edges);
   return env;
 }
 

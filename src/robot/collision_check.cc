@@ -302,11 +302,14 @@ control::MotionHit MotionCollisionChecker::Check(const control::HybridAutomaton&
     hit.p_WH = X_WH.translation();
   };
   for (const control::FreeSpaceMotion& motion : motions) {
-    // Where ExecutePlan's arm is when the motion starts (empty: that mode is not reached).
+    // Where ExecutePlan's arm is when the motion starts (empty: that mode is not reached); a
+    // mode's later segments go on from where its previous one ended.
     const std::size_t before_mode = static_cast<std::size_t>(motion.mode);
-    q = motion.mode == 0                            ? branch.q_start
-        : before_mode - 1 < branch.q_targets.size() ? branch.q_targets[before_mode - 1]
-                                                    : Eigen::VectorXd();
+    if (motion.segment == 0) {
+      q = motion.mode == 0                            ? branch.q_start
+          : before_mode - 1 < branch.q_targets.size() ? branch.q_targets[before_mode - 1]
+                                                      : Eigen::VectorXd();
+    }
     const control::HandShape before(hand_, motion.proximal_before_rad);
     const control::HandShape during(hand_, motion.proximal_rad);
     for (int s = 0; s <= motion.steps; ++s) {

@@ -1,6 +1,10 @@
 #include "ecgrasp/control/motion_check.h"
 
+#include <vector>
+
 #include <gtest/gtest.h>
+
+#include "ecgrasp/control/jump_condition.h"
 
 namespace ecgrasp::control {
 namespace {
@@ -80,6 +84,32 @@ TEST(MotionCheckTest, PointsClearOfTheHandOrOnTheObjectAreNotHits) {
   const Vector3d on_f3(0.0, -tip.x(), 0.85 - tip.y());
   const core::Obb object = core::Obb::AxisAligned(on_f3, Vector3d(0.02, 0.02, 0.02));
   EXPECT_FALSE(CheckFreeSpaceMotions(a, hand, {on_f3}, object).hit);
+}
+
+// A mode through two waypoints moves along both legs (as ExecutePlan runs it), not along the
+// straight line between its entry and its end: down 30 cm, then 30 cm along +x. A point at
+// the corner is hit; the point halfway along the shortcut is not. Relative waypoints are
+// relative to the mode's entry pose.
+TEST(MotionCheckTest, EveryLegOfAModeWithSeveralWaypointsIsChecked) {
+  const HandGeometry hand;
+  HybridAutomaton a = Descend(0.3);
+  a.modes[1].palm.waypoints.push_back({PalmDown(Vector3d(0.3, 0.0, 0.7)), false});
+  const std::vector<FreeSpaceMotion> legs = FreeSpaceMotions(a, 0.01);
+  ASSERT_EQ(legs.size(), 3u);  // approach (holds), down, across
+  EXPECT_EQ(legs[1].segment, 0);
+  EXPECT_EQ(legs[2].segment, 1);
+  EXPECT_TRUE(legs[2].X_from.translation().isApprox(Vector3d(0.0, 0.0, 0.7)));
+  EXPECT_TRUE(legs[2].X_to.translation().isApprox(Vector3d(0.3, 0.0, 0.7)));
+  const Vector3d corner(0.0, 0.0, 0.74);  // in the palm housing at the corner
+  const Vector3d shortcut(0.15, 0.0, 0.89);
+  EXPECT_EQ(CheckFreeSpaceMotions(a, hand, {corner}, kFarObject).part, "palm");
+  EXPECT_FALSE(CheckFreeSpaceMotions(a, hand, {shortcut}, kFarObject).hit);
+
+  // Two relative waypoints, each from the entry: the mode ends 10 cm below the entry, not 20.
+  a.modes[1].palm.waypoints = {{Isometry3d(Eigen::Translation3d(0.0, 0.0, -0.05)), true},
+                               {Isometry3d(Eigen::Translation3d(0.0, 0.0, -0.1)), true}};
+  const std::vector<Isometry3d> ends = NominalEnds(a);
+  EXPECT_NEAR(ends[1].translation().z(), 0.9, 1e-12);
 }
 
 TEST(MotionCheckTest, MotionsNoArmMakesAndBadStepsAreRejected) {

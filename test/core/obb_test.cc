@@ -238,6 +238,49 @@ namespace {
 
 // A box lying on its side: its y axis (tilted 10 degrees) stands up, so x and z are horizontal
 // and z, the larger of them, is the longer; the sign of `up` does not matter.
+TEST(ObbTest, IntersectsSegmentAgreesWithDenseSampling) {
+  std::mt19937_64 rng(11);
+  int hits = 0, misses = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Obb box = RandomObb(rng, 0.3, 0.02, 0.3);
+    const double margin = trial % 3 == 0 ? 0.05 : 0.0;
+    const Obb grown(box.center(), box.rotation(), box.half_extents().array() + margin);
+    const Eigen::Vector3d a = RandomVector(rng, -1.0, 1.0);
+    const Eigen::Vector3d b = RandomVector(rng, -1.0, 1.0);
+    // Brute force: 20000 points along the segment, any inside the grown box.
+    bool sampled = false;
+    for (int i = 0; i <= 20000 && !sampled; ++i) {
+      sampled = grown.Contains(a + (b - a) * (i / 20000.0), 0.0);
+    }
+    const bool hit = box.IntersectsSegment(a, b, margin);
+    // A sampled point inside proves a hit; a hit the samples missed must graze the box: the
+    // box grown by the sample spacing then holds a sample.
+    if (sampled) {
+      EXPECT_TRUE(hit) << "trial " << trial;
+    }
+    if (hit && !sampled) {
+      const double step = (b - a).norm() / 20000.0;
+      const Obb grazed(box.center(), box.rotation(), grown.half_extents().array() + step);
+      bool near = false;
+      for (int i = 0; i <= 20000 && !near; ++i) {
+        near = grazed.Contains(a + (b - a) * (i / 20000.0), 0.0);
+      }
+      EXPECT_TRUE(near) << "trial " << trial;
+    }
+    (hit ? hits : misses)++;
+  }
+  EXPECT_GT(hits, 200);
+  EXPECT_GT(misses, 200);
+  // A point segment meets the box iff the box contains it; a segment inside it meets it.
+  const Obb unit = Obb::AxisAligned(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
+  EXPECT_TRUE(unit.IntersectsSegment({0.5, 0.5, 0.5}, {0.5, 0.5, 0.5}));
+  EXPECT_FALSE(unit.IntersectsSegment({1.5, 0.5, 0.5}, {1.5, 0.5, 0.5}));
+  EXPECT_TRUE(unit.IntersectsSegment({1.5, 0.5, 0.5}, {1.5, 0.5, 0.5}, 0.6));
+  // Parallel to a face just outside, then just inside it.
+  EXPECT_FALSE(unit.IntersectsSegment({-3, 1.01, 0}, {3, 1.01, 0}));
+  EXPECT_TRUE(unit.IntersectsSegment({-3, 0.99, 0}, {3, 0.99, 0}));
+}
+
 TEST(UprightAxesTest, VerticalIsTheAxisAlongUpAndTheOthersAreOrderedBySize) {
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.17, Eigen::Vector3d::UnitY()) *
                              Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()))

@@ -1,6 +1,8 @@
 #include "ecgrasp/pipeline/plan_from_depth.h"
 
 #include <set>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -161,6 +163,65 @@ TEST(PlanFromDepthTest, TableWallGivesAWallGraspAlongTheTrueEdge) {
     along = along || (parallel && near);
   }
   EXPECT_TRUE(along);
+}
+
+// The extents along y of the wall-grasp ECEs on the edge between the table and a wall whose
+// face is at x = wall_x (W's y runs along it) and the table top at z = top_z: boxes along y
+// (within 5°) whose wall side and bottom are within 3 cm of them.
+std::vector<std::pair<double, double>> WallGraspSpansAlongY(const PlanResult& r, double wall_x,
+                                                            double top_z) {
+  std::vector<std::pair<double, double>> spans;
+  for (const ece::Ece& e : r.eces) {
+    if (e.kind != EceKind::kWallGrasp) continue;
+    const Eigen::Vector3d axis = e.obb.rotation().col(0);
+    if (std::abs(axis.y()) < std::cos(5.0 * M_PI / 180.0)) continue;
+    const double wall_side =
+        e.obb.center().x() + std::abs(e.obb.rotation().col(1).x()) * e.obb.half_extents().y();
+    const double bottom = e.obb.center().z() - e.obb.HalfExtentAlong(Eigen::Vector3d::UnitZ());
+    if (std::abs(wall_side - wall_x) > 0.03 || std::abs(bottom - top_z) > 0.03) continue;
+    const double half = e.obb.half_extents().x() * std::abs(axis.y());
+    spans.emplace_back(e.obb.center().y() - half, e.obb.center().y() + half);
+  }
+  return spans;
+}
+
+// The object hides the table-wall edge behind it from the camera; perception finds the edge on
+// either side of it. The two runs are one edge, so one wall-grasp ECE spans the object (where
+// the hand pushes it). A clutter box standing against the wall interrupts the edge in the
+// scene itself: the runs on either side of it stay apart (ground truth from the scene file).
+TEST(PlanFromDepthTest, AnEdgeHiddenByTheObjectIsOneWallGraspAcrossItOneCutByClutterIsNot) {
+  scene::Scene s = scene::ReadSceneFile(kScenes + "table_wall/scene.json");
+  const double object_lo = s.object.X_WO.translation().y() - 0.5 * s.object.extents_m.y();
+  const double object_hi = s.object.X_WO.translation().y() + 0.5 * s.object.extents_m.y();
+  double wall_x = 0, top_z = 0;
+  for (const scene::Primitive& p : s.primitives) {
+    if (p.name == "wall") wall_x = p.X_WP.translation().x() - 0.5 * p.extents_m.x();
+    if (p.name == "table") top_z = p.X_WP.translation().z() + 0.5 * p.extents_m.z();
+  }
+  auto spans_object = [&](const PlanResult& r) {
+    int n = 0;
+    for (const auto& [lo, hi] : WallGraspSpansAlongY(r, wall_x, top_z)) {
+      n += lo <= object_lo && hi >= object_hi;
+    }
+    return n;
+  };
+  EXPECT_EQ(spans_object(PlanFromDepth(InputsOf(s))), 1);
+
+  scene::Primitive clutter;
+  clutter.name = "clutter_at_wall";
+  clutter.label = "clutter";
+  clutter.extents_m = Eigen::Vector3d(0.1, 0.1, 0.15);
+  clutter.X_WP.translation() = Eigen::Vector3d(wall_x - 0.05, 0.35, top_z + 0.075);
+  s.primitives.push_back(clutter);
+  const PlanResult r = PlanFromDepth(InputsOf(s));
+  EXPECT_EQ(spans_object(r), 1);
+  const double clutter_lo = 0.30, clutter_hi = 0.40;
+  const std::vector<std::pair<double, double>> spans = WallGraspSpansAlongY(r, wall_x, top_z);
+  EXPECT_GE(spans.size(), 2u);  // the table-wall edge on either side of the clutter box
+  for (const auto& [lo, hi] : spans) {
+    EXPECT_FALSE(lo < clutter_lo && hi > clutter_hi)
+        << "a wall grasp across the clutter box, y " << lo << " .. " << hi;
+  }
 }
 
 TEST(PlanFromDepthTest, Wall120GivesAWallGrasp) {

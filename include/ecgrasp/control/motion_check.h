@@ -53,10 +53,12 @@ struct HandShape {
 /// the surface the hand slid on starts in contact).
 bool MovesInFreeSpace(const HybridAutomaton& automaton, int m);
 
-/// One free-space motion as the checks step along it: mode `mode` from X_from to X_to (the
-/// nominal ends), with the pre-shape before it and its own.
+/// One straight free-space motion as the checks step along it: segment `segment` of mode
+/// `mode`, from X_from to X_to (the nominal poses of the mode's waypoints, from its entry), with
+/// the pre-shape before the mode and its own.
 struct FreeSpaceMotion {
   int mode = 0;
+  int segment = 0;  ///< 0: from the mode's entry pose to its first waypoint
   Eigen::Isometry3d X_from = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_to = Eigen::Isometry3d::Identity();
   double proximal_before_rad = 0.0;
@@ -67,7 +69,8 @@ struct FreeSpaceMotion {
   Eigen::Isometry3d At(int s) const;
 };
 
-/// The free-space motions of `automaton` (MovesInFreeSpace), in order, stepped at most step_m
+/// The free-space motions of `automaton` (MovesInFreeSpace), one per waypoint (a mode that
+/// holds its entry pose gives one motion of length 0), in order, stepped at most step_m
 /// and 0.05 rad apart. @throws std::invalid_argument if step_m < 1e-4 or is not finite, or a
 /// motion is longer than 10 m (not a motion of a robot arm: a hand-edited start pose, say).
 std::vector<FreeSpaceMotion> FreeSpaceMotions(const HybridAutomaton& automaton, double step_m);

@@ -56,6 +56,11 @@ class Obb {
   /// as overlapping.
   bool Overlaps(const Obb& other) const;
 
+  /// True iff the closed segment from a_W to b_W meets the box grown by `margin_m` (>= 0) along
+  /// each axis (slab test in the box frame). A point segment (a = b) meets it iff Contains.
+  bool IntersectsSegment(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+                         double margin_m = 0.0) const;
+
  private:
   Eigen::Vector3d p_WBo_;
   Eigen::Matrix3d R_WB_;
