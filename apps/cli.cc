@@ -4,8 +4,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <new>
 #include <sstream>
 #include <stdexcept>
+
+#include "ecgrasp/io/text_file.h"
 
 namespace ecgrasp::cli {
 
@@ -140,7 +143,7 @@ std::optional<int> ArgParser::ParseOrExitCode(const std::string& name, int argc,
                                               const char* const* argv) {
   std::string error;
   if (!Parse(argc, argv, &error)) {
-    std::cerr << name << ": " << error << "\n";
+    std::cerr << name << ": " << io::Printable(error, 1000) << "\n";
     return 2;
   }
   if (help_requested_) {
@@ -153,8 +156,12 @@ std::optional<int> ArgParser::ParseOrExitCode(const std::string& name, int argc,
 int Main(const char* name, int argc, char** argv, int (*run)(int, const char* const*)) {
   try {
     return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::cerr << name << ": out of memory (an input larger than this machine can hold)\n";
+    return 2;
   } catch (const std::exception& e) {
-    std::cerr << name << ": " << e.what() << "\n";
+    // One line, whatever the message echoes of the input.
+    std::cerr << name << ": " << io::Printable(e.what(), 1000) << "\n";
     return 2;
   }
 }

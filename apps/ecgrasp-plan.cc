@@ -87,15 +87,7 @@ int Run(int argc, const char* const* argv) {
     return 2;
   }
   std::optional<double> depth_scale;
-  if (args.Has("--depth-scale")) {
-    try {
-      depth_scale = std::stod(args.Get("--depth-scale"));
-    } catch (const std::exception&) {
-      std::cerr << "ecgrasp-plan: --depth-scale: expected a number, got \""
-                << args.Get("--depth-scale") << "\"\n";
-      return 2;
-    }
-  }
+  if (args.Has("--depth-scale")) depth_scale = args.GetDouble("--depth-scale", 0.0, 1e-7, 10.0);
   std::optional<std::string> hand_pose;
   if (args.Has("--hand-pose")) hand_pose = args.Get("--hand-pose");
 

@@ -15,4 +15,7 @@ inline bool Invalid(std::string* error, const std::string& what) {
 /// A finite number greater than zero.
 inline bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
 
+/// A number in [lo, hi] (NaN is not).
+inline bool InRange(double v, double lo, double hi) { return v >= lo && v <= hi; }
+
 }  // namespace ecgrasp::core::internal

@@ -12,17 +12,26 @@
 
 #include "ecgrasp/core/camera.h"
 #include "ecgrasp/core/wrench.h"
+#include "ecgrasp/io/text_file.h"
 
 namespace ecgrasp::io::internal {
 
 using nlohmann::json;
 using nlohmann::ordered_json;
 
+/// The deepest nesting of arrays and objects the readers accept (the formats need 6).
+inline constexpr int kMaxJsonDepth = 64;
+
+/// A value as messages show it: its type and, for scalars, the value cut to about 40
+/// characters and escaped (io::Printable); arrays and objects by their size only (never
+/// dumped: a dump of an unbounded value is unbounded).
 inline std::string Describe(const json& j) {
   if (j.is_null()) return "null";
-  std::string text = j.dump();
-  if (text.size() > 40) text = text.substr(0, 37) + "...";
-  return std::string(j.type_name()) + " " + text;
+  if (j.is_array()) return "an array of " + std::to_string(j.size()) + " elements";
+  if (j.is_object()) return "an object of " + std::to_string(j.size()) + " members";
+  if (j.is_string()) return "string \"" + Printable(j.get_ref<const std::string&>(), 40) + "\"";
+  if (j.is_binary()) return "binary";
+  return std::string(j.type_name()) + " " + j.dump();
 }
 
 /// Reads JSON values and reports every problem as "<source>: <path>: <problem>".
@@ -30,8 +39,10 @@ class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
 
+  // Path and problem may echo the input (a key, a string value): escaped and cut (Printable).
   [[noreturn]] void Fail(const std::string& path, const std::string& problem) const {
-    throw std::runtime_error(source_ + ": " + (path.empty() ? "top level" : path) + ": " + problem);
+    throw std::runtime_error(source_ + ": " + (path.empty() ? "top level" : Printable(path, 120)) +
+                             ": " + Printable(problem, 300));
   }
 
   void ExpectObject(const json& j, const std::string& path) const {
@@ -148,8 +159,17 @@ inline Eigen::Isometry3d PoseFromJson(const Reader& r, const json& j, const std:
 /// "<source>: top level: expected an object …".
 inline json ParseObject(const Reader& r, const std::string& text, const std::string& source) {
   json root;
+  // Refuse deep nesting while parsing (the parser itself copes; what walks the value
+  // afterwards may recurse).
+  const json::parser_callback_t depth_limit = [&](int depth, json::parse_event_t, json&) {
+    if (depth > kMaxJsonDepth) {
+      throw std::runtime_error(source + ": not accepted: arrays and objects nested deeper than " +
+                               std::to_string(kMaxJsonDepth) + " levels");
+    }
+    return true;
+  };
   try {
-    root = json::parse(text);
+    root = json::parse(text, depth_limit);
   } catch (const json::parse_error& e) {
     throw std::runtime_error(source + ": not valid JSON: " + e.what());
   } catch (const json::exception& e) {  // a number out of range (1e400), ...

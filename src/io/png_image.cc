@@ -13,7 +13,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "ecgrasp/core/camera.h"
 #include "ecgrasp/core/check.h"
+#include "ecgrasp/io/text_file.h"
 
 namespace ecgrasp::io {
 namespace {
@@ -53,8 +55,14 @@ bool ReadRows(png_structp png, png_infop info, std::FILE* file, PngSamples* out,
   if (setjmp(png_jmpbuf(png))) return false;
   png_init_io(png, file);
   png_set_sig_bytes(png, 8);  // ReadPng has read and checked them
-  png_set_user_limits(png, 1u << 15, 1u << 15);
+  png_set_user_limits(png, core::CameraIntrinsics::kMaxSide_px,
+                      core::CameraIntrinsics::kMaxSide_px);
   png_read_info(png, info);
+  // The header's size is checked before anything is allocated for the pixels.
+  if (static_cast<long long>(png_get_image_width(png, info)) * png_get_image_height(png, info) >
+      core::CameraIntrinsics::kMaxPixels) {
+    png_error(png, "image larger than 4096 x 4096 pixels");
+  }
   if (png_get_color_type(png, info) == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if (png_get_bit_depth(png, info) < 8) png_set_packing(png);
   const std::uint16_t one = 1;
@@ -67,13 +75,17 @@ bool ReadRows(png_structp png, png_infop info, std::FILE* file, PngSamples* out,
   out->channels = png_get_channels(png, info);
   out->bit_depth = png_get_bit_depth(png, info);
   const size_t row_bytes = png_get_rowbytes(png, info);
-  // A corrupt header must not make us allocate gigabytes before the data runs out.
-  if (row_bytes * static_cast<size_t>(out->height) > (size_t{1} << 30)) {
-    png_error(png, "image larger than 1 GiB");
+  // 16-bit samples are decoded straight into out->samples (no second copy of the image).
+  png_bytep base = nullptr;
+  if (out->bit_depth == 16) {
+    out->samples.resize(row_bytes * static_cast<size_t>(out->height) / 2);
+    base = reinterpret_cast<png_bytep>(out->samples.data());
+  } else {
+    raw->resize(row_bytes * static_cast<size_t>(out->height));
+    base = raw->data();
   }
-  raw->resize(row_bytes * static_cast<size_t>(out->height));
   rows->resize(static_cast<size_t>(out->height));
-  for (size_t v = 0; v < rows->size(); ++v) (*rows)[v] = raw->data() + v * row_bytes;
+  for (size_t v = 0; v < rows->size(); ++v) (*rows)[v] = base + v * row_bytes;
   png_read_image(png, rows->data());
   png_read_end(png, nullptr);
   return true;
@@ -109,10 +121,35 @@ bool IsPngFile(const std::string& path) {
   return file.gcount() == sizeof signature && png_sig_cmp(signature, 0, sizeof signature) == 0;
 }
 
+std::pair<int, int> ReadPngSize(const std::string& path) {
+  CheckRegularFile(path, kMaxPngFileBytes, "PNG file");
+  std::ifstream file(path, std::ios::binary);
+  // The signature, then the IHDR chunk: length, "IHDR", width and height (big-endian).
+  unsigned char head[24] = {};
+  file.read(reinterpret_cast<char*>(head), sizeof head);
+  if (file.gcount() != sizeof head || png_sig_cmp(head, 0, 8) != 0 ||
+      std::memcmp(head + 12, "IHDR", 4) != 0) {
+    throw std::runtime_error(Printable(path, 200) + ": not a PNG file");
+  }
+  auto be32 = [&](int at) {
+    return (static_cast<unsigned long>(head[at]) << 24) |
+           (static_cast<unsigned long>(head[at + 1]) << 16) |
+           (static_cast<unsigned long>(head[at + 2]) << 8) |
+           static_cast<unsigned long>(head[at + 3]);
+  };
+  const unsigned long width = be32(16), height = be32(20);
+  if (width == 0 || height == 0 || width > (1UL << 30) || height > (1UL << 30)) {
+    throw std::runtime_error(Printable(path, 200) + ": corrupt PNG header (size " +
+                             std::to_string(width) + "x" + std::to_string(height) + ")");
+  }
+  return {static_cast<int>(width), static_cast<int>(height)};
+}
+
 PngSamples ReadPng(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) {
     throw std::runtime_error(path + ": missing file or not an image");
   }
+  CheckRegularFile(path, kMaxPngFileBytes, "PNG file");
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
                                                              &std::fclose);
   if (!file) throw std::runtime_error(path + ": cannot open for reading");
@@ -137,12 +174,7 @@ PngSamples ReadPng(const std::string& path) {
   if (!ReadRows(reader.png, reader.info, file.get(), &out, &raw, &rows)) {
     throw std::runtime_error(path + ": corrupt or truncated PNG: " + error);
   }
-  if (out.bit_depth == 16) {
-    out.samples.resize(raw.size() / 2);
-    std::memcpy(out.samples.data(), raw.data(), out.samples.size() * 2);
-  } else {
-    out.samples.assign(raw.begin(), raw.end());
-  }
+  if (out.bit_depth != 16) out.samples.assign(raw.begin(), raw.end());
   return out;
 }
 

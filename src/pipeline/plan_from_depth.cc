@@ -1,5 +1,6 @@
 #include "ecgrasp/pipeline/plan_from_depth.h"
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "ecgrasp/io/camera_file.h"
 #include "ecgrasp/io/plan_file.h"
 #include "ecgrasp/io/png_image.h"
+#include "ecgrasp/io/text_file.h"
 #include "ecgrasp/perception/extract_features.h"
 #include "ecgrasp/robot/collision_check.h"
 
@@ -36,8 +38,8 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// The integer after the first line "key:" or "image_key:" (leading spaces allowed).
-std::optional<int> YamlInteger(const std::string& text, const std::string& key) {
+// The text after the first line "key:" or "image_key:" (leading spaces allowed), trimmed.
+std::optional<std::string> YamlValue(const std::string& text, const std::string& key) {
   std::istringstream lines(text);
   std::string line;
   while (std::getline(lines, line)) {
@@ -45,15 +47,27 @@ std::optional<int> YamlInteger(const std::string& text, const std::string& key) 
     if (start == std::string::npos) continue;
     for (const std::string& k : {key, "image_" + key}) {
       if (line.compare(start, k.size() + 1, k + ":") == 0) {
-        try {
-          return std::stoi(line.substr(start + k.size() + 1));
-        } catch (const std::exception&) {
-          return std::nullopt;
-        }
+        std::string value = line.substr(start + k.size() + 1);
+        const size_t first = value.find_first_not_of(" \t\r");
+        const size_t last = value.find_last_not_of(" \t\r");
+        return first == std::string::npos ? "" : value.substr(first, last - first + 1);
       }
     }
   }
   return std::nullopt;
+}
+
+// A whole number or decimal, nothing else (strtod without trailing text; finite).
+std::optional<double> StrictNumber(const std::string& text) {
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return std::nullopt;
+  const size_t last = text.find_last_not_of(" \t\r\n");
+  const std::string t = text.substr(first, last - first + 1);
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(t.c_str(), &end);
+  if (*end != '\0' || errno != 0 || !std::isfinite(value)) return std::nullopt;
+  return value;
 }
 
 // The numbers of the first "[...]" list after `marker` in the text.
@@ -67,11 +81,9 @@ std::optional<std::vector<double>> YamlList(const std::string& text, const std::
   std::stringstream in(text.substr(open + 1, close - open - 1));
   std::string item;
   while (std::getline(in, item, ',')) {
-    try {
-      values.push_back(std::stod(item));
-    } catch (const std::exception&) {
-      return std::nullopt;
-    }
+    const std::optional<double> value = StrictNumber(item);
+    if (!value) return std::nullopt;
+    values.push_back(*value);
   }
   return values;
 }
@@ -81,12 +93,19 @@ std::optional<std::vector<double>> YamlList(const std::string& text, const std::
 io::CameraFile ParseCameraInfoYaml(const std::string& text, const std::string& source) {
   auto fail = [&](const std::string& what) { throw std::runtime_error(source + ": " + what); };
   io::CameraFile camera;
-  const std::optional<int> width = YamlInteger(text, "width");
-  const std::optional<int> height = YamlInteger(text, "height");
-  if (!width) fail("width: missing");
-  if (!height) fail("height: missing");
-  camera.intrinsics.width = *width;
-  camera.intrinsics.height = *height;
+  auto size = [&](const char* key) {
+    const std::optional<std::string> value = YamlValue(text, key);
+    if (!value) fail(std::string(key) + ": missing");
+    const std::optional<double> n = StrictNumber(*value);
+    if (!n || *n != std::floor(*n) || *n < 1 || *n > core::CameraIntrinsics::kMaxSide_px) {
+      fail(std::string(key) + ": expected an integer in [1, " +
+           std::to_string(core::CameraIntrinsics::kMaxSide_px) + "], got \"" +
+           io::Printable(*value, 40) + "\"");
+    }
+    return static_cast<int>(*n);
+  };
+  camera.intrinsics.width = size("width");
+  camera.intrinsics.height = size("height");
   std::optional<std::vector<double>> k;
   for (const char* marker : {"\nK:", "\nk:", "camera_matrix:"}) {
     k = YamlList("\n" + text, marker);
@@ -209,6 +228,13 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
   int rows = 0;
   const bool from_png = io::IsPngFile(depth_path);
   if (from_png) {
+    // The header's size against the camera's before the pixels are decoded.
+    const auto [png_width, png_height] = io::ReadPngSize(depth_path);
+    if (png_width != k.width || png_height != k.height) {
+      throw std::runtime_error(depth_path + ": image is " + std::to_string(png_width) + "x" +
+                               std::to_string(png_height) + " but " + camera_path + " says " +
+                               std::to_string(k.width) + "x" + std::to_string(k.height));
+    }
     png = io::ReadPng(depth_path);
     channels = png.channels;
     sixteen_bit = png.bit_depth == 16;

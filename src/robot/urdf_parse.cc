@@ -7,6 +7,8 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "ecgrasp/io/text_file.h"
+
 namespace ecgrasp::robot::internal {
 namespace {
 
@@ -39,16 +41,11 @@ class ScopedOutputHandler {
 }  // namespace
 
 std::string ReadUrdfText(const std::string& path, const char* who) {
-  std::ifstream file(path);
-  if (!file) {
-    throw std::runtime_error(std::string(who) + ": cannot open URDF file '" + path + "'");
+  try {
+    return io::ReadTextFile(path);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string(who) + ": URDF file " + e.what());
   }
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) {
-    throw std::runtime_error(std::string(who) + ": cannot read URDF file '" + path + "'");
-  }
-  return text.str();
 }
 
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::string& source_name,

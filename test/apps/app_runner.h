@@ -1,11 +1,18 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
+#include <thread>
 
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace ecgrasp::test {
 
@@ -26,6 +33,60 @@ inline AppRun RunApp(const std::string& app, const std::string& arguments) {
   }
   const int status = pclose(pipe.release());
   return {WEXITSTATUS(status), output};
+}
+
+/// A run with what it cost: wall time and peak resident memory of the app's process.
+struct MeasuredRun {
+  int exit_code = -1;  ///< -1 when killed (time limit) or ended by a signal
+  int signal = 0;      ///< the signal that ended it, 0 if it exited
+  bool timed_out = false;
+  std::string output;  // stdout and stderr
+  double seconds = 0.0;
+  long max_rss_kb = 0;
+};
+
+/// Runs an app (through /bin/sh -c "exec ...", so the shell's argument splitting applies and
+/// the measured process is the app itself), killing it after `limit_s` seconds.
+inline MeasuredRun RunAppMeasured(const std::string& app, const std::string& arguments,
+                                  double limit_s) {
+  MeasuredRun run;
+  char out_path[] = "/tmp/ecgrasp_app_output_XXXXXX";
+  const int out_fd = mkstemp(out_path);
+  if (out_fd < 0) return run;
+  const std::string command =
+      "exec " + std::string(ECGRASP_APPS_DIR) + "/" + app + " " + arguments + " </dev/null";
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(out_fd, 1);
+    dup2(out_fd, 2);
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(out_fd);
+  int status = 0;
+  rusage usage{};
+  while (true) {
+    const pid_t done = wait4(pid, &status, WNOHANG, &usage);
+    if (done == pid) break;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed > limit_s && !run.timed_out) {
+      run.timed_out = true;
+      kill(pid, SIGKILL);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.max_rss_kb = usage.ru_maxrss;
+  if (WIFEXITED(status)) run.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) run.signal = WTERMSIG(status);
+  std::ifstream in(out_path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  run.output = text.str();
+  unlink(out_path);
+  return run;
 }
 
 }  // namespace ecgrasp::test

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -231,7 +233,7 @@ TEST(EcgraspPlanAppTest, BadInputsGiveOneLineNamingTheFileAndExit2) {
   {
     const std::string d =
         Variant("fx", "camera.json", replaced(camera, "\"fx\": 285.2", "\"fx\": -285.2"));
-    cases.push_back({d, d + "/camera.json: top level: fx must be finite and positive"});
+    cases.push_back({d, d + "/camera.json: top level: fx must be in (0, 1e6] px"});
   }
   {
     const std::string d = Variant(
@@ -262,3 +264,131 @@ TEST(EcgraspPlanAppTest, BadInputsGiveOneLineNamingTheFileAndExit2) {
 }
 
 }  // namespace
+
+namespace hostile {
+
+// A PNG of a claimed size with the given (zlib-compressed) 16-bit grey rows.
+std::string PngBytes(unsigned width, unsigned height, const std::string& raw) {
+  auto be32 = [](unsigned v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16),
+                       static_cast<char>(v >> 8), static_cast<char>(v)};
+  };
+  auto chunk = [&](const std::string& type, const std::string& data) {
+    const std::string body = type + data;
+    unsigned crc = 0xFFFFFFFFu;  // CRC-32 of type and data, as PNG defines it
+    for (const char c : body) {
+      crc ^= static_cast<unsigned char>(c);
+      for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    }
+    return be32(static_cast<unsigned>(data.size())) + body + be32(~crc);
+  };
+  const std::string ihdr = be32(width) + be32(height) + std::string("\x10\x00\x00\x00\x00", 5);
+  return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", raw) +
+         chunk("IEND", "");
+}
+
+}  // namespace hostile
+
+// The hostile inputs of the robustness issue, each a defect once (a crash, a hang, gigabytes of
+// memory, a message without the file or on two lines): now every one exits 2 with one line that
+// names the file, without running away. Time is bounded generously (a hang is what is tested,
+// not speed); each case's wall time and peak RSS are printed (ctest -V) for the record.
+TEST(EcgraspPlanAppTest, HostileInputsGiveOneLineNamingTheFileWithoutRunningAway) {
+#if defined(__SANITIZE_ADDRESS__)
+  const double limit_s = 60.0;
+  const long limit_kb = 2L << 20;  // ASan's shadow memory and quarantine
+#else
+  const double limit_s = 10.0;
+  const long limit_kb = 200L << 10;
+#endif
+  const std::string base = SceneDir();
+  const std::string d = ::testing::TempDir() + "/plan_app_hostile_" + std::to_string(getpid());
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  const std::string nested = std::string(100000, '[') + std::string(100000, ']');
+  std::ofstream(d + "/nested.json") << nested;
+  const std::string object = ecgrasp::io::ReadTextFile(base + "/object.json");
+  auto with = [](std::string text, const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  std::ofstream(d + "/newline.json") << with(object, "\"world\"", "\"wor\\nld\"");
+  std::ofstream(d + "/byte.json", std::ios::binary) << with(object, "\"world\"", "\"wor\xFFld\"");
+  const std::string camera = ecgrasp::io::ReadTextFile(base + "/camera.json");
+  std::ofstream(d + "/fx.json") << with(camera, "\"fx\": 285.2", "\"fx\": 1e400");
+  std::ofstream(d + "/width.yaml") << "height: 240\nwidth: 99999999999\nK: [285.2, 0, 159.5, 0, "
+                                      "285.2, 119.5, 0, 0, 1]\n";
+  std::ofstream(d + "/smoothing.json") << R"({"perception": {"normal_smoothing_px_vga": 1e12}})";
+  std::ofstream(d + "/smoothing300.json")
+      << R"({"perception": {"normal_smoothing_px_vga": 1e300}})";
+  std::ofstream(d + "/area.json") << R"({"eces": {"sliding_min_area_m2": -1}})";
+  {
+    std::ofstream(d + "/huge.json") << "{";
+    std::filesystem::resize_file(d + "/huge.json", std::uintmax_t{100} << 20);  // sparse
+  }
+  std::filesystem::create_directories(d + "/dir.json");
+  const std::string fifo = d + "/fifo.json";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  // 20000 x 20000 claimed by a 100-byte PNG; a 0.5 MB zlib bomb of 16384 x 16384.
+  std::ofstream(d + "/header.png", std::ios::binary)
+      << hostile::PngBytes(20000, 20000, std::string("\x78\x9c\x03\x00\x00\x00\x00\x01", 8));
+  std::ofstream(d + "/bomb.png", std::ios::binary)
+      << hostile::PngBytes(16384, 16384, ecgrasp::io::ReadTextFile(base + "/depth.png"));
+
+  const std::string inputs = " --depth " + base + "/depth.png --camera " + base +
+                             "/camera.json --object " + base + "/object.json";
+  auto plan = [&](const std::string& depth, const std::string& camera_file,
+                  const std::string& object_file, const std::string& extra = "") {
+    return " --depth " + depth + " --camera " + camera_file + " --object " + object_file + " " +
+           extra;
+  };
+  const std::string depth = base + "/depth.png", cam = base + "/camera.json",
+                    obj = base + "/object.json";
+  struct Case {
+    std::string arguments;
+    std::string expected;  // the one line starts "ecgrasp-plan: " and holds this
+  };
+  const std::string depth_limit = "not accepted: arrays and objects nested deeper than 64 levels";
+  const std::vector<Case> cases = {
+      {plan(depth, d + "/nested.json", obj), d + "/nested.json: " + depth_limit},
+      {plan(depth, cam, d + "/nested.json"), d + "/nested.json: " + depth_limit},
+      {inputs + " --params " + d + "/nested.json", d + "/nested.json: " + depth_limit},
+      {inputs + " --hand-pose " + d + "/nested.json", d + "/nested.json: " + depth_limit},
+      {plan(depth, "/dev/zero", obj), "/dev/zero: is not a regular file"},
+      {inputs + " --params /dev/zero", "/dev/zero: is not a regular file"},
+      {plan(depth, fifo, obj), fifo + ": is not a regular file"},
+      {plan(depth, d + "/dir.json", obj), d + "/dir.json: is a directory"},
+      {plan(depth, d + "/huge.json", obj), d + "/huge.json: 104857600 bytes, more than the 64 MiB"},
+      {plan(depth, d + "/fx.json", obj), d + "/fx.json: not valid JSON"},
+      {plan(depth, cam, d + "/newline.json"),
+       d + "/newline.json: frame: expected \"world\" or \"camera\", got \"wor\\nld\""},
+      {plan(depth, cam, d + "/byte.json"), d + "/byte.json: not valid JSON"},
+      {plan(depth, d + "/width.yaml", obj),
+       d + "/width.yaml: width: expected an integer in [1, 8192], got \"99999999999\""},
+      {inputs + " --params " + d + "/smoothing.json",
+       "normal_smoothing_px_vga must be in (0, 200]"},
+      {inputs + " --params " + d + "/smoothing300.json",
+       "normal_smoothing_px_vga must be in (0, 200]"},
+      {inputs + " --params " + d + "/area.json", "sliding_min_area_m2 must be in [0, 100]"},
+      {plan(d + "/header.png", cam, obj), d + "/header.png: image is 20000x20000 but"},
+      {plan(d + "/bomb.png", cam, obj), d + "/bomb.png: image is 16384x16384 but"},
+      {inputs + " --depth-scale 0.001abc", "option --depth-scale: expected a number"},
+  };
+  for (const Case& c : cases) {
+    const ecgrasp::test::MeasuredRun run =
+        ecgrasp::test::RunAppMeasured("ecgrasp-plan", c.arguments, limit_s);
+    SCOPED_TRACE(c.arguments.substr(0, 300));
+    EXPECT_FALSE(run.timed_out);
+    EXPECT_EQ(run.signal, 0);
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_EQ(run.output.rfind("ecgrasp-plan: ", 0), 0u) << run.output;
+    EXPECT_NE(run.output.find(c.expected), std::string::npos)
+        << "expected: " << c.expected << "\ngot: " << run.output;
+    EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+    EXPECT_EQ(run.output.find('\xFF'), std::string::npos) << "a raw 0xFF byte echoed";
+    EXPECT_LE(run.max_rss_kb, limit_kb) << run.output;
+    std::cout << run.seconds << " s, " << run.max_rss_kb / 1024
+              << " MB: " << run.output.substr(0, 100) << "\n";
+  }
+  std::filesystem::remove_all(d);
+}

@@ -106,10 +106,27 @@ TEST(ExtractorsTest, InvalidParamsOrNoFeaturesThrow) {
   bad.free_space_step_m = 1e-7;
   std::string error;
   EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_EQ(error, "free_space_step_m must be in [0.001, 1]");
+  bad.free_space_step_m = 0.002;  // 300 steps to 0.6 m
+  EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_EQ(error, "free_space_max_half_extent_m must be at most 100 free_space_step_m");
   EXPECT_THROW(WithPositioning(b.env, b.above_object_W, bad, {}), std::invalid_argument);
   bad.free_space_step_m = bad.free_space_max_half_extent_m / EceParams::kMaxFreeSpaceSteps;
   EXPECT_TRUE(bad.IsValid());
+  // Every field is range-checked on both sides, naming it (these were accepted and gave plans).
+  const std::pair<double EceParams::*, double> out_of_range[] = {
+      {&EceParams::sliding_min_area_m2, -1.0},     {&EceParams::edge_approach_tilt_rad, -5.0},
+      {&EceParams::wall_approach_tilt_rad, 100.0}, {&EceParams::palm_half_size_m, 1e300},
+      {&EceParams::finger_reach_m, 1e300},         {&EceParams::max_caging_width_m, 1e300},
+      {&EceParams::contact_force_N, 1e300},        {&EceParams::slab_half_thickness_m, 1e300},
+      {&EceParams::free_space_margin_m, 1e300},    {&EceParams::rectangle_cell_m, 1e300},
+  };
+  for (const auto& [field, value] : out_of_range) {
+    bad = EceParams();
+    bad.*field = value;
+    EXPECT_FALSE(bad.IsValid(&error)) << value;
+    EXPECT_NE(error.find(" must be in "), std::string::npos) << error;
+  }
 }
 
 // The banana box (0.2 x 0.04 x 0.04 m) is caged palm down closing across its 4 cm side either
@@ -143,7 +160,7 @@ TEST(ExtractorsTest, CagingClosesAcrossTheLongerSideOnlyWhenItFitsTheHand) {
   bad.max_caging_width_m = -0.1;
   std::string error;
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(error, "max_caging_width_m must be >= 0");
+  EXPECT_EQ(error, "max_caging_width_m must be in [0, 2]");
 }
 
 // Without a camera pose, up is the normal of the largest segment under the box (within 30° of

@@ -870,7 +870,7 @@ std::pair<int, int> FalseAndMissedConcave(const CabinetCase& c, const SceneFeatu
 // side's with the wall.
 TEST(ExtractFeaturesTest, ACabinetJustOffAWallGivesNoConcaveCreaseWithIt) {
   PerceptionParams no_check;
-  no_check.crease_max_jumps_per_vote = 1e9;
+  no_check.crease_max_jumps_per_vote = 1000.0;
   struct Gap {
     double gap_m, side_m;
     bool vga;
@@ -989,7 +989,7 @@ TEST(ExtractFeaturesTest, RejectsBadInput) {
     bad.min_small_segment_px_vga = px;
     std::string error;
     EXPECT_FALSE(bad.IsValid(&error)) << px;
-    EXPECT_EQ(error, "min_small_segment_px_vga must be >= 1");
+    EXPECT_EQ(error, "min_small_segment_px_vga must be in [1, 307200] (a VGA image)");
   }
   bad = PerceptionParams();
   bad.min_segment_px_vga = 100;
@@ -1000,12 +1000,28 @@ TEST(ExtractFeaturesTest, RejectsBadInput) {
     bad.crease_max_jumps_per_vote = share;
     std::string error;
     EXPECT_FALSE(bad.IsValid(&error)) << share;
-    EXPECT_EQ(error, "crease_max_jumps_per_vote must be >= 0");
+    EXPECT_EQ(error, "crease_max_jumps_per_vote must be in [0, 1000]");
     EXPECT_THROW(ExtractFeatures(depth, bad), std::invalid_argument) << share;
   }
   bad = PerceptionParams();
   bad.crease_max_jumps_per_vote = 0.0;
   EXPECT_TRUE(bad.IsValid());
+  // Every size has an upper bound (it becomes a window, a loop or a buffer): the smoothing
+  // window of 1e12 px cost 7 GB, 1e300 overflowed its conversion to int.
+  for (const double px : {201.0, 1e12, 1e300, std::numeric_limits<double>::infinity()}) {
+    bad = PerceptionParams();
+    bad.normal_smoothing_px_vga = px;
+    std::string error;
+    EXPECT_FALSE(bad.IsValid(&error)) << px;
+    EXPECT_EQ(error, "normal_smoothing_px_vga must be in (0, 200]");
+    EXPECT_THROW(ExtractFeatures(depth, bad), std::invalid_argument) << px;
+  }
+  bad = PerceptionParams();
+  bad.hole_fill_max_px_vga = 1 << 30;
+  EXPECT_FALSE(bad.IsValid());
+  bad = PerceptionParams();
+  bad.min_segment_px_vga = 640 * 480 + 1;
+  EXPECT_FALSE(bad.IsValid());
   // Each length not > 0 (or NaN) is refused with an error that names it.
   const std::pair<const char*, double PerceptionParams::*> lengths[] = {
       {"max_seed_plane_distance_at_1m_m", &PerceptionParams::max_seed_plane_distance_at_1m_m},
@@ -1015,12 +1031,12 @@ TEST(ExtractFeaturesTest, RejectsBadInput) {
       {"boundary_behind_plane_at_1m_m", &PerceptionParams::boundary_behind_plane_at_1m_m},
       {"boundary_line_tolerance_at_1m_m", &PerceptionParams::boundary_line_tolerance_at_1m_m}};
   for (const auto& [name, field] : lengths) {
-    for (const double v : {-0.01, 0.0, std::numeric_limits<double>::quiet_NaN()}) {
+    for (const double v : {-0.01, 0.0, 1.5, std::numeric_limits<double>::quiet_NaN()}) {
       bad = PerceptionParams();
       bad.*field = v;
       std::string error;
       EXPECT_FALSE(bad.IsValid(&error)) << name << " = " << v;
-      EXPECT_EQ(error, std::string(name) + " must be > 0");
+      EXPECT_EQ(error, std::string(name) + " must be in (0, 1] m");
     }
   }
   EXPECT_TRUE(PerceptionParams().IsValid());

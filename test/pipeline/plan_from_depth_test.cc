@@ -320,6 +320,15 @@ TEST(PlanFromDepthTest, EveryPrintedParameterIsReadBack) {
       // One at a time: some combinations are out of range together.
       nlohmann::ordered_json one = nlohmann::ordered_json::parse(FormatPipelineParams({}));
       one[section][key] = value;
+      if (value.is_number_float()) {
+        // A bounded value 1.5 times the default may be out of its range (an angle near pi):
+        // then 0.9 times it.
+        try {
+          ParsePipelineParams(one.dump(2), "p.json");
+        } catch (const std::runtime_error&) {
+          one[section][key] = value.get<double>() / 1.5 * 0.9;
+        }
+      }
       const std::string text = one.dump(2) + "\n";
       EXPECT_EQ(FormatPipelineParams(ParsePipelineParams(text, "p.json")), text)
           << section << "." << key;

@@ -116,7 +116,8 @@ TEST(SceneTest, BadFilesNameTheField) {
   };
   const std::string good = SceneText();
   const std::vector<std::pair<std::string, std::string>> field_cases = {
-      {replaced(good, "\"fx\": 285", "\"fx\": -285"), "bad.json: camera: fx must be finite"},
+      {replaced(good, "\"fx\": 285", "\"fx\": -285"),
+       "bad.json: camera: fx must be in (0, 1e6] px"},
       {replaced(good, "\"width\": 320", "\"width\": 0"), "bad.json: camera: width and height"},
       {replaced(good, "\"dropout_probability\": 0.01", "\"dropout_probability\": 1.5"),
        "bad.json: sensor: dropout_probability"},

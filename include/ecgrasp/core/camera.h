@@ -22,8 +22,15 @@ struct CameraIntrinsics {
   /// Metres per unit of a 16-bit depth image (0.001: millimetres).
   double depth_scale = 0.001;
 
-  /// True iff sizes are positive, focal lengths positive and finite, the principal point finite
-  /// and depth_scale positive; otherwise *error (if given) says which field is wrong.
+  /// The largest image the library handles: kMaxSide_px a side and kMaxPixels in all
+  /// (4096 x 4096; depth sensors give at most a few megapixels).
+  static constexpr int kMaxSide_px = 8192;
+  static constexpr long long kMaxPixels = 4096LL * 4096LL;
+
+  /// True iff sizes are positive and within kMaxSide_px and kMaxPixels, focal lengths
+  /// positive, finite and at most 1e6 px, the principal point within one image size of the
+  /// image (|cx - width / 2| <= 1.5 width, likewise cy) and depth_scale in (0, 10] m; otherwise
+  /// *error (if given) says which field is wrong.
   bool IsValid(std::string* error = nullptr) const;
 
   /// Unit-less ray direction (x, y, 1) of pixel (u, v) in C.

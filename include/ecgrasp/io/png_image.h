@@ -1,7 +1,9 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ecgrasp::io {
@@ -41,13 +43,22 @@ struct PngSamples {
   std::vector<std::uint16_t> samples;
 };
 
+/// The largest PNG file the readers open [bytes] (a 4096 x 4096 16-bit image is 32 MiB raw).
+inline constexpr std::size_t kMaxPngFileBytes = std::size_t{256} << 20;
+
+/// A PNG's width and height from its header, without decoding it (to compare with the
+/// camera's before anything is allocated). @throws std::runtime_error naming the path when it
+/// is not a regular file of at most kMaxPngFileBytes or not a PNG.
+std::pair<int, int> ReadPngSize(const std::string& path);
+
 /// True when the file starts with the PNG signature (false when it cannot be read).
 bool IsPngFile(const std::string& path);
 
-/// Reads any PNG with libpng, which prints nothing: its warnings are dropped and its errors
-/// become the exception's message. @throws std::runtime_error naming the path when the file is
-/// missing, not a PNG, or corrupt or truncated ("<path>: corrupt or truncated PNG: <libpng's
-/// reason>").
+/// Reads any PNG of at most core::CameraIntrinsics::kMaxPixels (checked from the header
+/// before the pixels are allocated; 16-bit samples are decoded in place) with libpng, which
+/// prints nothing: its warnings are dropped and its errors become the exception's message. @throws
+/// std::runtime_error naming the path when the file is missing, not a PNG, or corrupt or truncated
+/// ("<path>: corrupt or truncated PNG: <libpng's reason>").
 PngSamples ReadPng(const std::string& path);
 
 /// Reads a 16-bit single-channel PNG. @throws std::runtime_error naming the path as ReadPng
