@@ -65,7 +65,7 @@ int Run(int argc, const char* const* argv) {
                "failing transition terms");
   args.AddOption("--why", "I,J", "explain the pair of ECE ids I -> J (repeatable)", true);
   args.AddOption("--max-length", "N", "longest plan, in ECEs (default 12)");
-  args.AddOption("--max-plans", "N", "most plans returned (default 10000)");
+  args.AddOption("--max-plans", "N", "most plans returned, 1..1000000 (default 10000)");
 
   if (const auto code = args.ParseOrExitCode("ecgrasp-graph", argc, argv)) return *code;
   if (args.positionals().size() != 1) {
@@ -76,7 +76,7 @@ int Run(int argc, const char* const* argv) {
 
   ecgrasp::planning::PlannerOptions options;
   options.search.max_plan_length = args.GetInt("--max-length", 12, 1, 1000);
-  options.search.max_plans = args.GetInt("--max-plans", 10000, 1, 100000000);
+  options.search.max_plans = args.GetInt("--max-plans", 10000, 1, 1000000);
   std::vector<std::pair<int, int>> why;
   for (const std::string& pair : args.GetAll("--why")) why.push_back(ParsePair(pair));
 
@@ -113,6 +113,10 @@ int Run(int argc, const char* const* argv) {
   if (result.search.count_limit_hit) {
     std::cout << "  note: more than " << options.search.max_plans
               << " plans exist; only the first were kept (--max-plans)\n";
+  }
+  if (result.search.expansion_limit_hit) {
+    std::cout << "  note: the search stopped after " << options.search.max_expansions
+              << " steps (search.max_expansions); more plans may exist\n";
   }
   for (size_t k = 0; k < result.search.plans.size(); ++k) {
     const auto& plan = result.search.plans[k];

@@ -121,6 +121,11 @@ int Run(int argc, const char* const* argv) {
   std::printf("plans: %zu (%s)%s%s\n", result.planner.search.plans.size(),
               CountByKind(plan_counts).c_str(), result.planner.search.reason.empty() ? "" : " — ",
               result.planner.search.reason.c_str());
+  if (result.planner.search.expansion_limit_hit) {
+    std::printf(
+        "  note: the search stopped at its step limit (search.max_expansions); more "
+        "plans may exist\n");
+  }
   std::vector<ecgrasp::io::PlanCollisionCheck> checks;
   double check_s = 0.0;
   if (args.Has("--check-collisions")) {

@@ -309,6 +309,9 @@ PlanFile ParsePlanFile(const std::string& json_text, const std::string& source_n
     if (const json* v = r.Find(*search, "search", "count_limit_hit")) {
       file.count_limit_hit = r.Boolean(*v, "search.count_limit_hit");
     }
+    if (const json* v = r.Find(*search, "search", "expansion_limit_hit")) {
+      file.expansion_limit_hit = r.Boolean(*v, "search.expansion_limit_hit");
+    }
     if (const json* v = r.Find(*search, "search", "no_plan_reason")) {
       file.no_plan_reason = r.String(*v, "search.no_plan_reason");
     }
@@ -362,6 +365,7 @@ std::string FormatPlanFile(const PlanFile& file) {
     ordered_json search;
     search["length_limit_hit"] = file.length_limit_hit;
     search["count_limit_hit"] = file.count_limit_hit;
+    search["expansion_limit_hit"] = file.expansion_limit_hit;
     search["no_plan_reason"] = file.no_plan_reason;
     root["search"] = std::move(search);
   }
@@ -396,6 +400,7 @@ void SetPlans(const planning::PlanSearchResult& search, PlanFile* file) {
   file->plans = search.plans;
   file->length_limit_hit = search.length_limit_hit;
   file->count_limit_hit = search.count_limit_hit;
+  file->expansion_limit_hit = search.expansion_limit_hit;
   file->no_plan_reason = search.reason;
 }
 

@@ -418,7 +418,8 @@ std::string FormatPipelineParams(const PipelineParams& p) {
   PrintFields(p.eces, EceFields(), &j["eces"]);
   j["search"] = {{"max_plan_length", p.search.max_plan_length},
                  {"max_plans", p.search.max_plans},
-                 {"stop_at_first_goal", p.search.stop_at_first_goal}};
+                 {"stop_at_first_goal", p.search.stop_at_first_goal},
+                 {"max_expansions", p.search.max_expansions}};
   return j.dump(2) + "\n";
 }
 
@@ -460,12 +461,25 @@ PipelineParams ParsePipelineParams(const std::string& json_text, const std::stri
     return ReadField(r, key, v, path, EceFields(), false, &p.eces);
   });
   section("search", [&](const std::string& key, const json& v, const std::string& path) {
+    using planning::PlanSearchOptions;
     if (key == "max_plan_length") {
       p.search.max_plan_length = r.Integer(v, path);
-      if (p.search.max_plan_length < 1) r.Fail(path, "must be >= 1");
+      if (p.search.max_plan_length < 1 ||
+          p.search.max_plan_length > PlanSearchOptions::kMaxPlanLength) {
+        r.Fail(path, "must be in [1, 64]");
+      }
     } else if (key == "max_plans") {
       p.search.max_plans = r.Integer(v, path);
-      if (p.search.max_plans < 1) r.Fail(path, "must be >= 1");
+      if (p.search.max_plans < 1 || p.search.max_plans > PlanSearchOptions::kMaxPlans) {
+        r.Fail(path, "must be in [1, 1000000]");
+      }
+    } else if (key == "max_expansions") {
+      if (!v.is_number_integer()) r.Fail(path, "expected an integer");
+      const double n = v.get<double>();
+      if (!(n >= 1 && n <= static_cast<double>(PlanSearchOptions::kMaxExpansions))) {
+        r.Fail(path, "must be in [1, 1e10]");
+      }
+      p.search.max_expansions = v.get<long long>();
     } else if (key == "stop_at_first_goal") {
       p.search.stop_at_first_goal = r.Boolean(v, path);
     } else {

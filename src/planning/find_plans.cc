@@ -1,5 +1,8 @@
 #include "ecgrasp/planning/find_plans.h"
 
+#include <string>
+#include <vector>
+
 #include "ecgrasp/core/check.h"
 
 namespace ecgrasp::planning {
@@ -9,6 +12,35 @@ struct Frame {
   int vertex;
   size_t next_successor;
 };
+
+// Which vertices reach a goal (a goal reaches itself): breadth-first from the goals over the
+// reversed edges.
+std::vector<char> ReachesAGoal(const std::vector<std::vector<int>>& successors,
+                               const std::vector<char>& is_goal) {
+  const std::size_t n = successors.size();
+  std::vector<std::vector<int>> predecessors(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    for (const int w : successors[v])
+      predecessors[static_cast<size_t>(w)].push_back(static_cast<int>(v));
+  }
+  std::vector<char> reaches(n, 0);
+  std::vector<int> queue;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (is_goal[v]) {
+      reaches[v] = 1;
+      queue.push_back(static_cast<int>(v));
+    }
+  }
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    for (const int u : predecessors[static_cast<size_t>(queue[k])]) {
+      if (!reaches[static_cast<size_t>(u)]) {
+        reaches[static_cast<size_t>(u)] = 1;
+        queue.push_back(u);
+      }
+    }
+  }
+  return reaches;
+}
 
 }  // namespace
 
@@ -26,8 +58,15 @@ PathSearchResult FindGoalPaths(const std::vector<std::vector<int>>& successors,
   }
   ECGRASP_THROW_UNLESS(start >= 0 && start < n,
                        "FindGoalPaths: start vertex " << start << " out of range [0, " << n << ")");
-  ECGRASP_THROW_UNLESS(options.max_plan_length >= 1, "FindPlans: max_plan_length must be >= 1");
-  ECGRASP_THROW_UNLESS(options.max_plans >= 1, "FindPlans: max_plans must be >= 1");
+  ECGRASP_THROW_UNLESS(
+      options.max_plan_length >= 1 && options.max_plan_length <= PlanSearchOptions::kMaxPlanLength,
+      "FindPlans: max_plan_length must be in [1, 64]");
+  ECGRASP_THROW_UNLESS(options.max_plans >= 1 && options.max_plans <= PlanSearchOptions::kMaxPlans,
+                       "FindPlans: max_plans must be in [1, 1000000]");
+  ECGRASP_THROW_UNLESS(
+      options.max_expansions >= 1 && options.max_expansions <= PlanSearchOptions::kMaxExpansions,
+      "FindPlans: max_expansions must be in [1, 1e10]");
+  const std::vector<char> useful = ReachesAGoal(successors, is_goal);
 
   PathSearchResult result;
   std::vector<int> path{start};
@@ -44,9 +83,11 @@ PathSearchResult FindGoalPaths(const std::vector<std::vector<int>>& successors,
   if (start_is_goal) record();
   if (start_is_goal && options.stop_at_first_goal) return result;
 
+  if (!useful[static_cast<size_t>(start)]) return result;
   std::vector<char> on_path(static_cast<size_t>(n), 0);
   on_path[static_cast<size_t>(start)] = 1;
   std::vector<Frame> stack{{start, 0}};
+  long long expansions = 0;
   while (!stack.empty()) {
     Frame& frame = stack.back();
     const std::vector<int>& next = successors[static_cast<size_t>(frame.vertex)];
@@ -57,7 +98,11 @@ PathSearchResult FindGoalPaths(const std::vector<std::vector<int>>& successors,
       continue;
     }
     const int w = next[frame.next_successor++];
-    if (on_path[static_cast<size_t>(w)]) continue;
+    if (on_path[static_cast<size_t>(w)] || !useful[static_cast<size_t>(w)]) continue;
+    if (++expansions > options.max_expansions) {
+      result.expansion_limit_hit = true;
+      break;
+    }
     path.push_back(w);
     const bool goal = is_goal[static_cast<size_t>(w)] != 0;
     if (goal && !record()) break;
@@ -68,7 +113,9 @@ PathSearchResult FindGoalPaths(const std::vector<std::vector<int>>& successors,
         continue;  // w stays on the path
       }
       for (int u : successors[static_cast<size_t>(w)]) {
-        if (!on_path[static_cast<size_t>(u)] && u != w) result.length_limit_hit = true;
+        if (!on_path[static_cast<size_t>(u)] && u != w && useful[static_cast<size_t>(u)]) {
+          result.length_limit_hit = true;
+        }
       }
     }
     path.pop_back();
@@ -91,6 +138,7 @@ PlanSearchResult FindPlans(const EceGraph& graph, int start_vertex,
   PlanSearchResult result;
   result.length_limit_hit = paths.length_limit_hit;
   result.count_limit_hit = paths.count_limit_hit;
+  result.expansion_limit_hit = paths.expansion_limit_hit;
   for (const std::vector<int>& path : paths.paths) {
     Plan plan;
     for (int v : path) plan.ece_ids.push_back(graph.ece(v).id);
@@ -101,6 +149,10 @@ PlanSearchResult FindPlans(const EceGraph& graph, int start_vertex,
     result.reason = graph.Goals().empty() ? "the graph has no goal (no ECE with grasped in C)"
                                           : "no goal is reachable from the start ECE";
     if (result.length_limit_hit) result.reason += " within the plan length limit";
+    if (result.expansion_limit_hit) {
+      result.reason = "no goal reached within the search's limit of " +
+                      std::to_string(options.max_expansions) + " steps";
+    }
   }
   return result;
 }

@@ -104,6 +104,46 @@ TEST(FindGoalPathsTest, LimitsAreReportedWhenHit) {
   EXPECT_FALSE(FindGoalPaths(dag, last, 0, options).count_limit_hit);
 }
 
+// 20 mutually linked vertices and no goal: 20! simple paths, which the search once walked
+// forever. Vertices that reach no goal are never entered, so it returns at once.
+TEST(FindGoalPathsTest, AGraphWithoutAReachableGoalIsAnsweredAtOnce) {
+  Paths clique(21);
+  for (int v = 0; v < 20; ++v) {
+    for (int w = 0; w < 20; ++w) {
+      if (w != v) clique[v].push_back(w);
+    }
+  }
+  std::vector<char> goal(21, 0);
+  PathSearchResult result = FindGoalPaths(clique, goal, 0);
+  EXPECT_TRUE(result.paths.empty());
+  EXPECT_FALSE(result.length_limit_hit || result.count_limit_hit || result.expansion_limit_hit);
+  goal[20] = 1;  // a goal nothing links to
+  result = FindGoalPaths(clique, goal, 0);
+  EXPECT_TRUE(result.paths.empty());
+  EXPECT_FALSE(result.expansion_limit_hit);
+  // Linked from vertex 19 only: every path ends ... 19 → 20. The step limit bounds the search.
+  clique[19].push_back(20);
+  PlanSearchOptions options;
+  options.max_expansions = 100000;
+  result = FindGoalPaths(clique, goal, 0, options);
+  EXPECT_TRUE(result.expansion_limit_hit);
+  EXPECT_FALSE(result.paths.empty());
+  for (const std::vector<int>& path : result.paths) {
+    ASSERT_GE(path.size(), 2u);
+    EXPECT_EQ(path[path.size() - 2], 19);
+    EXPECT_EQ(path.back(), 20);
+  }
+  // Limits out of range are refused.
+  options.max_expansions = 0;
+  EXPECT_THROW(FindGoalPaths(clique, goal, 0, options), std::invalid_argument);
+  options = PlanSearchOptions();
+  options.max_plans = PlanSearchOptions::kMaxPlans + 1;
+  EXPECT_THROW(FindGoalPaths(clique, goal, 0, options), std::invalid_argument);
+  options = PlanSearchOptions();
+  options.max_plan_length = PlanSearchOptions::kMaxPlanLength + 1;
+  EXPECT_THROW(FindGoalPaths(clique, goal, 0, options), std::invalid_argument);
+}
+
 TEST(FindGoalPathsTest, MatchesBruteForceOnRandomGraphs) {
   std::mt19937_64 rng(4);
   std::bernoulli_distribution edge(0.25);

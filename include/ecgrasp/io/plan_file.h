@@ -54,6 +54,7 @@ struct PlanFile {
   std::vector<PlanCollisionCheck> collision_checks;
   bool length_limit_hit = false;
   bool count_limit_hit = false;
+  bool expansion_limit_hit = false;  ///< the search stopped at its step limit
   std::string no_plan_reason;
 
   /// Wall-clock time per stage [s], by stage name.

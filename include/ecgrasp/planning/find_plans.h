@@ -21,6 +21,16 @@ struct PlanSearchOptions {
   int max_plans = 10000;
   /// A grasp ends the plan: paths are not continued through a goal vertex.
   bool stop_at_first_goal = true;
+  /// Most steps of the depth-first search (a vertex put on the path); the search stops there
+  /// (expansion_limit_hit). Simple paths through a densely linked graph are exponentially many:
+  /// this bounds time (10 million steps: 0.32 s on one core, measured) whatever the graph.
+  long long max_expansions = 10'000'000;
+
+  /// The limits' ranges: max_plan_length 1..64, max_plans 1..1 000 000, max_expansions
+  /// 1..1e10 (the plans' memory is bounded by max_plans × max_plan_length).
+  static constexpr int kMaxPlanLength = 64;
+  static constexpr int kMaxPlans = 1'000'000;
+  static constexpr long long kMaxExpansions = 10'000'000'000LL;
 };
 
 struct PlanSearchResult {
@@ -29,6 +39,8 @@ struct PlanSearchResult {
   bool length_limit_hit = false;
   /// More than max_plans plans exist.
   bool count_limit_hit = false;
+  /// The search stopped after max_expansions steps: more plans may exist.
+  bool expansion_limit_hit = false;
   /// Why plans is empty ("" otherwise).
   std::string reason;
 };
@@ -38,10 +50,13 @@ struct PathSearchResult {
   std::vector<std::vector<int>> paths;
   bool length_limit_hit = false;
   bool count_limit_hit = false;
+  bool expansion_limit_hit = false;
 };
 
 /// The search behind FindPlans on a plain graph: every simple path from `start` to a vertex v
-/// with is_goal[v], by an iterative depth-first search with an on-path bitset. `successors[v]`
+/// with is_goal[v], by an iterative depth-first search with an on-path bitset that never enters a
+/// vertex from which no goal can be reached (so a graph without a reachable goal is answered at
+/// once, and dead ends cost nothing), within options.max_expansions steps. `successors[v]`
 /// lists v's successors; they are visited in that order. A start that is itself a goal yields
 /// the one-vertex path. @throws std::invalid_argument on sizes that disagree, a successor out
 /// of range, a bad start or non-positive limits.
