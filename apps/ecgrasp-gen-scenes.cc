@@ -58,13 +58,18 @@ int Run(int argc, const char* const* argv) {
     std::cerr << "ecgrasp-gen-scenes: missing --out DIR (see --help)\n";
     return 2;
   }
+  if (args.Get("--out").empty()) {
+    std::cerr << "ecgrasp-gen-scenes: --out: expected a directory, got \"\"\n";
+    return 2;
+  }
   const std::filesystem::path out = args.Get("--out");
   const int count = args.GetInt("--count", 30, 1, 100000);
   const std::uint64_t seed = args.Has("--seed") ? ParseSeed(args.Get("--seed")) : 0;
 
-  const std::vector<ecgrasp::scene::Scene> scenes =
-      ecgrasp::scene::GenerateClutterScenes(count, seed);
-  for (const ecgrasp::scene::Scene& scene : scenes) {
+  // One scene at a time: written as soon as it is made (100 000 scenes held at once took
+  // 1.7 GB before the first was written).
+  for (int i = 0; i < count; ++i) {
+    const ecgrasp::scene::Scene scene = ecgrasp::scene::GenerateClutterSceneAt(i, seed);
     const std::filesystem::path dir = out / scene.name;
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);

@@ -189,7 +189,7 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--urdf", "FILE", "robot URDF (default: the installed/bundled wam7_bh262.urdf)");
   args.AddOption("--params", "FILE", "physics parameters JSON (see --print-params)");
   args.AddFlag("--print-params", "print the physics parameters in use as JSON and exit");
-  args.AddOption("--duration", "S", "seconds to simulate without --grasp (default 2)");
+  args.AddOption("--duration", "S", "seconds to simulate without --grasp, at most 300 (default 2)");
   args.AddOption("--arm-q", "Q1,...,Q7",
                  "arm configuration [rad] held without --grasp (default 0,-1.5,0,2.9,0,0,0: "
                  "folded up, away from the table)");
@@ -226,7 +226,7 @@ int Run(int argc, const char* const* argv) {
     std::cerr << "ecgrasp-sim: expected --scene FILE (see --help)\n";
     return 2;
   }
-  const double duration_s = args.GetDouble("--duration", 2.0, 0.0, 3600.0);
+  const double duration_s = args.GetDouble("--duration", 2.0, 0.0, 300.0);
   const double torque_Nm = args.GetDouble("--torque", 2.0, 1e-3, 100.0);
   const Eigen::VectorXd q_hold =
       args.Has("--arm-q") ? ParseJoints(args.Get("--arm-q"))

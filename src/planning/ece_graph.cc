@@ -18,52 +18,83 @@ EceGraph::EceGraph(std::vector<ece::Ece> eces, const TransitionRule& rule) : rul
                                           << eces.front().orientations.level());
   }
 
-  // Flat copies of what the cheap rejections read, so the O(n²) loop stays in cache.
+  // Flat copies of what the cheap rejections read, so the pair loop stays in cache.
   std::vector<core::ContactModes> modes(static_cast<size_t>(n));
   std::vector<Eigen::Vector3d> centers(static_cast<size_t>(n));
   std::vector<double> radii(static_cast<size_t>(n));
+  // Broad phase: each box's axis-aligned bounds; pairs whose bounds are apart along any axis
+  // cannot overlap. Sort and sweep along x: only pairs whose x intervals meet are looked at.
+  std::vector<Eigen::Vector3d> lo(static_cast<size_t>(n)), hi(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     modes[i] = eces[i].modes;
     centers[i] = eces[i].obb.center();
     radii[i] = eces[i].obb.bounding_radius();
+    const Eigen::Vector3d reach = eces[i].obb.rotation().cwiseAbs() * eces[i].obb.half_extents() +
+                                  Eigen::Vector3d::Constant(core::kObbTolerance_m);
+    lo[i] = centers[i] - reach;
+    hi[i] = centers[i] + reach;
   }
+  std::vector<int> by_x(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) by_x[static_cast<size_t>(i)] = i;
+  std::sort(by_x.begin(), by_x.end(), [&](int a, int b) {
+    return lo[a].x() < lo[b].x() || (lo[a].x() == lo[b].x() && a < b);
+  });
 
   graph_ = EceGraphType(static_cast<EceGraphType::vertices_size_type>(n));
   for (int i = 0; i < n; ++i) graph_[static_cast<size_t>(i)] = std::move(eces[i]);
   successors_.assign(static_cast<size_t>(n), {});
 
+  stats_.pairs = static_cast<std::int64_t>(n) * (n > 0 ? n - 1 : 0);
   const double wrench_tolerance = rule_.options().wrench_tolerance;
-  for (int i = 0; i < n; ++i) {
-    const ece::Ece& from = graph_[static_cast<size_t>(i)];
-    for (int j = 0; j < n; ++j) {
-      if (i == j) continue;
-      ++stats_.pairs;
-      if (!TransitionRule::ModesAllow(modes[i], modes[j])) {
-        ++stats_.rejected_by_modes;
-        continue;
-      }
-      const ece::Ece& to = graph_[static_cast<size_t>(j)];
-      if (!core::Differs(from.wrench, to.wrench, wrench_tolerance)) {
-        ++stats_.rejected_by_wrench;
-        continue;
-      }
-      const double reach = radii[i] + radii[j] + core::kObbTolerance_m;
-      if ((centers[i] - centers[j]).squaredNorm() > reach * reach) {
-        ++stats_.rejected_by_bounding_spheres;
-        continue;
-      }
-      if (!from.orientations.Intersects(to.orientations)) {
-        ++stats_.rejected_by_orientations;
-        continue;
-      }
-      if (!from.obb.Overlaps(to.obb)) {
-        ++stats_.rejected_by_obb;
-        continue;
-      }
-      boost::add_edge(static_cast<size_t>(i), static_cast<size_t>(j), graph_);
-      successors_[static_cast<size_t>(i)].push_back(j);
-      ++stats_.edges;
+  // The rule's narrow phase on the ordered pair (i, j), in the documented order.
+  auto examine = [&](int i, int j) {
+    if (!TransitionRule::ModesAllow(modes[i], modes[j])) {
+      ++stats_.rejected_by_modes;
+      return;
     }
+    const ece::Ece& from = graph_[static_cast<size_t>(i)];
+    const ece::Ece& to = graph_[static_cast<size_t>(j)];
+    if (!core::Differs(from.wrench, to.wrench, wrench_tolerance)) {
+      ++stats_.rejected_by_wrench;
+      return;
+    }
+    const double reach = radii[i] + radii[j] + core::kObbTolerance_m;
+    if ((centers[i] - centers[j]).squaredNorm() > reach * reach) {
+      ++stats_.rejected_by_bounding_spheres;
+      return;
+    }
+    if (!from.orientations.Intersects(to.orientations)) {
+      ++stats_.rejected_by_orientations;
+      return;
+    }
+    if (!from.obb.Overlaps(to.obb)) {
+      ++stats_.rejected_by_obb;
+      return;
+    }
+    successors_[static_cast<size_t>(i)].push_back(j);
+    ++stats_.edges;
+  };
+  std::int64_t examined = 0;
+  for (std::size_t a = 0; a < by_x.size(); ++a) {
+    const int i = by_x[a];
+    for (std::size_t b = a + 1; b < by_x.size() && lo[by_x[b]].x() <= hi[i].x(); ++b) {
+      const int j = by_x[b];
+      if (lo[j].y() > hi[i].y() || lo[i].y() > hi[j].y() || lo[j].z() > hi[i].z() ||
+          lo[i].z() > hi[j].z()) {
+        continue;
+      }
+      examined += 2;
+      examine(i, j);
+      examine(j, i);
+    }
+  }
+  stats_.rejected_by_broad_phase = stats_.pairs - examined;
+  // Successors in vertex order, and Boost's edges in that order (deterministic output).
+  for (int i = 0; i < n; ++i) {
+    std::vector<int>& next = successors_[static_cast<size_t>(i)];
+    std::sort(next.begin(), next.end());
+    for (const int j : next)
+      boost::add_edge(static_cast<size_t>(i), static_cast<size_t>(j), graph_);
   }
 }
 

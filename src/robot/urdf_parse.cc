@@ -1,11 +1,15 @@
 #include "robot/urdf_parse.h"
 
+#include <cmath>
+
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Eigenvalues>
 
 #include "ecgrasp/io/text_file.h"
 
@@ -60,7 +64,33 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::
     throw std::runtime_error(std::string(who) + ": '" + source_name + "' is not a valid URDF" +
                              (handler.messages().empty() ? "" : ": " + handler.messages()));
   }
+  CheckInertias(*model, source_name, who);
   return model;
+}
+
+void CheckInertias(const urdf::ModelInterface& model, const std::string& source_name,
+                   const char* who) {
+  for (const auto& [name, link] : model.links_) {
+    if (link == nullptr || link->inertial == nullptr) continue;
+    const urdf::Inertial& in = *link->inertial;
+    auto fail = [&](const std::string& what) {
+      throw std::runtime_error(std::string(who) + ": '" + source_name + "': link '" +
+                               io::Printable(name, 60) + "': inertial: " + what);
+    };
+    if (!(std::isfinite(in.mass) && in.mass > 0.0 && in.mass <= 1e4)) {
+      fail("mass must be in (0, 1e4] kg");
+    }
+    Eigen::Matrix3d I;
+    I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    if (!I.allFinite()) fail("the inertia tensor must be finite");
+    const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+    if (!(moments.minCoeff() > 0.0)) fail("the inertia tensor must be positive definite");
+    // A rigid body's principal moments satisfy the triangle inequality (a + b >= c).
+    const double slack = 1e-9 * moments.sum();
+    if (moments[0] + moments[1] + slack < moments[2]) {
+      fail("the principal moments violate the triangle inequality (no rigid body has them)");
+    }
+  }
 }
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {

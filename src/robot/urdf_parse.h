@@ -20,6 +20,12 @@ std::string ReadUrdfText(const std::string& path, const char* who);
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::string& source_name,
                                         const char* who);
 
+/// Checks every link's <inertial>: mass in (0, 1e4] kg, a finite, positive-definite inertia
+/// tensor whose principal moments satisfy the triangle inequality. ParseUrdf calls it.
+/// @throws std::runtime_error "<who>: '<source>': link '<name>': inertial: <problem>".
+void CheckInertias(const urdf::ModelInterface& model, const std::string& source_name,
+                   const char* who);
+
 /// The URDF pose as X_PC (rotation from the normalised quaternion).
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose);
 

@@ -1037,6 +1037,24 @@ Scene GenerateClutterScene(ClutterSceneKind kind, std::uint64_t seed,
   throw std::runtime_error(DescribeFailure(kind, seed));
 }
 
+Scene GenerateClutterSceneAt(int index, std::uint64_t seed, const SceneGeneratorOptions& options) {
+  ECGRASP_THROW_UNLESS(index >= 0 && index < 100000,
+                       "GenerateClutterSceneAt: index must be in [0, 100000), got " << index);
+  std::string error;
+  ECGRASP_THROW_UNLESS(options.IsValid(&error),
+                       "GenerateClutterScenes: invalid options: " << error);
+  constexpr std::array<ClutterSceneKind, 3> kKinds = {ClutterSceneKind::kOfficeDesk,
+                                                      ClutterSceneKind::kBookshelf,
+                                                      ClutterSceneKind::kKitchenCounter};
+  const ClutterSceneKind kind = kKinds[static_cast<size_t>(index % 3)];
+  Scene scene =
+      GenerateClutterScene(kind, SplitMix64(seed + static_cast<std::uint64_t>(index)), options);
+  std::ostringstream name;
+  name << ToString(kind) << "_" << std::setw(3) << std::setfill('0') << index;
+  scene.name = name.str();
+  return scene;
+}
+
 std::vector<Scene> GenerateClutterScenes(int count, std::uint64_t seed,
                                          const SceneGeneratorOptions& options) {
   ECGRASP_THROW_UNLESS(count >= 0 && count <= 100000,
@@ -1044,20 +1062,9 @@ std::vector<Scene> GenerateClutterScenes(int count, std::uint64_t seed,
   std::string error;
   ECGRASP_THROW_UNLESS(options.IsValid(&error),
                        "GenerateClutterScenes: invalid options: " << error);
-  constexpr std::array<ClutterSceneKind, 3> kKinds = {ClutterSceneKind::kOfficeDesk,
-                                                      ClutterSceneKind::kBookshelf,
-                                                      ClutterSceneKind::kKitchenCounter};
   std::vector<Scene> scenes;
   scenes.reserve(static_cast<size_t>(count));
-  for (int i = 0; i < count; ++i) {
-    const ClutterSceneKind kind = kKinds[static_cast<size_t>(i % 3)];
-    Scene scene =
-        GenerateClutterScene(kind, SplitMix64(seed + static_cast<std::uint64_t>(i)), options);
-    std::ostringstream name;
-    name << ToString(kind) << "_" << std::setw(3) << std::setfill('0') << i;
-    scene.name = name.str();
-    scenes.push_back(std::move(scene));
-  }
+  for (int i = 0; i < count; ++i) scenes.push_back(GenerateClutterSceneAt(i, seed, options));
   return scenes;
 }
 

@@ -24,8 +24,11 @@ bool PhysicsParams::IsValid(std::string* error) const {
       message = std::string(name) + " must be a finite number >= 0";
     }
   };
-  positive(time_step_s, "time_step_s");
-  if (message.empty() && time_step_s > 0.05) message = "time_step_s must be <= 0.05";
+  // Bounded below too: 1e-7 s would take hours per simulated second, 1e-10 s overflowed the
+  // step count.
+  if (!(time_step_s >= 1e-4 && time_step_s <= 0.05)) {
+    message = "time_step_s must be in [0.0001, 0.05] s";
+  }
   non_negative(solver_residual_threshold, "solver_residual_threshold");
   if (message.empty() && (solver_iterations < 1 || solver_iterations > 10000)) {
     message = "solver_iterations must be in [1, 10000]";
@@ -40,7 +43,18 @@ bool PhysicsParams::IsValid(std::string* error) const {
   non_negative(contact_processing_threshold_m, "contact_processing_threshold_m");
   positive(collision_margin_m, "collision_margin_m");
   if (message.empty() && collision_margin_m > 0.01) message = "collision_margin_m must be <= 0.01";
-  if (message.empty() && !gravity_W.allFinite()) message = "gravity_W must be finite";
+  if (message.empty() && !(gravity_W.allFinite() && gravity_W.norm() <= 100.0)) {
+    message = "gravity_W must be finite and at most 100 m/s^2";
+  }
+  if (message.empty() && !(hand_friction <= 10.0 && arm_friction <= 10.0)) {
+    message = "hand_friction and arm_friction must be at most 10";
+  }
+  if (message.empty() && !(object_rolling_friction_m <= 0.1 && object_spinning_friction_m <= 0.1 &&
+                           contact_processing_threshold_m <= 0.1)) {
+    message =
+        "object_rolling_friction_m, object_spinning_friction_m and "
+        "contact_processing_threshold_m must be at most 0.1 m";
+  }
   if (error != nullptr) *error = message;
   return message.empty();
 }

@@ -6,6 +6,7 @@
 #include "app_runner.h"
 #include "ecgrasp/io/plan_file.h"
 #include "ecgrasp/scene/scene.h"
+#include "ecgrasp/scene/scene_generator.h"
 
 namespace {
 
@@ -37,6 +38,22 @@ TEST(EcgraspGenScenesAppTest, HelpAndBadArguments) {
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("--count"), std::string::npos) << run.output;
   EXPECT_EQ(ecgrasp::test::RunApp("ecgrasp-gen-scenes", "--seed abc --out /tmp/x").exit_code, 2);
+  // An empty --out wrote into the current directory.
+  const auto empty = ecgrasp::test::RunApp("ecgrasp-gen-scenes", "--count 1 --out ''");
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_NE(empty.output.find("--out: expected a directory"), std::string::npos) << empty.output;
+}
+
+// Scenes are made and written one at a time; scene i alone equals scene i of the whole set.
+TEST(EcgraspGenScenesAppTest, SceneIAloneIsSceneIOfTheSet) {
+  const std::vector<ecgrasp::scene::Scene> set = ecgrasp::scene::GenerateClutterScenes(4, 9);
+  for (int i = 0; i < 4; ++i) {
+    const ecgrasp::scene::Scene alone = ecgrasp::scene::GenerateClutterSceneAt(i, 9);
+    EXPECT_EQ(alone.name, set[static_cast<std::size_t>(i)].name);
+    EXPECT_EQ(ecgrasp::scene::FormatScene(alone),
+              ecgrasp::scene::FormatScene(set[static_cast<std::size_t>(i)]));
+  }
+  EXPECT_THROW(ecgrasp::scene::GenerateClutterSceneAt(-1, 9), std::invalid_argument);
 }
 
 }  // namespace

@@ -78,6 +78,15 @@ TEST(EcgraspSimAppTest, BlockedOrUnreachableGraspsSayWhy) {
   EXPECT_NE(far.output.find("out of the arm's reach"), std::string::npos) << far.output;
 }
 
+// The bundled robot with one link's ixx made NaN (which was accepted and changed the grasp).
+std::string NanInertiaUrdf() {
+  std::string text =
+      ecgrasp::io::ReadTextFile(std::string(ECGRASP_DATA_DIR) + "/urdf/wam7_bh262.urdf");
+  const std::size_t at = text.find("ixx=\"");
+  text.replace(at, text.find('"', at + 5) - at + 1, "ixx=\"nan\"");
+  return text;
+}
+
 TEST(EcgraspSimAppTest, ParamsRoundTripAndBadInput) {
   const auto printed = ecgrasp::test::RunApp("ecgrasp-sim", "--print-params");
   ASSERT_EQ(printed.exit_code, 0) << printed.output;
@@ -110,6 +119,17 @@ TEST(EcgraspSimAppTest, ParamsRoundTripAndBadInput) {
       {"--scene " + scene + " --params " + Write("bad3.json", "{\"gravity_W\": [0, 0]}"),
        "gravity_W"},
       {"--scene " + scene + " --params " + Write("bad4.json", "not json"), "not valid JSON"},
+      // The step count overflowed (1e-10 s simulated 0 s) or the run took hours (1e-7 s).
+      {"--scene " + scene + " --params " + Write("bad5.json", "{\"time_step_s\": 1e-10}"),
+       "time_step_s: must be in [0.0001, 0.05] s"},
+      {"--scene " + scene + " --params " + Write("bad6.json", "{\"time_step_s\": 1e-7}"),
+       "time_step_s: must be in [0.0001, 0.05] s"},
+      {"--scene " + scene + " --params " + Write("bad7.json", "{\"gravity_W\": [0, 0, -1e300]}"),
+       "gravity_W: must be finite and at most 100 m/s^2"},
+      {"--scene " + scene + " --params /dev/zero", "/dev/zero: is not a regular file"},
+      {"--scene " + scene + " --urdf /dev/zero", "/dev/zero: is not a regular file"},
+      {"--scene " + scene + " --urdf " + Write("nan.urdf", NanInertiaUrdf()),
+       "link 'wam_link1': inertial: the inertia tensor must be"},
       {"--scene " + scene + " --bogus", "--bogus"},
   };
   for (const Case& c : cases) {

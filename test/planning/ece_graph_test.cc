@@ -34,10 +34,12 @@ TEST(EceGraphTest, EdgesEqualTheRuleOnEveryPair) {
     EXPECT_GT(expected_edges, 0);
     const EceGraphStats& s = graph.stats();
     EXPECT_EQ(s.pairs, 80 * 79);
-    EXPECT_EQ(s.rejected_by_modes + s.rejected_by_wrench + s.rejected_by_bounding_spheres +
-                  s.rejected_by_orientations + s.rejected_by_obb + s.edges,
+    EXPECT_EQ(s.rejected_by_broad_phase + s.rejected_by_modes + s.rejected_by_wrench +
+                  s.rejected_by_bounding_spheres + s.rejected_by_orientations + s.rejected_by_obb +
+                  s.edges,
               s.pairs);
     EXPECT_EQ(s.edges, expected_edges);
+    EXPECT_GT(s.rejected_by_broad_phase, 0);  // boxes apart are never examined
     for (int v = 0; v < graph.num_vertices(); ++v) {
       EXPECT_EQ(graph.ece(v).id, 100 + v);
       EXPECT_TRUE(std::is_sorted(graph.successors(v).begin(), graph.successors(v).end()));

@@ -28,6 +28,8 @@ using EceGraphType = boost::adjacency_list<boost::vecS, boost::vecS, boost::dire
 /// How the O(n²) rule evaluations of one build ended, cheapest rejection first.
 struct EceGraphStats {
   std::int64_t pairs = 0;
+  /// Never examined: their boxes' axis-aligned bounds are apart (sort and sweep along x).
+  std::int64_t rejected_by_broad_phase = 0;
   std::int64_t rejected_by_modes = 0;
   std::int64_t rejected_by_wrench = 0;
   std::int64_t rejected_by_bounding_spheres = 0;
@@ -39,9 +41,11 @@ struct EceGraphStats {
 /// The transition graph of the paper's planning scheme, steps 1–3 (Section III).
 class EceGraph {
  public:
-  /// Evaluates the rule on every ordered pair (i ≠ j), rejecting on mode bits, wrench, the
-  /// boxes' bounding spheres, the orientation AND and finally the separating-axis test, in
-  /// that order. The result equals evaluating TransitionRule::Holds on every pair.
+  /// Evaluates the rule on every ordered pair (i ≠ j) whose boxes' axis-aligned bounds meet
+  /// (a broad phase: sort and sweep along x, then y and z; O(n log n + k) for k such pairs),
+  /// rejecting on mode bits, wrench, the boxes' bounding spheres, the orientation AND and
+  /// finally the separating-axis test, in that order. The result equals evaluating
+  /// TransitionRule::Holds on every pair.
   /// @throws std::invalid_argument on duplicate ECE ids or ECEs on different SO(3) levels.
   explicit EceGraph(std::vector<ece::Ece> eces, const TransitionRule& rule = TransitionRule());
   /// An empty graph.

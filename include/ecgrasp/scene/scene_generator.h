@@ -110,4 +110,10 @@ Scene GenerateClutterScene(ClutterSceneKind kind, std::uint64_t seed,
 std::vector<Scene> GenerateClutterScenes(int count, std::uint64_t seed,
                                          const SceneGeneratorOptions& options = {});
 
+/// Scene `index` of GenerateClutterScenes(count, seed, options) for any count > index, alone
+/// (so that a caller can write each scene as it is made). @throws as GenerateClutterScenes
+/// when index < 0 or index >= 100000.
+Scene GenerateClutterSceneAt(int index, std::uint64_t seed,
+                             const SceneGeneratorOptions& options = {});
+
 }  // namespace ecgrasp::scene
