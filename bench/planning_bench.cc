@@ -123,6 +123,30 @@ void BM_GraphBuildOnly300(benchmark::State& state) {
 }
 BENCHMARK(BM_GraphBuildOnly300)->Unit(benchmark::kMillisecond);
 
+// Many scenes' ECEs at once (the robustness issue's 3000 and 100 000): the 300 of a clutter
+// scene tiled `range(0)` times 5 m apart along x, ids renumbered. Without a broad phase every
+// one of the n(n-1) pairs was examined.
+void BM_GraphBuildTiled(benchmark::State& state) {
+  const std::vector<Ece> scene = ClutterScene(1);
+  std::vector<Ece> eces;
+  for (int k = 0; k < state.range(0); ++k) {
+    for (Ece e : scene) {
+      e.id = static_cast<int>(eces.size());
+      e.obb = Obb(e.obb.center() + Eigen::Vector3d(5.0 * k, 0, 0), e.obb.rotation(),
+                  e.obb.half_extents());
+      eces.push_back(std::move(e));
+    }
+  }
+  int edges = 0;
+  for (auto _ : state) {
+    ecgrasp::planning::EceGraph graph(eces);
+    edges = graph.num_edges();
+  }
+  state.counters["eces"] = static_cast<double>(eces.size());
+  state.counters["edges"] = edges;
+}
+BENCHMARK(BM_GraphBuildTiled)->Arg(10)->Arg(334)->Unit(benchmark::kMillisecond);
+
 // Worst case for the build: 300 random ECEs packed in a 0.6 m cube, so that most pairs get
 // past the bounding-sphere test to the orientation AND and the separating-axis test.
 void BM_GraphBuildDense300(benchmark::State& state) {
