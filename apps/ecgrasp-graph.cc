@@ -64,7 +64,7 @@ int Run(int argc, const char* const* argv) {
                "list every ordered pair of ECEs that is not connected, with the "
                "failing transition terms");
   args.AddOption("--why", "I,J", "explain the pair of ECE ids I -> J (repeatable)", true);
-  args.AddOption("--max-length", "N", "longest plan, in ECEs (default 12)");
+  args.AddOption("--max-length", "N", "longest plan, in ECEs, 1..64 (default 12)");
   args.AddOption("--max-plans", "N", "most plans returned, 1..1000000 (default 10000)");
 
   if (const auto code = args.ParseOrExitCode("ecgrasp-graph", argc, argv)) return *code;
@@ -75,7 +75,7 @@ int Run(int argc, const char* const* argv) {
   const std::string path = args.positionals()[0];
 
   ecgrasp::planning::PlannerOptions options;
-  options.search.max_plan_length = args.GetInt("--max-length", 12, 1, 1000);
+  options.search.max_plan_length = args.GetInt("--max-length", 12, 1, 64);
   options.search.max_plans = args.GetInt("--max-plans", 10000, 1, 1000000);
   std::vector<std::pair<int, int>> why;
   for (const std::string& pair : args.GetAll("--why")) why.push_back(ParsePair(pair));

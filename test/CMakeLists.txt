@@ -29,6 +29,7 @@ ecgrasp_add_test(ece_graph_test planning/ece_graph_test.cc)
 ecgrasp_add_test(find_plans_test planning/find_plans_test.cc)
 ecgrasp_add_test(plan_file_test io/plan_file_test.cc)
 ecgrasp_add_test(png_image_test io/png_image_test.cc ${OpenCV_LIBS} PNG::PNG)
+ecgrasp_add_test(text_input_test io/text_input_test.cc)
 find_package(Boost 1.74 REQUIRED COMPONENTS graph)  # read_graphviz, to parse our DOT back
 ecgrasp_add_test(graphviz_test io/graphviz_test.cc Boost::graph)
 ecgrasp_add_test(scene_test scene/scene_test.cc)

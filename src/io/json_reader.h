@@ -161,8 +161,11 @@ inline json ParseObject(const Reader& r, const std::string& text, const std::str
   json root;
   // Refuse deep nesting while parsing (the parser itself copes; what walks the value
   // afterwards may recurse).
-  const json::parser_callback_t depth_limit = [&](int depth, json::parse_event_t, json&) {
-    if (depth > kMaxJsonDepth) {
+  // At an array's or object's start, `depth` counts the containers around it.
+  const json::parser_callback_t depth_limit = [&](int depth, json::parse_event_t event, json&) {
+    const bool opens =
+        event == json::parse_event_t::array_start || event == json::parse_event_t::object_start;
+    if (opens && depth >= kMaxJsonDepth) {
       throw std::runtime_error(source + ": not accepted: arrays and objects nested deeper than " +
                                std::to_string(kMaxJsonDepth) + " levels");
     }
@@ -170,10 +173,10 @@ inline json ParseObject(const Reader& r, const std::string& text, const std::str
   };
   try {
     root = json::parse(text, depth_limit);
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error(source + ": not valid JSON: " + e.what());
+  } catch (const json::parse_error& e) {  // its message quotes the input: cut and escaped
+    throw std::runtime_error(source + ": not valid JSON: " + Printable(e.what(), 200));
   } catch (const json::exception& e) {  // a number out of range (1e400), ...
-    throw std::runtime_error(source + ": not valid JSON: " + e.what());
+    throw std::runtime_error(source + ": not valid JSON: " + Printable(e.what(), 200));
   }
   r.ExpectObject(root, "");
   return root;

@@ -14,8 +14,8 @@ void CheckRegularFile(const std::string& path, std::size_t max_bytes, const char
   if (path.empty()) throw std::runtime_error(std::string("empty path for a ") + what);
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0) {
-    throw std::runtime_error(Printable(path, 200) + ": cannot open " + what + " (" +
-                             std::strerror(errno) + ")");
+    const std::string reason = std::strerror(errno);
+    throw std::runtime_error(Printable(path, 200) + ": cannot open " + what + " (" + reason + ")");
   }
   if (S_ISDIR(info.st_mode)) {
     throw std::runtime_error(Printable(path, 200) + ": is a directory, expected a " + what);

@@ -16,7 +16,7 @@ namespace ecgrasp::perception::internal {
 
 /// A length in pixels given at VGA, scaled to an image `width` pixels wide (at least 1).
 inline int Scaled(int vga_px, int width) {
-  return std::max(1, static_cast<int>(std::lround(vga_px * width / 640.0)));
+  return std::max(1, static_cast<int>(std::lround(static_cast<double>(vga_px) * width / 640.0)));
 }
 
 /// A tolerance given at 1 m depth, grown with depth squared beyond 1 m (as depth noise is) [m].

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -215,7 +216,11 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
 
   // Checked here: OpenCV would also print a warning of its own.
   if (!std::filesystem::is_regular_file(depth_path)) {
-    throw std::runtime_error(depth_path + ": missing file or not an image");
+    throw std::runtime_error(io::Printable(depth_path, 200) + ": missing file or not an image");
+  }
+  io::CheckRegularFile(depth_path, io::kMaxPngFileBytes, "depth image");
+  if (!std::ifstream(depth_path, std::ios::binary)) {  // OpenCV would print a warning of its own
+    throw std::runtime_error(io::Printable(depth_path, 200) + ": cannot open for reading");
   }
   // PNG through libpng (a corrupt one gets one line naming it; OpenCV lets libpng print its
   // own), other formats (TIFF, EXR: 32-bit float metres) through OpenCV.
@@ -241,6 +246,10 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
     cols = png.width;
     rows = png.height;
   } else {
+    // OpenCV's own limit on decoded pixels, read when its codecs first run: ours (a TIFF or
+    // EXR header may claim any size).
+    ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS",
+             std::to_string(core::CameraIntrinsics::kMaxPixels).c_str(), 0);
     try {
       image = cv::imread(depth_path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
     } catch (const cv::Exception& e) {

@@ -29,8 +29,11 @@ EceGraph::EceGraph(std::vector<ece::Ece> eces, const TransitionRule& rule) : rul
     modes[i] = eces[i].modes;
     centers[i] = eces[i].obb.center();
     radii[i] = eces[i].obb.bounding_radius();
-    const Eigen::Vector3d reach = eces[i].obb.rotation().cwiseAbs() * eces[i].obb.half_extents() +
-                                  Eigen::Vector3d::Constant(core::kObbTolerance_m);
+    // Grown beyond what Obb::Overlaps can still call touching (its tolerance and its epsilon
+    // on |R| per half extent) and beyond a rotation's allowed 1e-6 non-orthonormality.
+    const Eigen::Vector3d& half = eces[i].obb.half_extents();
+    const Eigen::Vector3d reach = eces[i].obb.rotation().cwiseAbs() * half +
+                                  Eigen::Vector3d::Constant(1e-6 + 1e-5 * half.sum());
     lo[i] = centers[i] - reach;
     hi[i] = centers[i] + reach;
   }
@@ -58,7 +61,7 @@ EceGraph::EceGraph(std::vector<ece::Ece> eces, const TransitionRule& rule) : rul
       ++stats_.rejected_by_wrench;
       return;
     }
-    const double reach = radii[i] + radii[j] + core::kObbTolerance_m;
+    const double reach = radii[i] + radii[j] + 1e-6 + 1e-5 * (radii[i] + radii[j]);
     if ((centers[i] - centers[j]).squaredNorm() > reach * reach) {
       ++stats_.rejected_by_bounding_spheres;
       return;

@@ -85,6 +85,7 @@ void CheckInertias(const urdf::ModelInterface& model, const std::string& source_
     if (!I.allFinite()) fail("the inertia tensor must be finite");
     const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
     if (!(moments.minCoeff() > 0.0)) fail("the inertia tensor must be positive definite");
+    if (!(moments.maxCoeff() <= 1e4)) fail("principal moments must be at most 1e4 kg m^2");
     // A rigid body's principal moments satisfy the triangle inequality (a + b >= c).
     const double slack = 1e-9 * moments.sum();
     if (moments[0] + moments[1] + slack < moments[2]) {

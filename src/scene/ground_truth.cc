@@ -143,11 +143,38 @@ GroundTruth ComputeGroundTruth(const Scene& scene, const RenderedFrame& frame) {
     return false;
   };
 
+  // Two faces share an edge only where they meet: faces whose bounding spheres are apart are
+  // skipped at once (60 000 primitives' faces against every seen face took minutes).
+  std::vector<double> radius(faces.size());
+  for (size_t f = 0; f < faces.size(); ++f) {
+    const bool bounded =
+        !faces[f].unbounded && faces[f].axis_u_W.norm() > 0.0 && faces[f].axis_v_W.norm() > 0.0;
+    radius[f] = bounded ? std::hypot(faces[f].axis_u_W.norm(), faces[f].axis_v_W.norm()) +
+                              kOnFaceTolerance_m
+                        : std::numeric_limits<double>::infinity();
+  }
+  // The pairs (a, b), a < b, of which at least one face is seen, in the order of the all-pairs
+  // loop: a seen face with every later face, an unseen one with the later seen faces only
+  // (O(seen × faces), not O(faces²)).
+  std::vector<size_t> seen_faces;
+  for (size_t f = 0; f < faces.size(); ++f) {
+    if (IsRectangle(faces[f]) && pixels[f] != 0) seen_faces.push_back(f);
+  }
   for (size_t a = 0; a < faces.size(); ++a) {
     if (!IsRectangle(faces[a])) continue;
+    const bool a_seen = pixels[a] != 0;
+    auto next_seen = std::upper_bound(seen_faces.begin(), seen_faces.end(), a);
     for (size_t b = a + 1; b < faces.size(); ++b) {
+      if (!a_seen) {  // jump to the next seen face
+        if (next_seen == seen_faces.end()) break;
+        b = *next_seen++;
+      }
       if (!IsRectangle(faces[b])) continue;
-      if (pixels[a] == 0 && pixels[b] == 0) continue;  // neither face is seen at all
+      const double reach = radius[a] + radius[b];
+      if (std::isfinite(reach) &&
+          (faces[a].center_W - faces[b].center_W).squaredNorm() > reach * reach) {
+        continue;
+      }
       const SceneFace& A = faces[a];
       const SceneFace& B = faces[b];
       const Eigen::Vector3d cross = A.normal_W.cross(B.normal_W);

@@ -1,6 +1,7 @@
 #include "ecgrasp/scene/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -142,16 +143,36 @@ struct PixelRect {
 };
 
 // Image rectangle that holds the projection of a shape, seen from a camera at p_WC with
-// orientation R_WC; the whole image when a corner is behind the camera or the shape unbounded.
+// orientation R_WC: empty when its bounding box lies wholly outside one plane of the view
+// frustum (behind the camera, or beside the image by more than a pixel: such shapes cost
+// nothing however many there are), the whole image when the box straddles the camera's plane
+// or the shape is unbounded.
 PixelRect ScreenRect(const Shape& s, const core::CameraIntrinsics& k, const Eigen::Matrix3d& R_WC,
                      const Eigen::Vector3d& p_WC) {
   const PixelRect full{0, 0, k.width - 1, k.height - 1};
+  const PixelRect none{0, 0, -1, -1};
   if (s.type == PrimitiveType::kPlane && (s.half.x() == 0.0 || s.half.y() == 0.0)) return full;
-  double u_lo = kInfinity, u_hi = -kInfinity, v_lo = kInfinity, v_hi = -kInfinity;
+  std::array<Eigen::Vector3d, 8> corners_C;
   for (int c = 0; c < 8; ++c) {
     const Eigen::Vector3d sign((c & 1) ? -1.0 : 1.0, (c & 2) ? -1.0 : 1.0, (c & 4) ? -1.0 : 1.0);
-    const Eigen::Vector3d p_W = s.p_WS + s.R_WS * sign.cwiseProduct(s.half);
-    const Eigen::Vector3d p_C = R_WC.transpose() * (p_W - p_WC);
+    corners_C[static_cast<size_t>(c)] =
+        R_WC.transpose() * (s.p_WS + s.R_WS * sign.cwiseProduct(s.half) - p_WC);
+  }
+  // The frustum's planes through the camera centre, normals inward (u >= -1, u <= width,
+  // v >= -1, v <= height), and the near plane z >= 1e-3.
+  const std::array<Eigen::Vector4d, 5> planes = {
+      Eigen::Vector4d(k.fx, 0.0, k.cx + 1.0, 0.0), Eigen::Vector4d(-k.fx, 0.0, k.width - k.cx, 0.0),
+      Eigen::Vector4d(0.0, k.fy, k.cy + 1.0, 0.0),
+      Eigen::Vector4d(0.0, -k.fy, k.height - k.cy, 0.0), Eigen::Vector4d(0.0, 0.0, 1.0, -1e-3)};
+  for (const Eigen::Vector4d& plane : planes) {
+    bool all_outside = true;
+    for (const Eigen::Vector3d& p : corners_C) {
+      all_outside = all_outside && plane.head<3>().dot(p) + plane[3] < 0.0;
+    }
+    if (all_outside) return none;
+  }
+  double u_lo = kInfinity, u_hi = -kInfinity, v_lo = kInfinity, v_hi = -kInfinity;
+  for (const Eigen::Vector3d& p_C : corners_C) {
     if (p_C.z() < 1e-3) return full;
     const double u = k.fx * p_C.x() / p_C.z() + k.cx;
     const double v = k.fy * p_C.y() / p_C.z() + k.cy;

@@ -1,8 +1,10 @@
 #include "ecgrasp/scene/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -237,6 +239,44 @@ TEST(RendererTest, SameSeedIsByteIdenticalAndAnotherSeedIsNot) {
   EXPECT_EQ(a.boundaries, b.boundaries);
   scene.seed = 43;
   EXPECT_NE(Render(scene).depth, a.depth);
+}
+
+// Shapes out of view (behind the camera, beside or above the image) cost nothing and change
+// nothing: with 3000 of them the frame is byte-identical to the frame without them (projector
+// shadows and noise on); a box half in view at the image's edge and one straddling the camera's
+// plane are still drawn. (10 000 boxes out of view once took 20 s: every one behind the camera
+// was cast over the whole image.)
+TEST(RendererTest, ShapesOutOfViewAreCulledAndShapesPartlyInViewAreNot) {
+  Scene scene = EmptyScene();
+  scene.primitives.push_back(Plane(Eigen::Vector3d(0, 0, -1), -2.0, "back"));
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.0, 0.0, 1.2);
+  scene.primitives.push_back(Box(X, Eigen::Vector3d(0.2, 0.2, 0.2), "middle"));
+  // Half in view at the left edge: u = 0 at x = -cx / fx z.
+  X.translation() = Eigen::Vector3d(-159.5 / 285.0 * 1.5, 0.0, 1.5);
+  scene.primitives.push_back(Box(X, Eigen::Vector3d(0.2, 0.2, 0.2), "edge"));
+  // From 0.5 m behind the camera to 1 m in front of it, below the optical axis.
+  X.translation() = Eigen::Vector3d(0.0, 0.4, 0.25);
+  scene.primitives.push_back(Box(X, Eigen::Vector3d(0.1, 0.1, 1.5), "straddling"));
+  const RenderedFrame in_view = Render(scene);
+  const size_t edge_label = 3, straddling_label = 4;
+  EXPECT_EQ(in_view.labels[Index(in_view, 0, 120)], edge_label);
+  EXPECT_NE(std::count(in_view.labels.begin(), in_view.labels.end(), straddling_label), 0);
+
+  for (int i = 0; i < 3000; ++i) {
+    const double a = 0.01 * i;
+    const std::array<Eigen::Vector3d, 3> places = {
+        Eigen::Vector3d(std::cos(a), std::sin(a), -1.0 - 0.001 * i),  // behind
+        Eigen::Vector3d(3.0 + 0.001 * i, std::sin(a), 1.0),           // right of the image
+        Eigen::Vector3d(std::cos(a), -3.0 - 0.001 * i, 1.0)};         // above it
+    X.translation() = places[static_cast<size_t>(i % 3)];
+    scene.primitives.push_back(Box(X, Eigen::Vector3d(0.1, 0.1, 0.1), "out"));
+    scene.primitives.back().name = "out_" + std::to_string(i);
+  }
+  const RenderedFrame culled = Render(scene);
+  EXPECT_EQ(culled.depth, in_view.depth);
+  EXPECT_EQ(culled.labels, in_view.labels);
+  EXPECT_EQ(culled.boundaries, in_view.boundaries);
 }
 
 // Disparity quantisation alone: every depth is f·b / (m / steps) for an integer m, to the
