@@ -146,9 +146,16 @@ class Reader {
   std::string source_;
 };
 
+/// The farthest a pose's translation may be from its frame's origin [m] (a robot's workspace is
+/// metres; 1e308 m made every later check fail somewhere else).
+inline constexpr double kMaxTranslation_m = 1e4;
+
 inline Eigen::Isometry3d PoseFromJson(const Reader& r, const json& j, const std::string& path) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = r.Vector<3>(r.Get(j, path, "translation"), Reader::Join(path, "translation"));
+  if (!(X.translation().cwiseAbs().maxCoeff() <= kMaxTranslation_m)) {
+    r.Fail(Reader::Join(path, "translation"), "expected coordinates within 1e4 m of the origin");
+  }
   X.linear() =
       r.Quaternion(r.Get(j, path, "rotation_quat_wxyz"), Reader::Join(path, "rotation_quat_wxyz"))
           .toRotationMatrix();

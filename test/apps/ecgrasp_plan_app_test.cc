@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "app_runner.h"
 #include "ecgrasp/io/camera_file.h"
@@ -316,6 +317,12 @@ TEST(EcgraspPlanAppTest, HostileInputsGiveOneLineNamingTheFileWithoutRunningAway
   std::ofstream(d + "/byte.json", std::ios::binary) << with(object, "\"world\"", "\"wor\xFFld\"");
   const std::string camera = ecgrasp::io::ReadTextFile(base + "/camera.json");
   std::ofstream(d + "/fx.json") << with(camera, "\"fx\": 285.2", "\"fx\": 1e400");
+  std::ofstream(d + "/cx.json") << with(camera, "\"cx\": 159.5", "\"cx\": 1e300");
+  {
+    nlohmann::json far = nlohmann::json::parse(camera);
+    far["pose_world_camera"]["translation"][0] = 1e308;
+    std::ofstream(d + "/far.json") << far.dump();
+  }
   std::ofstream(d + "/width.yaml") << "height: 240\nwidth: 99999999999\nK: [285.2, 0, 159.5, 0, "
                                       "285.2, 119.5, 0, 0, 1]\n";
   std::ofstream(d + "/smoothing.json") << R"({"perception": {"normal_smoothing_px_vga": 1e12}})";
@@ -360,6 +367,11 @@ TEST(EcgraspPlanAppTest, HostileInputsGiveOneLineNamingTheFileWithoutRunningAway
       {plan(depth, d + "/dir.json", obj), d + "/dir.json: is a directory"},
       {plan(depth, d + "/huge.json", obj), d + "/huge.json: 104857600 bytes, more than the 64 MiB"},
       {plan(depth, d + "/fx.json", obj), d + "/fx.json: not valid JSON"},
+      // Camera problems are the camera file's (they were blamed on object.json).
+      {plan(depth, d + "/cx.json", obj),
+       d + "/cx.json: top level: cx must be within one image width of the image"},
+      {plan(depth, d + "/far.json", obj),
+       d + "/far.json: pose_world_camera.translation: expected coordinates within 1e4 m"},
       {plan(depth, cam, d + "/newline.json"),
        d + "/newline.json: frame: expected \"world\" or \"camera\", got \"wor\\nld\""},
       {plan(depth, cam, d + "/byte.json"), d + "/byte.json: not valid JSON"},
