@@ -41,6 +41,10 @@ ordered_json ObbJson(const core::Obb& obb) {
   return j;
 }
 
+// The most rotations an orientation set given as "rotations" may list (each is compared with
+// every cell of the grid).
+constexpr std::size_t kMaxRotationsPerSet = 4608;
+
 // Orientation sets: exactly one of "all", "approach_within", "about_axis", "rotations",
 // "cells", "ranges" (inclusive [first, last] runs), optionally with "cell_count" to check.
 core::OrientationSet OrientationsFromJson(const Reader& r, const json& j, const std::string& path,
@@ -93,6 +97,12 @@ core::OrientationSet OrientationsFromJson(const Reader& r, const json& j, const 
   if (s == "rotations") {
     const std::string list_path = Reader::Join(field, "quats_wxyz");
     const json& list = r.Array(r.Get(value, field, "quats_wxyz"), list_path);
+    // Each rotation is compared with every cell: their number is bounded (a set of more
+    // orientations is written as "cells" or "ranges").
+    if (list.size() > kMaxRotationsPerSet) {
+      r.Fail(list_path, "at most " + std::to_string(kMaxRotationsPerSet) + " rotations, got " +
+                            std::to_string(list.size()) + " (give \"cells\" or \"ranges\")");
+    }
     std::vector<Eigen::Quaterniond> rotations;
     for (size_t i = 0; i < list.size(); ++i) {
       rotations.push_back(r.Quaternion(list[i], Reader::Index(list_path, i)));
@@ -110,6 +120,9 @@ core::OrientationSet OrientationsFromJson(const Reader& r, const json& j, const 
     return index;
   };
   const json& list = r.Array(value, field);
+  // Ranges marked in a difference array and inserted once: O(ranges + cells) however much
+  // they overlap (200 000 overlapping ranges took 32 s inserted one by one).
+  std::vector<int> starts(static_cast<size_t>(n) + 1, 0);
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string item = Reader::Index(field, i);
     if (s == "cells") {
@@ -122,7 +135,13 @@ core::OrientationSet OrientationsFromJson(const Reader& r, const json& j, const 
     const int first = cell(list[i][0], Reader::Index(item, 0));
     const int last = cell(list[i][1], Reader::Index(item, 1));
     if (last < first) r.Fail(item, "last cell is before the first");
-    for (int c = first; c <= last; ++c) set.Insert(c);
+    ++starts[static_cast<size_t>(first)];
+    --starts[static_cast<size_t>(last) + 1];
+  }
+  int open = 0;
+  for (int c = 0; c < n; ++c) {
+    open += starts[static_cast<size_t>(c)];
+    if (open > 0) set.Insert(c);
   }
   return set;
 }

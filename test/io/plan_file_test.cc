@@ -92,7 +92,7 @@ TEST(PlanFileTest, OrientationSpecsBuildTheirSets) {
        "wrench": {"force_N": [0, 0, 0], "torque_Nm": [0, 0, 0]}, "modes": ["away"]},
       {"id": 5, "kind": "positioning",
        "obb": {"center": [0, 0, 0], "rotation_quat_wxyz": [1, 0, 0, 0], "half_extents_m": [1, 1, 1]},
-       "orientations": {"cell_count": 576, "ranges": [[0, 3], [10, 10]]},
+       "orientations": {"cell_count": 576, "ranges": [[0, 3], [10, 10], [2, 4], [3, 3]]},
        "wrench": {"force_N": [0, 0, 0], "torque_Nm": [0, 0, 0]}, "modes": ["away"]}
     ]})";
   const PlanFile file = ParsePlanFile(text, "specs.json");
@@ -104,9 +104,40 @@ TEST(PlanFileTest, OrientationSpecsBuildTheirSets) {
   EXPECT_EQ(file.eces[2].orientations,
             core::OrientationSet::FromRotations({Eigen::Quaterniond::Identity()}, 0.3, 1));
   EXPECT_EQ(file.eces[3].orientations, core::OrientationSet::All(1));
-  EXPECT_EQ(file.eces[4].orientations.Cells(), (std::vector<int>{0, 1, 2, 3, 10}));
+  // Overlapping ranges are their union.
+  EXPECT_EQ(file.eces[4].orientations.Cells(), (std::vector<int>{0, 1, 2, 3, 4, 10}));
   EXPECT_FALSE(file.has_graph);
   EXPECT_FALSE(file.has_plans);
+}
+
+// Large orientation sets cost what their size costs: 200 000 overlapping ranges are inserted
+// once (they took 32 s one by one); more rotations than the bound are refused, naming the field
+// (200 000 rotations at 36 864 cells took 12 s).
+TEST(PlanFileTest, LargeOrientationSetsAreBounded) {
+  auto ece_with = [](const std::string& orientations) {
+    return R"({"so3_cells": 576, "eces": [{"id": 1, "kind": "positioning",
+       "obb": {"center": [0, 0, 0], "rotation_quat_wxyz": [1, 0, 0, 0], "half_extents_m": [1, 1, 1]},
+       "orientations": )" +
+           orientations + R"(, "wrench": {"force_N": [0, 0, 0], "torque_Nm": [0, 0, 0]},
+       "modes": ["away"]}]})";
+  };
+  std::string ranges = "{\"ranges\": [";
+  for (int i = 0; i < 200000; ++i) ranges += (i ? ", [" : "[") + std::to_string(i % 100) + ", 575]";
+  ranges += "]}";
+  const PlanFile file = ParsePlanFile(ece_with(ranges), "ranges.json");
+  EXPECT_EQ(file.eces[0].orientations.Count(), 576);
+  std::string rotations = "{\"rotations\": {\"tolerance_rad\": 0.1, \"quats_wxyz\": [";
+  for (int i = 0; i < 4609; ++i) rotations += std::string(i ? ", " : "") + "[1, 0, 0, 0]";
+  rotations += "]}}";
+  try {
+    ParsePlanFile(ece_with(rotations), "rotations.json");
+    ADD_FAILURE() << "4609 rotations accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "rotations.json: eces[0].orientations.rotations.quats_wxyz: at most 4608"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // Each malformed file names the file and the field.
