@@ -70,7 +70,17 @@ target_include_directories(ecgrasp PUBLIC
 # Public headers use Eigen and Boost.Graph (header-only); the rest stays private.
 target_link_libraries(ecgrasp
   PUBLIC Eigen3::Eigen Boost::headers
-  PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS} PNG::PNG ${PCL_LIBRARIES})
+  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc PNG::PNG ${PCL_LIBRARIES}
+          ${CMAKE_DL_LIBS})
+# OpenCV's imgcodecs (TIFF and EXR depth images) is not linked: it pulls in ~140 shared
+# libraries whose binding cost every process ~0.15 s at start. It is loaded when first needed
+# (pipeline/plan_from_depth.cc); its headers still come with opencv_core's include path.
+get_target_property(ecgrasp_imgcodecs_soname opencv_imgcodecs IMPORTED_SONAME_RELEASE)
+if(NOT ecgrasp_imgcodecs_soname)
+  set(ecgrasp_imgcodecs_soname "libopencv_imgcodecs.so")
+endif()
+set_source_files_properties(pipeline/plan_from_depth.cc PROPERTIES
+  COMPILE_DEFINITIONS "ECGRASP_IMGCODECS_SONAME=\"${ecgrasp_imgcodecs_soname}\"")
 target_include_directories(ecgrasp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 # URDF parsing stays out of the public headers (robot/robot_model.h).
 target_link_libraries(ecgrasp PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2)

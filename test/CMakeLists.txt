@@ -47,7 +47,7 @@ ecgrasp_add_test(ecgrasp_render_app_test apps/ecgrasp_render_app_test.cc)
 add_dependencies(ecgrasp_render_app_test ecgrasp-render)
 ecgrasp_add_test(ecgrasp_gen_scenes_app_test apps/ecgrasp_gen_scenes_app_test.cc)
 add_dependencies(ecgrasp_gen_scenes_app_test ecgrasp-gen-scenes)
-ecgrasp_add_test(ecgrasp_plan_app_test apps/ecgrasp_plan_app_test.cc)
+ecgrasp_add_test(ecgrasp_plan_app_test apps/ecgrasp_plan_app_test.cc ${OpenCV_LIBS})
 add_dependencies(ecgrasp_plan_app_test ecgrasp-plan)
 
 # A consumer project built against the *installed* package (OMPL's habit).

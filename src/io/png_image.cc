@@ -10,8 +10,6 @@
 #include <utility>
 
 #include <png.h>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "ecgrasp/core/camera.h"
 #include "ecgrasp/core/check.h"
@@ -20,23 +18,65 @@
 namespace ecgrasp::io {
 namespace {
 
-void WriteMat(const std::string& path, const cv::Mat& mat) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, mat);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
+// libpng's error handler (below) and the writing calls, between a setjmp and its longjmp: no
+// object with a destructor lives in WriteRows' frame.
+[[noreturn]] void OnPngError(png_structp png, png_const_charp message);
+void OnPngWarning(png_structp /*png*/, png_const_charp /*message*/) {}
+
+bool WriteRows(png_structp png, png_infop info, std::FILE* file, int width, int height,
+               int color_type, int bit_depth, png_bytep* rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_init_io(png, file);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height),
+               bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, 1);  // fast, as OpenCV writes them
+  png_write_info(png, info);
+  const std::uint16_t one = 1;
+  if (bit_depth == 16 && *reinterpret_cast<const unsigned char*>(&one) == 1) {
+    png_set_swap(png);  // PNG is big-endian
   }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  png_write_image(png, rows);
+  png_write_end(png, nullptr);
+  return true;
+}
+
+// Writes interleaved 8- or 16-bit samples with libpng (channels 1: grey, 3: RGB).
+void WritePngSamples(const std::string& path, int width, int height, int channels, int bit_depth,
+                     const void* samples) {
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "wb"),
+                                                             &std::fclose);
+  if (!file) throw std::runtime_error(Printable(path, 200) + ": cannot write PNG");
+  std::string error;
+  struct Writer {
+    png_structp png = nullptr;
+    png_infop info = nullptr;
+    ~Writer() { png_destroy_write_struct(&png, info != nullptr ? &info : nullptr); }
+  } writer;
+  writer.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, &OnPngError, &OnPngWarning);
+  if (writer.png != nullptr) writer.info = png_create_info_struct(writer.png);
+  if (writer.info == nullptr) throw std::runtime_error(path + ": cannot write PNG: out of memory");
+  const size_t row_bytes = static_cast<size_t>(width) * channels * (bit_depth / 8);
+  std::vector<png_bytep> rows(static_cast<size_t>(height));
+  auto* base = static_cast<png_bytep>(const_cast<void*>(samples));
+  for (size_t v = 0; v < rows.size(); ++v) rows[v] = base + v * row_bytes;
+  const int color_type = channels == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY;
+  if (!WriteRows(writer.png, writer.info, file.get(), width, height, color_type, bit_depth,
+                 rows.data())) {
+    throw std::runtime_error(Printable(path, 200) + ": cannot write PNG: " + error);
+  }
+  if (std::fflush(file.get()) != 0)
+    throw std::runtime_error(Printable(path, 200) + ": write error");
 }
 
 template <typename T>
-void Write(const std::string& path, const Image<T>& image, int cv_type) {
+void Write(const std::string& path, const Image<T>& image) {
   ECGRASP_THROW_UNLESS(
       image.width > 0 && image.height > 0 &&
           image.data.size() == static_cast<size_t>(image.width) * image.height,
       path << ": image data does not match its size " << image.width << "x" << image.height);
-  WriteMat(path, cv::Mat(image.height, image.width, cv_type, const_cast<T*>(image.data.data())));
+  WritePngSamples(path, image.width, image.height, 1, 8 * static_cast<int>(sizeof(T)),
+                  image.data.data());
 }
 
 // libpng's error handler: keeps the reason and jumps back to ReadRows' setjmp.
@@ -44,8 +84,6 @@ void Write(const std::string& path, const Image<T>& image, int cv_type) {
   *static_cast<std::string*>(png_get_error_ptr(png)) = message;
   png_longjmp(png, 1);
 }
-
-void OnPngWarning(png_structp /*png*/, png_const_charp /*message*/) {}
 
 // The libpng calls, between a setjmp and the error handler's longjmp: no object with a
 // destructor lives in this frame (a longjmp past one is undefined), so the buffers are the
@@ -178,22 +216,16 @@ PngSamples ReadPng(const std::string& path) {
   return out;
 }
 
-void WritePng16(const std::string& path, const Image<std::uint16_t>& image) {
-  Write(path, image, CV_16UC1);
-}
+void WritePng16(const std::string& path, const Image<std::uint16_t>& image) { Write(path, image); }
 
-void WritePng8(const std::string& path, const Image<std::uint8_t>& image) {
-  Write(path, image, CV_8UC1);
-}
+void WritePng8(const std::string& path, const Image<std::uint8_t>& image) { Write(path, image); }
 
 void WritePngRgb(const std::string& path, const RgbImage& image) {
   ECGRASP_THROW_UNLESS(
       image.width > 0 && image.height > 0 &&
           image.rgb.size() == 3 * static_cast<size_t>(image.width) * image.height,
       path << ": RGB data does not match its size " << image.width << "x" << image.height);
-  Image<std::uint8_t> bgr{3 * image.width, image.height, image.rgb};
-  for (size_t i = 0; i + 2 < bgr.data.size(); i += 3) std::swap(bgr.data[i], bgr.data[i + 2]);
-  WriteMat(path, cv::Mat(image.height, image.width, CV_8UC3, bgr.data.data()));
+  WritePngSamples(path, image.width, image.height, 3, 8, image.rgb.data());
 }
 
 Image<std::uint16_t> ReadPng16(const std::string& path) {

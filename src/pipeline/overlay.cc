@@ -1,11 +1,12 @@
 #include "ecgrasp/pipeline/overlay.h"
 
+#include "ecgrasp/io/png_image.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace ecgrasp::pipeline {
@@ -120,13 +121,20 @@ void WriteOverlay(const PlanInputs& inputs, const PlanResult& result, const std:
   cv::Point hand;
   if (pixel(result.X_WH.translation(), &hand)) cv::circle(image, hand, 5, {255, 255, 255}, 2);
 
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, image);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
+  io::RgbImage rgb;
+  rgb.width = image.cols;
+  rgb.height = image.rows;
+  rgb.rgb.resize(3 * static_cast<size_t>(image.cols) * image.rows);
+  for (int v = 0; v < image.rows; ++v) {
+    for (int u = 0; u < image.cols; ++u) {
+      const cv::Vec3b& bgr = image.at<cv::Vec3b>(v, u);
+      const size_t i = 3 * (static_cast<size_t>(v) * image.cols + u);
+      rgb.rgb[i] = bgr[2];
+      rgb.rgb[i + 1] = bgr[1];
+      rgb.rgb[i + 2] = bgr[0];
+    }
   }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  io::WritePngRgb(path, rgb);
 }
 
 }  // namespace ecgrasp::pipeline

@@ -1,5 +1,7 @@
 #include "ecgrasp/pipeline/plan_from_depth.h"
 
+#include <dlfcn.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -11,7 +13,7 @@
 #include <variant>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // the flags only: the library is loaded lazily
 
 #include "../io/json_reader.h"
 #include "ecgrasp/control/motion_check.h"
@@ -32,6 +34,31 @@ using io::internal::Reader;
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// cv::imread from OpenCV's imgcodecs, loaded the first time a TIFF or EXR is read: linked, it
+// pulls in about 140 shared libraries (GDAL and its tree) whose binding cost every process
+// ~0.15 s at start, though PNGs (the usual depth images) are read with libpng.
+cv::Mat ImreadLazily(const std::string& path, int flags) {
+  using Imread = cv::Mat (*)(const std::string&, int);
+  static std::string load_error;
+  static const Imread imread = []() -> Imread {
+    void* library = ::dlopen(ECGRASP_IMGCODECS_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (library == nullptr) {
+      load_error = ::dlerror();
+      return nullptr;
+    }
+    // cv::imread(const std::string&, int), mangled (the C++ ABI of this build's compiler).
+    void* symbol =
+        ::dlsym(library, "_ZN2cv6imreadERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEEi");
+    if (symbol == nullptr) load_error = ::dlerror();
+    return reinterpret_cast<Imread>(symbol);
+  }();
+  if (imread == nullptr) {
+    throw std::runtime_error(io::Printable(path, 200) + ": reading TIFF or EXR needs OpenCV's " +
+                             ECGRASP_IMGCODECS_SONAME + ": " + load_error);
+  }
+  return imread(path, flags);
 }
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
@@ -251,7 +278,7 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
     ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS",
              std::to_string(core::CameraIntrinsics::kMaxPixels).c_str(), 0);
     try {
-      image = cv::imread(depth_path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+      image = ImreadLazily(depth_path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
     } catch (const cv::Exception& e) {
       throw std::runtime_error(depth_path + ": cannot read image: " + e.what());
     }

@@ -4,12 +4,15 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "app_runner.h"
 #include "ecgrasp/io/camera_file.h"
@@ -403,4 +406,36 @@ TEST(EcgraspPlanAppTest, HostileInputsGiveOneLineNamingTheFileWithoutRunningAway
               << " MB: " << run.output.substr(0, 100) << "\n";
   }
   std::filesystem::remove_all(d);
+}
+
+// A 32-bit float TIFF of the same depths (metres) gives the same plans as the 16-bit PNG: the
+// TIFF path goes through OpenCV's imgcodecs, which the library loads only when it is needed.
+TEST(EcgraspPlanAppTest, AFloatTiffGivesThePlansOfThePng) {
+  const std::string dir = SceneDir();
+  const ecgrasp::io::Image<std::uint16_t> png = ecgrasp::io::ReadPng16(dir + "/depth.png");
+  const ecgrasp::io::CameraFile camera =
+      ecgrasp::io::ParseCameraFile(ecgrasp::io::ReadTextFile(dir + "/camera.json"), "camera");
+  cv::Mat metres(png.height, png.width, CV_32FC1);
+  for (int v = 0; v < png.height; ++v) {
+    for (int u = 0; u < png.width; ++u) {
+      const std::uint16_t d = png.data[static_cast<std::size_t>(v) * png.width + u];
+      metres.at<float>(v, u) = static_cast<float>(d * camera.intrinsics.depth_scale);
+    }
+  }
+  const std::string tiff = dir + "_float.tiff";
+  ASSERT_TRUE(cv::imwrite(tiff, metres));
+  auto plan_lines = [](const std::string& output) {
+    std::string lines;
+    std::istringstream in(output);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("  ", 0) == 0 && line.find(" -> ") != std::string::npos) lines += line + "\n";
+    }
+    return lines;
+  };
+  const auto from_png = Plan(dir);
+  const auto from_tiff = Plan("--depth " + tiff + " --camera " + dir + "/camera.json --object " +
+                              dir + "/object.json");
+  ASSERT_EQ(from_tiff.exit_code, 0) << from_tiff.output;
+  EXPECT_FALSE(plan_lines(from_png.output).empty()) << from_png.output;
+  EXPECT_EQ(plan_lines(from_tiff.output), plan_lines(from_png.output));
 }

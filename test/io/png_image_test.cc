@@ -119,7 +119,10 @@ TEST(PngImageTest, ColourAndWrongBitDepthAreNamed) {
 // naming the file, and libpng prints nothing of its own (OpenCV lets it print "libpng error").
 TEST(PngImageTest, CorruptTruncatedOrMissingFilesGiveOneMessageAndPrintNothing) {
   Image<std::uint16_t> depth{64, 48, std::vector<std::uint16_t>(64 * 48)};
-  for (size_t i = 0; i < depth.data.size(); ++i) depth.data[i] = static_cast<std::uint16_t>(i);
+  // Hashed values: they do not compress away (a ramp did, below the 200 bytes needed here).
+  for (size_t i = 0; i < depth.data.size(); ++i) {
+    depth.data[i] = static_cast<std::uint16_t>((i * 2654435761u) >> 13);
+  }
   WritePng16(Path("good.png"), depth);
   const std::string good = Bytes(Path("good.png"));
   ASSERT_GT(good.size(), 200u);
