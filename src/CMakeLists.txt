@@ -36,6 +36,7 @@ add_library(ecgrasp
   perception/depth_image.cc
   perception/extract_features.cc
   perception/organized.cc
+  perception/pcl_cloud.cc
   perception/perception_params.cc
   pipeline/overlay.cc
   pipeline/plan_from_depth.cc

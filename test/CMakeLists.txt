@@ -39,6 +39,8 @@ ecgrasp_add_test(scene_generator_test scene/scene_generator_test.cc)
 # PCL: the organized backend's pixel edges are checked against pcl::OrganizedEdgeBase.
 ecgrasp_add_test(extract_features_test perception/extract_features_test.cc ${PCL_LIBRARIES})
 target_include_directories(extract_features_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+ecgrasp_add_test(pcl_cloud_test perception/pcl_cloud_test.cc ${PCL_LIBRARIES})
+target_include_directories(pcl_cloud_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 ecgrasp_add_test(plan_from_depth_test pipeline/plan_from_depth_test.cc)
 ecgrasp_add_test(real_scenes_test pipeline/real_scenes_test.cc nlohmann_json::nlohmann_json)
 ecgrasp_add_test(ecgrasp_graph_app_test apps/ecgrasp_graph_app_test.cc)
