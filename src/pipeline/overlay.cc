@@ -125,15 +125,9 @@ void WriteOverlay(const PlanInputs& inputs, const PlanResult& result, const std:
   rgb.width = image.cols;
   rgb.height = image.rows;
   rgb.rgb.resize(3 * static_cast<size_t>(image.cols) * image.rows);
-  for (int v = 0; v < image.rows; ++v) {
-    for (int u = 0; u < image.cols; ++u) {
-      const cv::Vec3b& bgr = image.at<cv::Vec3b>(v, u);
-      const size_t i = 3 * (static_cast<size_t>(v) * image.cols + u);
-      rgb.rgb[i] = bgr[2];
-      rgb.rgb[i + 1] = bgr[1];
-      rgb.rgb[i + 2] = bgr[0];
-    }
-  }
+  cv::Mat rgb_view(image.rows, image.cols, CV_8UC3, rgb.rgb.data());
+  // Same size and type: cvtColor writes into rgb.rgb through the view, no reallocation.
+  cv::cvtColor(image, rgb_view, cv::COLOR_BGR2RGB);
   io::WritePngRgb(path, rgb);
 }
 

@@ -43,6 +43,10 @@ cv::Mat ImreadLazily(const std::string& path, int flags) {
   using Imread = cv::Mat (*)(const std::string&, int);
   static std::string load_error;
   static const Imread imread = []() -> Imread {
+    // OpenCV's own limit on decoded pixels, read when its codecs first run: ours (a TIFF or
+    // EXR header may claim any size).
+    ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS",
+             std::to_string(core::CameraIntrinsics::kMaxPixels).c_str(), 0);
     void* library = ::dlopen(ECGRASP_IMGCODECS_SONAME, RTLD_NOW | RTLD_LOCAL);
     if (library == nullptr) {
       load_error = ::dlerror();
@@ -240,6 +244,13 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
     camera.intrinsics.depth_scale = *depth_scale;
   }
   const core::CameraIntrinsics& k = camera.intrinsics;
+  auto check_size = [&](int image_width, int image_height) {
+    if (image_width != k.width || image_height != k.height) {
+      throw std::runtime_error(depth_path + ": image is " + std::to_string(image_width) + "x" +
+                               std::to_string(image_height) + " but " + camera_path + " says " +
+                               std::to_string(k.width) + "x" + std::to_string(k.height));
+    }
+  };
 
   // Checked here: OpenCV would also print a warning of its own.
   if (!std::filesystem::is_regular_file(depth_path)) {
@@ -262,21 +273,13 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
   if (from_png) {
     // The header's size against the camera's before the pixels are decoded.
     const auto [png_width, png_height] = io::ReadPngSize(depth_path);
-    if (png_width != k.width || png_height != k.height) {
-      throw std::runtime_error(depth_path + ": image is " + std::to_string(png_width) + "x" +
-                               std::to_string(png_height) + " but " + camera_path + " says " +
-                               std::to_string(k.width) + "x" + std::to_string(k.height));
-    }
+    check_size(png_width, png_height);
     png = io::ReadPng(depth_path);
     channels = png.channels;
     sixteen_bit = png.bit_depth == 16;
     cols = png.width;
     rows = png.height;
   } else {
-    // OpenCV's own limit on decoded pixels, read when its codecs first run: ours (a TIFF or
-    // EXR header may claim any size).
-    ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS",
-             std::to_string(core::CameraIntrinsics::kMaxPixels).c_str(), 0);
     try {
       image = ImreadLazily(depth_path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
     } catch (const cv::Exception& e) {
@@ -301,11 +304,7 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
                              ": expected 16-bit unsigned (units of depth_scale) or 32-bit float "
                              "(metres) depth, got another bit depth (an 8-bit PNG?)");
   }
-  if (cols != k.width || rows != k.height) {
-    throw std::runtime_error(depth_path + ": image is " + std::to_string(cols) + "x" +
-                             std::to_string(rows) + " but " + camera_path + " says " +
-                             std::to_string(k.width) + "x" + std::to_string(k.height));
-  }
+  check_size(cols, rows);
   PlanInputs inputs;
   inputs.X_WC = camera.X_WC;
   inputs.depth.intrinsics = k;

@@ -153,23 +153,20 @@ GroundTruth ComputeGroundTruth(const Scene& scene, const RenderedFrame& frame) {
                               kOnFaceTolerance_m
                         : std::numeric_limits<double>::infinity();
   }
-  // The pairs (a, b), a < b, of which at least one face is seen, in the order of the all-pairs
-  // loop: a seen face with every later face, an unseen one with the later seen faces only
-  // (O(seen × faces), not O(faces²)).
-  std::vector<size_t> seen_faces;
+  // The pairs (a, b), a < b, of rectangles of which at least one is seen, in the order of the
+  // all-pairs loop: a seen face with every later rectangle, an unseen one with the later seen
+  // rectangles only (O(seen × faces), not O(faces²)).
+  std::vector<size_t> rectangles, seen_rectangles;
   for (size_t f = 0; f < faces.size(); ++f) {
-    if (IsRectangle(faces[f]) && pixels[f] != 0) seen_faces.push_back(f);
+    if (!IsRectangle(faces[f])) continue;
+    rectangles.push_back(f);
+    if (pixels[f] != 0) seen_rectangles.push_back(f);
   }
-  for (size_t a = 0; a < faces.size(); ++a) {
-    if (!IsRectangle(faces[a])) continue;
-    const bool a_seen = pixels[a] != 0;
-    auto next_seen = std::upper_bound(seen_faces.begin(), seen_faces.end(), a);
-    for (size_t b = a + 1; b < faces.size(); ++b) {
-      if (!a_seen) {  // jump to the next seen face
-        if (next_seen == seen_faces.end()) break;
-        b = *next_seen++;
-      }
-      if (!IsRectangle(faces[b])) continue;
+  for (const size_t a : rectangles) {
+    const std::vector<size_t>& partners = pixels[a] != 0 ? rectangles : seen_rectangles;
+    for (auto it = std::upper_bound(partners.begin(), partners.end(), a); it != partners.end();
+         ++it) {
+      const size_t b = *it;
       const double reach = radius[a] + radius[b];
       if (std::isfinite(reach) &&
           (faces[a].center_W - faces[b].center_W).squaredNorm() > reach * reach) {
