@@ -30,12 +30,14 @@ std::string CountByKind(const std::map<EceKind, int>& counts) {
 
 int Run(int argc, const char* const* argv) {
   ecgrasp::cli::ArgParser args(
-      "ecgrasp-plan (SCENE_DIR | --depth D.png --camera C.json --object O.json) [options]",
+      "ecgrasp-plan (SCENE_DIR | --depth D.png --camera C.json --object O.json |\n"
+      "              --cloud C.pcd [--camera C.json] --object O.json) [options]",
       "Plans grasps that exploit environmental constraints from one depth image: planar\n"
       "segments and convex/concave edges (shadow edges rejected), the six EC exploitations\n"
       "(positioning, caging, sliding, surface, wall and edge grasps), their transition graph\n"
       "and every plan from the current hand pose to a grasp. SCENE_DIR holds depth.png,\n"
-      "camera.json and object.json (as ecgrasp-render writes them).",
+      "camera.json and object.json (as ecgrasp-render writes them). Instead of a depth image,\n"
+      "--cloud takes an organized PCD (PCL's format: ascii, binary or binary_compressed).",
       "Frames: with pose_world_camera in camera.json everything is in that world frame;\n"
       "otherwise gravity is taken from the support plane under the object (the summary says\n"
       "which). Exit status: 0 on success (also with no plan: the summary says why), 2 on bad\n"
@@ -45,7 +47,12 @@ int Run(int argc, const char* const* argv) {
       "  ecgrasp-plan build/banana --out plans.json --overlay overlay.png --graph graph.dot");
   args.AddOption("--depth", "FILE",
                  "depth image: 16-bit PNG (units of depth_scale) or 32-bit float (m)");
-  args.AddOption("--camera", "FILE", "camera.json or a ROS camera_info YAML");
+  args.AddOption("--cloud", "FILE",
+                 "organized point cloud (PCD, x y z in metres, camera frame unless its "
+                 "VIEWPOINT says otherwise) instead of --depth");
+  args.AddOption("--camera", "FILE",
+                 "camera.json or a ROS camera_info YAML (with --cloud optional: the intrinsics "
+                 "are then fitted to the points)");
   args.AddOption("--object", "FILE", "object.json: the box to grasp, camera or world frame");
   args.AddOption("--depth-scale", "M", "metres per depth unit (default: camera.json, else 0.001)");
   args.AddOption(
@@ -77,13 +84,22 @@ int Run(int argc, const char* const* argv) {
   std::string depth = args.Get("--depth");
   std::string camera = args.Get("--camera");
   std::string object = args.Get("--object");
-  if (args.positionals().size() == 1) {
+  const std::string cloud = args.Get("--cloud");
+  if (!cloud.empty() && (!depth.empty() || args.Has("--depth-scale") ||
+                         !args.positionals().empty() || object.empty())) {
+    std::cerr << "ecgrasp-plan: --cloud takes --object (and optionally --camera), not SCENE_DIR, "
+                 "--depth or --depth-scale (see --help)\n";
+    return 2;
+  }
+  if (cloud.empty() && args.positionals().size() == 1) {
     const std::string dir = args.positionals()[0];
     if (depth.empty()) depth = dir + "/depth.png";
     if (camera.empty()) camera = dir + "/camera.json";
     if (object.empty()) object = dir + "/object.json";
-  } else if (!args.positionals().empty() || depth.empty() || camera.empty() || object.empty()) {
-    std::cerr << "ecgrasp-plan: give SCENE_DIR, or --depth, --camera and --object (see --help)\n";
+  } else if (cloud.empty() &&
+             (!args.positionals().empty() || depth.empty() || camera.empty() || object.empty())) {
+    std::cerr << "ecgrasp-plan: give SCENE_DIR, --depth, --camera and --object, or --cloud and "
+                 "--object (see --help)\n";
     return 2;
   }
   std::optional<double> depth_scale;
@@ -91,8 +107,21 @@ int Run(int argc, const char* const* argv) {
   std::optional<std::string> hand_pose;
   if (args.Has("--hand-pose")) hand_pose = args.Get("--hand-pose");
 
-  const ecgrasp::pipeline::PlanInputs inputs =
-      ecgrasp::pipeline::LoadPlanInputs(depth, camera, object, depth_scale, hand_pose);
+  ecgrasp::pipeline::PlanInputs inputs;
+  if (cloud.empty()) {
+    inputs = ecgrasp::pipeline::LoadPlanInputs(depth, camera, object, depth_scale, hand_pose);
+  } else {
+    ecgrasp::perception::IntrinsicsSource source{};
+    inputs = ecgrasp::pipeline::LoadPlanInputsFromCloud(
+        cloud, camera.empty() ? std::nullopt : std::optional<std::string>(camera), object,
+        hand_pose, &source);
+    const auto& k = inputs.depth.intrinsics;
+    std::printf("camera: %dx%d, fx %.2f fy %.2f cx %.2f cy %.2f px, %s\n", k.width, k.height, k.fx,
+                k.fy, k.cx, k.cy,
+                source == ecgrasp::perception::IntrinsicsSource::kGiven
+                    ? ("from " + camera).c_str()
+                    : "fitted to the cloud's points (no --camera)");
+  }
   const ecgrasp::pipeline::PlanResult result = ecgrasp::pipeline::PlanFromDepth(inputs, params);
   const auto& graph = result.planner.graph;
   const auto& f = *result.features;

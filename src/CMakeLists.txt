@@ -39,6 +39,7 @@ add_library(ecgrasp
   perception/pcl_cloud.cc
   perception/perception_params.cc
   pipeline/overlay.cc
+  pipeline/pcd_plugin.cc
   pipeline/plan_from_depth.cc
   planning/ece_graph.cc
   planning/find_plans.cc
@@ -83,6 +84,24 @@ endif()
 set_source_files_properties(pipeline/plan_from_depth.cc PROPERTIES
   COMPILE_DEFINITIONS "ECGRASP_IMGCODECS_SONAME=\"${ecgrasp_imgcodecs_soname}\"")
 target_include_directories(ecgrasp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# PCD files are read by a module of their own, libecgrasp_pcd, loaded when the first is read
+# (pipeline/pcd_plugin.cc): PCL's io library pulls in VTK, OpenNI and ~60 more shared libraries
+# that no other path needs. It sits in ecgrasp/ beside libecgrasp, in the build tree and
+# installed; the install prefix's path is the fallback.
+find_library(ECGRASP_PCL_IO_LIBRARY NAMES pcl_io HINTS ${PCL_LIBRARY_DIRS} REQUIRED)
+add_library(ecgrasp_pcd MODULE pcd/read_pcd.cc)
+ecgrasp_set_warnings(ecgrasp_pcd)
+target_include_directories(ecgrasp_pcd PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_include_directories(ecgrasp_pcd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(ecgrasp_pcd PRIVATE Eigen3::Eigen Boost::headers ${ECGRASP_PCL_IO_LIBRARY}
+                                          ${PCL_COMMON_LIBRARIES})
+set_target_properties(ecgrasp_pcd PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/ecgrasp")
+install(TARGETS ecgrasp_pcd LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/ecgrasp")
+add_dependencies(ecgrasp ecgrasp_pcd)
+set_source_files_properties(pipeline/pcd_plugin.cc PROPERTIES
+  COMPILE_DEFINITIONS "ECGRASP_INSTALL_LIBDIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\"")
 # URDF parsing stays out of the public headers (robot/robot_model.h).
 target_link_libraries(ecgrasp PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2)
 # FCL and OctoMap stay behind robot::OccupancyMap's pimpl.

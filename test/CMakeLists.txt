@@ -42,6 +42,10 @@ target_include_directories(extract_features_test SYSTEM PRIVATE ${PCL_INCLUDE_DI
 ecgrasp_add_test(pcl_cloud_test perception/pcl_cloud_test.cc ${PCL_LIBRARIES})
 target_include_directories(pcl_cloud_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 ecgrasp_add_test(plan_from_depth_test pipeline/plan_from_depth_test.cc)
+# PCD files written by PCL's own writer, in its three encodings.
+ecgrasp_add_test(pcd_input_test pipeline/pcd_input_test.cc ${ECGRASP_PCL_IO_LIBRARY}
+                 ${PCL_LIBRARIES})
+target_include_directories(pcd_input_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 ecgrasp_add_test(real_scenes_test pipeline/real_scenes_test.cc nlohmann_json::nlohmann_json)
 ecgrasp_add_test(ecgrasp_graph_app_test apps/ecgrasp_graph_app_test.cc)
 add_dependencies(ecgrasp_graph_app_test ecgrasp-graph)

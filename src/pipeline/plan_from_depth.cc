@@ -23,7 +23,9 @@
 #include "ecgrasp/io/png_image.h"
 #include "ecgrasp/io/text_file.h"
 #include "ecgrasp/perception/extract_features.h"
+#include "ecgrasp/perception/pcl_cloud.h"
 #include "ecgrasp/robot/collision_check.h"
+#include "pipeline/pcd_plugin.h"
 
 namespace ecgrasp::pipeline {
 namespace {
@@ -228,22 +230,17 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
   return poses;
 }
 
-}  // namespace
-
-PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& camera_path,
-                          const std::string& object_path, std::optional<double> depth_scale,
-                          const std::optional<std::string>& hand_pose_path) {
+io::CameraFile LoadCameraFile(const std::string& camera_path) {
   const std::string camera_text = io::ReadTextFile(camera_path);
-  io::CameraFile camera = EndsWith(camera_path, ".yaml") || EndsWith(camera_path, ".yml")
-                              ? ParseCameraInfoYaml(camera_text, camera_path)
-                              : io::ParseCameraFile(camera_text, camera_path);
-  if (depth_scale) {
-    if (!(std::isfinite(*depth_scale) && *depth_scale > 0.0)) {
-      throw std::runtime_error("--depth-scale: must be a positive number of metres per unit");
-    }
-    camera.intrinsics.depth_scale = *depth_scale;
-  }
-  const core::CameraIntrinsics& k = camera.intrinsics;
+  return EndsWith(camera_path, ".yaml") || EndsWith(camera_path, ".yml")
+             ? ParseCameraInfoYaml(camera_text, camera_path)
+             : io::ParseCameraFile(camera_text, camera_path);
+}
+
+// The depth image at depth_path (16-bit PNG through libpng; TIFF or EXR, 16-bit or 32-bit
+// float metres, through OpenCV), checked against the camera's intrinsics k.
+perception::DepthImage ReadDepthImage(const std::string& depth_path, const std::string& camera_path,
+                                      const core::CameraIntrinsics& k) {
   auto check_size = [&](int image_width, int image_height) {
     if (image_width != k.width || image_height != k.height) {
       throw std::runtime_error(depth_path + ": image is " + std::to_string(image_width) + "x" +
@@ -305,10 +302,9 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
                              "(metres) depth, got another bit depth (an 8-bit PNG?)");
   }
   check_size(cols, rows);
-  PlanInputs inputs;
-  inputs.X_WC = camera.X_WC;
-  inputs.depth.intrinsics = k;
-  inputs.depth.depth_m.resize(static_cast<size_t>(k.width) * k.height);
+  perception::DepthImage depth;
+  depth.intrinsics = k;
+  depth.depth_m.resize(static_cast<size_t>(k.width) * k.height);
   int valid = 0;
   for (int v = 0; v < k.height; ++v) {
     for (int u = 0; u < k.width; ++u) {
@@ -318,28 +314,99 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
                               : image.at<float>(v, u);
       if (!(std::isfinite(z) && z > 0.0f)) z = std::numeric_limits<float>::quiet_NaN();
       valid += std::isfinite(z);
-      inputs.depth.depth_m[i] = z;
+      depth.depth_m[i] = z;
     }
   }
   if (valid == 0) throw std::runtime_error(depth_path + ": every pixel is invalid (0 or NaN)");
+  return depth;
+}
 
+// The object box and the hand pose into *inputs, whose depth and X_WC are set; `camera_source`
+// names where X_WC came from in messages.
+void LoadObjectAndHandPose(const std::string& object_path, const std::string& camera_source,
+                           const std::optional<std::string>& hand_pose_path, PlanInputs* inputs) {
   const io::ObjectFile object = io::ParseObjectFile(io::ReadTextFile(object_path), object_path);
-  inputs.object =
+  inputs->object =
       core::Obb(object.X_FO.translation(), object.X_FO.linear(), 0.5 * object.extents_m);
-  inputs.object_in_camera_frame = object.frame == "camera";
-  if (!inputs.object_in_camera_frame && !inputs.X_WC) {
+  inputs->object_in_camera_frame = object.frame == "camera";
+  if (!inputs->object_in_camera_frame && !inputs->X_WC) {
     throw std::runtime_error(object_path + ": frame: \"world\" needs pose_world_camera in " +
-                             camera_path + " (or give the box in the camera frame)");
+                             camera_source + " (or give the box in the camera frame)");
   }
-  const Eigen::Vector3d center_C = inputs.object_in_camera_frame
+  const Eigen::Vector3d center_C = inputs->object_in_camera_frame
                                        ? object.X_FO.translation()
-                                       : inputs.X_WC->inverse() * object.X_FO.translation();
+                                       : inputs->X_WC->inverse() * object.X_FO.translation();
+  const core::CameraIntrinsics& k = inputs->depth.intrinsics;
   const auto uv = k.Project(center_C);
   if (!uv) throw std::runtime_error(object_path + ": center: the object box is behind the camera");
   if ((*uv)[0] < 0 || (*uv)[1] < 0 || (*uv)[0] > k.width - 1 || (*uv)[1] > k.height - 1) {
     throw std::runtime_error(object_path + ": center: the object box projects outside the image");
   }
-  if (hand_pose_path) inputs.X_WH = io::ReadPoseFile(*hand_pose_path);
+  if (hand_pose_path) inputs->X_WH = io::ReadPoseFile(*hand_pose_path);
+}
+
+}  // namespace
+
+PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& camera_path,
+                          const std::string& object_path, std::optional<double> depth_scale,
+                          const std::optional<std::string>& hand_pose_path) {
+  io::CameraFile camera = LoadCameraFile(camera_path);
+  if (depth_scale) {
+    if (!(std::isfinite(*depth_scale) && *depth_scale > 0.0)) {
+      throw std::runtime_error("--depth-scale: must be a positive number of metres per unit");
+    }
+    camera.intrinsics.depth_scale = *depth_scale;
+  }
+  PlanInputs inputs;
+  inputs.depth = ReadDepthImage(depth_path, camera_path, camera.intrinsics);
+  inputs.X_WC = camera.X_WC;
+  LoadObjectAndHandPose(object_path, camera_path, hand_pose_path, &inputs);
+  return inputs;
+}
+
+PlanInputs LoadPlanInputsFromCloud(const std::string& cloud_path,
+                                   const std::optional<std::string>& camera_path,
+                                   const std::string& object_path,
+                                   const std::optional<std::string>& hand_pose_path,
+                                   perception::IntrinsicsSource* source) {
+  std::optional<io::CameraFile> camera;
+  if (camera_path) camera = LoadCameraFile(*camera_path);
+  pcl::PointCloud<pcl::PointXYZ> cloud = ReadOrganizedPcd(cloud_path);
+  // VIEWPOINT: the sensor's pose in the cloud's frame. Not the identity, the points are in
+  // that frame, taken as the world frame: back into the camera's first.
+  Eigen::Isometry3d X_VC = Eigen::Isometry3d::Identity();
+  X_VC.translation() = cloud.sensor_origin_.head<3>().cast<double>();
+  X_VC.linear() = cloud.sensor_orientation_.cast<double>().normalized().toRotationMatrix();
+  const bool viewpoint = !X_VC.isApprox(Eigen::Isometry3d::Identity(), 1e-9);
+  if (viewpoint) {
+    const Eigen::Isometry3f X_CV = X_VC.inverse().cast<float>();
+    for (auto& p : cloud.points) p.getVector3fMap() = X_CV * p.getVector3fMap();
+  }
+  PlanInputs inputs;
+  std::optional<core::CameraIntrinsics> intrinsics;
+  if (camera) intrinsics = camera->intrinsics;
+  try {
+    inputs.depth = perception::DepthFromOrganizedCloud(cloud, intrinsics, source);
+  } catch (const std::invalid_argument& e) {
+    std::string what = e.what();
+    const std::string prefix = "DepthFromOrganizedCloud: ";
+    if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+    throw std::runtime_error(
+        io::Printable(cloud_path, 200) + ": " + what +
+        (camera_path ? " (camera " + io::Printable(*camera_path, 200) + ")" : std::string()));
+  }
+  if (camera) inputs.X_WC = camera->X_WC;
+  if (viewpoint) {
+    if (inputs.X_WC && !inputs.X_WC->isApprox(X_VC, 1e-6)) {
+      throw std::runtime_error(io::Printable(cloud_path, 200) + ": VIEWPOINT disagrees with " +
+                               "pose_world_camera in " + io::Printable(*camera_path, 200) +
+                               ": give the camera's pose once");
+    }
+    inputs.X_WC = X_VC;
+  }
+  LoadObjectAndHandPose(object_path,
+                        camera_path ? *camera_path : cloud_path + " (VIEWPOINT) or --camera",
+                        hand_pose_path, &inputs);
   return inputs;
 }
 

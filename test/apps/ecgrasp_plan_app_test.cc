@@ -345,6 +345,15 @@ TEST(EcgraspPlanAppTest, HostileInputsGiveOneLineNamingTheFileWithoutRunningAway
   std::ofstream(d + "/bomb.png", std::ios::binary)
       << hostile::PngBytes(16384, 16384, ecgrasp::io::ReadTextFile(base + "/depth.png"));
 
+  // PCDs: 4096 x 4096 points promised by 12 bytes; a compressed body claiming 4 GiB.
+  const std::string pcd_header =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4096\nHEIGHT "
+      "4096\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 16777216\nDATA ";
+  std::ofstream(d + "/claim.pcd", std::ios::binary) << pcd_header << "binary\n"
+                                                    << std::string(12, '\0');
+  std::ofstream(d + "/lzf.pcd", std::ios::binary)
+      << pcd_header << "binary_compressed\n"
+      << std::string("\x04\x00\x00\x00\xf0\xff\xff\xff", 8) << "abcd";
   const std::string inputs = " --depth " + base + "/depth.png --camera " + base +
                              "/camera.json --object " + base + "/object.json";
   auto plan = [&](const std::string& depth, const std::string& camera_file,
@@ -388,6 +397,11 @@ TEST(EcgraspPlanAppTest, HostileInputsGiveOneLineNamingTheFileWithoutRunningAway
       {plan(d + "/header.png", cam, obj), d + "/header.png: image is 20000x20000 but"},
       {plan(d + "/bomb.png", cam, obj), d + "/bomb.png: image is 16384x16384 but"},
       {inputs + " --depth-scale 0.001abc", "option --depth-scale: expected a number"},
+      {" --cloud /dev/zero --object " + obj, "/dev/zero: is not a regular file"},
+      {" --cloud " + d + "/claim.pcd --object " + obj,
+       d + "/claim.pcd: truncated: the header promises 16777216 points"},
+      {" --cloud " + d + "/lzf.pcd --object " + obj,
+       d + "/lzf.pcd: the compressed body's sizes (4 compressed, 4294967280 uncompressed"},
   };
   for (const Case& c : cases) {
     const ecgrasp::test::MeasuredRun run =
@@ -410,6 +424,48 @@ TEST(EcgraspPlanAppTest, HostileInputsGiveOneLineNamingTheFileWithoutRunningAway
 
 // A 32-bit float TIFF of the same depths (metres) gives the same plans as the 16-bit PNG: the
 // TIFF path goes through OpenCV's imgcodecs, which the library loads only when it is needed.
+// The plan lines of ecgrasp-plan's listing ("  1: 3 positioning -> ...").
+std::string PlanLines(const std::string& output) {
+  std::string lines;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("  ", 0) == 0 && line.find(" -> ") != std::string::npos) lines += line + "\n";
+  }
+  return lines;
+}
+
+// The rendered depth image back-projected through the camera, as an ascii PCD written by hand
+// (PCL's format, not PCL's writer; 9 digits, so floats come back exactly).
+std::string AsciiPcdOf(const std::string& dir) {
+  const ecgrasp::io::Image<std::uint16_t> png = ecgrasp::io::ReadPng16(dir + "/depth.png");
+  const ecgrasp::core::CameraIntrinsics k =
+      ecgrasp::io::ParseCameraFile(ecgrasp::io::ReadTextFile(dir + "/camera.json"), "camera")
+          .intrinsics;
+  std::string text =
+      "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\n"
+      "SIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " +
+      std::to_string(png.width) + "\nHEIGHT " + std::to_string(png.height) +
+      "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(png.width * png.height) +
+      "\nDATA ascii\n";
+  char line[96];
+  for (int v = 0; v < png.height; ++v) {
+    for (int u = 0; u < png.width; ++u) {
+      const std::uint16_t d = png.data[static_cast<std::size_t>(v) * png.width + u];
+      if (d == 0) {
+        text += "nan nan nan\n";
+        continue;
+      }
+      const float z = static_cast<float>(d * k.depth_scale);
+      std::snprintf(line, sizeof line, "%.9g %.9g %.9g\n",
+                    static_cast<double>(static_cast<float>((u - k.cx) / k.fx * z)),
+                    static_cast<double>(static_cast<float>((v - k.cy) / k.fy * z)),
+                    static_cast<double>(z));
+      text += line;
+    }
+  }
+  return text;
+}
+
 TEST(EcgraspPlanAppTest, AFloatTiffGivesThePlansOfThePng) {
   const std::string dir = SceneDir();
   const ecgrasp::io::Image<std::uint16_t> png = ecgrasp::io::ReadPng16(dir + "/depth.png");
@@ -424,18 +480,70 @@ TEST(EcgraspPlanAppTest, AFloatTiffGivesThePlansOfThePng) {
   }
   const std::string tiff = dir + "_float.tiff";
   ASSERT_TRUE(cv::imwrite(tiff, metres));
-  auto plan_lines = [](const std::string& output) {
-    std::string lines;
-    std::istringstream in(output);
-    for (std::string line; std::getline(in, line);) {
-      if (line.rfind("  ", 0) == 0 && line.find(" -> ") != std::string::npos) lines += line + "\n";
-    }
-    return lines;
-  };
   const auto from_png = Plan(dir);
   const auto from_tiff = Plan("--depth " + tiff + " --camera " + dir + "/camera.json --object " +
                               dir + "/object.json");
   ASSERT_EQ(from_tiff.exit_code, 0) << from_tiff.output;
-  EXPECT_FALSE(plan_lines(from_png.output).empty()) << from_png.output;
-  EXPECT_EQ(plan_lines(from_tiff.output), plan_lines(from_png.output));
+  EXPECT_FALSE(PlanLines(from_png.output).empty()) << from_png.output;
+  EXPECT_EQ(PlanLines(from_tiff.output), PlanLines(from_png.output));
+}
+
+// --cloud: the same frame as an organized PCD gives the depth image's plans, with the camera
+// file's intrinsics or, without one (object box in the camera frame), intrinsics fitted to the
+// points; the listing says which.
+TEST(EcgraspPlanAppTest, AnOrganizedPcdGivesThePlansOfTheDepthImage) {
+  const std::string dir = SceneDir();
+  const std::string pcd = dir + "_cloud.pcd";
+  std::ofstream(pcd) << AsciiPcdOf(dir);
+  const auto from_png = Plan(dir);
+  ASSERT_EQ(from_png.exit_code, 0) << from_png.output;
+  ASSERT_FALSE(PlanLines(from_png.output).empty()) << from_png.output;
+  const auto from_cloud =
+      Plan("--cloud " + pcd + " --camera " + dir + "/camera.json --object " + dir + "/object.json");
+  ASSERT_EQ(from_cloud.exit_code, 0) << from_cloud.output;
+  EXPECT_NE(from_cloud.output.find("camera: 320x240, fx 285.20 fy 285.20 cx 159.50 cy 119.50 px, "
+                                   "from " +
+                                   dir + "/camera.json"),
+            std::string::npos)
+      << from_cloud.output;
+  EXPECT_EQ(PlanLines(from_cloud.output), PlanLines(from_png.output));
+
+  // No camera file: the box in the camera frame, the intrinsics fitted; the frame then comes
+  // from the support plane (no camera pose), so only the fitted numbers are compared.
+  const ecgrasp::io::CameraFile camera =
+      ecgrasp::io::ParseCameraFile(ecgrasp::io::ReadTextFile(dir + "/camera.json"), "camera");
+  ecgrasp::io::ObjectFile object =
+      ecgrasp::io::ParseObjectFile(ecgrasp::io::ReadTextFile(dir + "/object.json"), "object");
+  object.X_FO = camera.X_WC->inverse() * object.X_FO;
+  object.frame = "camera";
+  ecgrasp::io::WriteTextFile(dir + "_object_camera.json", ecgrasp::io::FormatObjectFile(object));
+  const auto fitted = Plan("--cloud " + pcd + " --object " + dir + "_object_camera.json");
+  ASSERT_EQ(fitted.exit_code, 0) << fitted.output;
+  EXPECT_NE(fitted.output.find("camera: 320x240, fx 285.20 fy 285.20 cx 159.50 cy 119.50 px, "
+                               "fitted to the cloud's points (no --camera)"),
+            std::string::npos)
+      << fitted.output;
+  EXPECT_FALSE(PlanLines(fitted.output).empty()) << fitted.output;
+
+  // Usage errors.
+  for (const std::string& arguments :
+       {"--cloud " + pcd + " --depth " + dir + "/depth.png --object " + dir + "/object.json",
+        "--cloud " + pcd, dir + " --cloud " + pcd + " --object " + dir + "/object.json",
+        "--cloud " + pcd + " --depth-scale 0.001 --object " + dir + "/object.json"}) {
+    const auto run = Plan(arguments);
+    EXPECT_EQ(run.exit_code, 2) << arguments << "\n" << run.output;
+    EXPECT_NE(run.output.find("--cloud takes --object"), std::string::npos) << run.output;
+  }
+  // Without its PCD module (a broken install): one line naming the file and the module.
+  ::setenv("ECGRASP_PCD_MODULE", "/nonexistent/libecgrasp_pcd.so", 1);
+  const auto no_module =
+      Plan("--cloud " + pcd + " --camera " + dir + "/camera.json --object " + dir + "/object.json");
+  ::unsetenv("ECGRASP_PCD_MODULE");
+  EXPECT_EQ(no_module.exit_code, 2);
+  EXPECT_EQ(no_module.output.rfind(
+                "ecgrasp-plan: " + pcd + ": reading PCD needs ecgrasp's PCD module", 0),
+            0u)
+      << no_module.output;
+  EXPECT_NE(no_module.output.find("/nonexistent/libecgrasp_pcd.so"), std::string::npos);
+  EXPECT_EQ(std::count(no_module.output.begin(), no_module.output.end(), '\n'), 1);
 }

@@ -1,7 +1,41 @@
-// Uses the installed ecgrasp: two ECEs, one transition, one plan.
+// Uses the installed ecgrasp: two ECEs, one transition, one plan; and a PCD read through the
+// installed PCD module (lib/ecgrasp/libecgrasp_pcd.so, found beside the library).
 #include <cstdio>
+#include <exception>
+#include <fstream>
 
+#include "ecgrasp/pipeline/plan_from_depth.h"
 #include "ecgrasp/planning/planner.h"
+
+namespace {
+
+// A 4 x 3 plane 1 m in front of a camera with f = 2 px, centre (1.5, 1), box at its middle.
+bool ReadsAPcd() {
+  std::ofstream("consumer.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                   "COUNT 1 1 1\nWIDTH 4\nHEIGHT 3\nVIEWPOINT 0 0 0 1 0 0 0\n"
+                                   "POINTS 12\nDATA ascii\n";
+  std::ofstream pcd("consumer.pcd", std::ios::app);
+  for (int v = 0; v < 3; ++v) {
+    for (int u = 0; u < 4; ++u) pcd << (u - 1.5) / 2.0 << " " << (v - 1.0) / 2.0 << " 1\n";
+  }
+  pcd.close();
+  std::ofstream("consumer_object.json")
+      << R"({"frame": "camera", "center": [0, 0, 0.9], "rotation_quat_wxyz": [1, 0, 0, 0],)"
+      << R"( "extents_m": [0.05, 0.05, 0.05]})";
+  try {
+    ecgrasp::perception::IntrinsicsSource source{};
+    const auto inputs = ecgrasp::pipeline::LoadPlanInputsFromCloud(
+        "consumer.pcd", std::nullopt, "consumer_object.json", std::nullopt, &source);
+    std::printf("consumer: PCD read, fx %.3f\n", inputs.depth.intrinsics.fx);
+    return source == ecgrasp::perception::IntrinsicsSource::kEstimatedFromCloud &&
+           inputs.depth.intrinsics.fx > 1.999 && inputs.depth.intrinsics.fx < 2.001;
+  } catch (const std::exception& e) {
+    std::printf("consumer: %s\n", e.what());
+    return false;
+  }
+}
+
+}  // namespace
 
 int main() {
   using ecgrasp::core::ContactMode;
@@ -20,5 +54,5 @@ int main() {
       ecgrasp::planning::PlanGrasps({free_space, grasp}, Eigen::Isometry3d::Identity());
   const bool ok = result.search.plans.size() == 1 && result.search.plans[0].ece_ids.size() == 2;
   std::printf("consumer: %zu plan(s)\n", result.search.plans.size());
-  return ok ? 0 : 1;
+  return ok && ReadsAPcd() ? 0 : 1;
 }

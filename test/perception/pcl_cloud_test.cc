@@ -11,30 +11,13 @@
 #include <gtest/gtest.h>
 
 #include "ecgrasp/pipeline/plan_from_depth.h"
+#include "perception/organized_cloud.h"
 #include "pipeline/rendered_inputs.h"
 
 namespace ecgrasp::perception {
 namespace {
 
-pcl::PointCloud<pcl::PointXYZ> CloudOf(const DepthImage& depth) {
-  const core::CameraIntrinsics& k = depth.intrinsics;
-  pcl::PointCloud<pcl::PointXYZ> cloud(static_cast<std::uint32_t>(k.width),
-                                       static_cast<std::uint32_t>(k.height));
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int v = 0; v < k.height; ++v) {
-    for (int u = 0; u < k.width; ++u) {
-      const float z = depth.at(u, v);
-      pcl::PointXYZ& p = cloud.at(static_cast<std::size_t>(u), static_cast<std::size_t>(v));
-      if (!std::isfinite(z)) {
-        p = pcl::PointXYZ(nan, nan, nan);
-        continue;
-      }
-      p = pcl::PointXYZ(static_cast<float>((u - k.cx) / k.fx * z),
-                        static_cast<float>((v - k.cy) / k.fy * z), z);
-    }
-  }
-  return cloud;
-}
+using test::CloudOf;
 
 TEST(PclCloudTest, TheBananaFramesCloudGivesItsDepthsIntrinsicsAndPlans) {
   const scene::Scene s =

@@ -23,4 +23,8 @@ struct DepthImage {
                               const std::vector<std::uint16_t>& units);
 };
 
+/// Where the intrinsics of a depth image made from a point cloud came from
+/// (DepthFromOrganizedCloud, pipeline::LoadPlanInputsFromCloud).
+enum class IntrinsicsSource { kGiven, kEstimatedFromCloud };
+
 }  // namespace ecgrasp::perception

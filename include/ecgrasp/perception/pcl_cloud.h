@@ -15,9 +15,6 @@
 
 namespace ecgrasp::perception {
 
-/// Where the intrinsics of DepthFromOrganizedCloud came from.
-enum class IntrinsicsSource { kGiven, kEstimatedFromCloud };
-
 /// The depth image of an organized cloud in its camera's frame (x right, y down, z forward:
 /// each point's z is the pixel's depth; NaN, infinite or z <= 0 points are invalid).
 /// With `intrinsics` given, they must match the cloud's width and height. Without, fx, cx

@@ -41,6 +41,23 @@ PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& came
                           const std::string& object_path, std::optional<double> depth_scale,
                           const std::optional<std::string>& hand_pose_path);
 
+/// Like LoadPlanInputs, with the depth from an organized PCD file (ascii, binary or
+/// binary_compressed; 32-bit float x, y, z in metres, read with PCL's PCDReader; PCL's io
+/// library is loaded on the first call, see README) instead of a depth image. The points are in
+/// the camera's frame (x right, y down, z forward) unless the PCD's VIEWPOINT is not the
+/// identity: then they are in the frame the VIEWPOINT places the camera in, which becomes the
+/// world frame (X_WC; pose_world_camera in camera_path must then agree). The intrinsics come
+/// from camera_path when given (its size must match the cloud's), else are fitted to the points
+/// (perception::DepthFromOrganizedCloud); *source (if given) says which.
+/// @throws std::runtime_error with one line naming the file, as LoadPlanInputs, and for a PCD
+/// that is not organized, lacks 32-bit float x, y or z, is truncated or malformed, or fits no
+/// pinhole camera.
+PlanInputs LoadPlanInputsFromCloud(const std::string& cloud_path,
+                                   const std::optional<std::string>& camera_path,
+                                   const std::string& object_path,
+                                   const std::optional<std::string>& hand_pose_path,
+                                   perception::IntrinsicsSource* source = nullptr);
+
 struct PipelineParams {
   perception::PerceptionParams perception;
   ece::EceParams eces;
