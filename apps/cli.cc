@@ -101,7 +101,7 @@ double ArgParser::GetDouble(const std::string& name, double fallback, double min
                             double max) const {
   if (!Has(name)) return fallback;
   const std::string text = Get(name);
-  const std::optional<double> value = ParseDouble(text);
+  const std::optional<double> value = io::ParseNumber(text);
   if (!value || *value < min || *value > max) {
     std::ostringstream range;
     range << "[" << min << ", " << max << "]";
@@ -109,14 +109,6 @@ double ArgParser::GetDouble(const std::string& name, double fallback, double min
                                 ", got \"" + text + "\"");
   }
   return *value;
-}
-
-std::optional<double> ParseDouble(const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(value)) return std::nullopt;
-  return value;
 }
 
 std::string ArgParser::Help() const {

@@ -58,9 +58,6 @@ class ArgParser {
   bool help_requested_ = false;
 };
 
-/// `text` as a finite number, or nullopt if it is not one (trailing characters included).
-std::optional<double> ParseDouble(const std::string& text);
-
 /// Runs an app's Run(argc, argv): the one place that catches exceptions, printing
 /// "name: what" to stderr and returning 2.
 int Main(const char* name, int argc, char** argv, int (*run)(int, const char* const*));

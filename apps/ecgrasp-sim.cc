@@ -48,7 +48,7 @@ Eigen::VectorXd ParseJoints(const std::string& text) {
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
-    const std::optional<double> value = ecgrasp::cli::ParseDouble(item);
+    const std::optional<double> value = ecgrasp::io::ParseNumber(item);
     if (!value) throw std::invalid_argument("--arm-q: '" + item + "' is not a number");
     values.push_back(*value);
   }

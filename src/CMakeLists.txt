@@ -5,6 +5,7 @@ add_library(ecgrasp
   control/jump_condition.cc
   control/motion_check.cc
   core/camera.cc
+  core/module_loader.cc
   core/contact_modes.cc
   core/obb.cc
   core/orientation_set.cc
@@ -36,6 +37,7 @@ add_library(ecgrasp
   perception/depth_image.cc
   perception/extract_features.cc
   perception/organized.cc
+  perception/pcl_backend_loader.cc
   perception/pcl_cloud.cc
   perception/perception_params.cc
   pipeline/overlay.cc
@@ -72,8 +74,7 @@ target_include_directories(ecgrasp PUBLIC
 # Public headers use Eigen and Boost.Graph (header-only); the rest stays private.
 target_link_libraries(ecgrasp
   PUBLIC Eigen3::Eigen Boost::headers
-  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc PNG::PNG ${PCL_LIBRARIES}
-          ${CMAKE_DL_LIBS})
+  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc PNG::PNG ${CMAKE_DL_LIBS})
 # OpenCV's imgcodecs (TIFF and EXR depth images) is not linked: it pulls in ~140 shared
 # libraries whose binding cost every process ~0.15 s at start. It is loaded when first needed
 # (pipeline/plan_from_depth.cc); its headers still come with opencv_core's include path.
@@ -100,8 +101,21 @@ set_target_properties(ecgrasp_pcd PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/ecgrasp")
 install(TARGETS ecgrasp_pcd LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/ecgrasp")
 add_dependencies(ecgrasp ecgrasp_pcd)
-set_source_files_properties(pipeline/pcd_plugin.cc PROPERTIES
+set_source_files_properties(core/module_loader.cc PROPERTIES
   COMPILE_DEFINITIONS "ECGRASP_INSTALL_LIBDIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\"")
+
+# The PCL perception backend likewise (perception/pcl_backend.h): PCL's features,
+# segmentation and search libraries, bound at start, cost every process ~0.1 s.
+add_library(ecgrasp_pcl MODULE pcl_backend/pcl_backend.cc)
+ecgrasp_set_warnings(ecgrasp_pcl)
+target_include_directories(ecgrasp_pcl PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
+                                               "${PROJECT_SOURCE_DIR}/include")
+target_include_directories(ecgrasp_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(ecgrasp_pcl PRIVATE Eigen3::Eigen Boost::headers ${PCL_LIBRARIES})
+set_target_properties(ecgrasp_pcl PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/ecgrasp")
+install(TARGETS ecgrasp_pcl LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/ecgrasp")
+add_dependencies(ecgrasp ecgrasp_pcl)
 # URDF parsing stays out of the public headers (robot/robot_model.h).
 target_link_libraries(ecgrasp PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2)
 # FCL and OctoMap stay behind robot::OccupancyMap's pimpl.

@@ -3,7 +3,9 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -87,6 +89,18 @@ std::size_t Utf8Length(std::string_view s, std::size_t i) {
 }
 
 }  // namespace
+
+std::optional<double> ParseNumber(const std::string& text) {
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return std::nullopt;
+  const size_t last = text.find_last_not_of(" \t\r\n");
+  const std::string trimmed = text.substr(first, last - first + 1);
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(trimmed.c_str(), &end);
+  if (*end != '\0' || errno != 0 || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
 
 std::string Printable(std::string_view text, std::size_t max_chars) {
   std::string out;

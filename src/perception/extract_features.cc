@@ -8,12 +8,6 @@
 #include <limits>
 #include <string>
 
-#include <pcl/features/integral_image_normal.h>
-#include <pcl/features/organized_edge_detection.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/search/search.h>
-#include <pcl/segmentation/region_growing.h>
 #include <Eigen/Eigenvalues>
 
 #include "boundary_edges.h"
@@ -21,14 +15,13 @@
 #include "ecgrasp/core/check.h"
 #include "edge_common.h"
 #include "organized.h"
+#include "pcl_backend.h"
 
 namespace ecgrasp::perception {
 namespace {
 
 using internal::Scaled;
 
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
-using Normals = pcl::PointCloud<pcl::Normal>;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -64,58 +57,6 @@ void FillHoles(std::vector<float>* depth, int width, int height, int max_run, do
     fill_line(height, [&](int v) -> float& { return d[static_cast<size_t>(v) * width + u]; });
   }
 }
-
-// A search object that is never asked anything: OrganizedRegionGrowing reads the organized
-// grid directly, but pcl::RegionGrowing insists on having a search method.
-class NoSearch : public pcl::search::Search<pcl::PointXYZ> {
- public:
-  NoSearch() : pcl::search::Search<pcl::PointXYZ>("NoSearch", false) {}
-  int nearestKSearch(const pcl::PointXYZ&, int, pcl::Indices&, std::vector<float>&) const override {
-    throw std::logic_error("NoSearch::nearestKSearch");
-  }
-  int radiusSearch(const pcl::PointXYZ&, double, pcl::Indices&, std::vector<float>&,
-                   unsigned int) const override {
-    throw std::logic_error("NoSearch::radiusSearch");
-  }
-};
-
-// pcl::RegionGrowing fed the organized 8-neighbourhood: the neighbours of a pixel are the
-// usable pixels around it whose depth does not jump, found in O(1) without any search.
-class OrganizedRegionGrowing : public pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> {
- public:
-  OrganizedRegionGrowing(int width, int height, const std::vector<char>& usable, double jump_factor)
-      : width_(width), height_(height), usable_(usable), jump_factor_(jump_factor) {}
-
- protected:
-  void findPointNeighbours() override {
-    point_neighbours_.assign(input_->size(), pcl::Indices());
-    for (const pcl::index_t i : *indices_) {
-      const int u = static_cast<int>(i % width_);
-      const int v = static_cast<int>(i / width_);
-      const float z = (*input_)[i].z;
-      pcl::Indices& neighbours = point_neighbours_[static_cast<size_t>(i)];
-      neighbours.reserve(8);
-      for (int dv = -1; dv <= 1; ++dv) {
-        for (int du = -1; du <= 1; ++du) {
-          if ((du == 0 && dv == 0) || u + du < 0 || v + dv < 0 || u + du >= width_ ||
-              v + dv >= height_) {
-            continue;
-          }
-          const int j = (v + dv) * width_ + u + du;
-          if (!usable_[static_cast<size_t>(j)]) continue;
-          if (std::abs((*input_)[j].z - z) > jump_factor_ * z) continue;
-          neighbours.push_back(j);
-        }
-      }
-    }
-  }
-
- private:
-  int width_;
-  int height_;
-  const std::vector<char>& usable_;
-  double jump_factor_;
-};
 
 struct PlaneFit {
   Eigen::Vector3d normal;
@@ -169,16 +110,12 @@ std::vector<PlaneFit> FitPlanes(const std::vector<Eigen::Vector3f>& points,
 // through PCL (params.backend). The organized backend's distances to depth discontinuities are
 // computed into *distance by the first pass, which must be the widest, and reused by the next.
 // Adds the stages' wall-clock seconds to *normals_s and *growing_s.
-std::vector<std::int32_t> Cluster(const std::vector<Eigen::Vector3f>& points,
-                                  const std::shared_ptr<Cloud>& cloud, int width, int height,
+std::vector<std::int32_t> Cluster(const std::vector<Eigen::Vector3f>& points, int width, int height,
                                   const PerceptionParams& params, double window_px,
                                   const std::vector<std::int32_t>* taken, int min_segment,
                                   std::vector<std::int16_t>* distance, int* count,
                                   double* normals_s, double* growing_s) {
-  const size_t n = points.size();
   const double jump = params.depth_discontinuity_factor;
-  auto free = [&](size_t i) { return taken == nullptr || (*taken)[i] < 0; };
-  std::vector<std::int32_t> cluster_of_pixel;
   *count = 0;
   if (params.backend == PerceptionParams::Backend::kOrganized) {
     auto t0 = std::chrono::steady_clock::now();
@@ -190,66 +127,28 @@ std::vector<std::int32_t> Cluster(const std::vector<Eigen::Vector3f>& points,
         internal::ComputeOrganizedNormals(points, width, height, radius, *distance, taken);
     *normals_s += Seconds(t0);
     t0 = std::chrono::steady_clock::now();
-    cluster_of_pixel = internal::GrowOrganizedRegions(
+    std::vector<std::int32_t> cluster_of_pixel = internal::GrowOrganizedRegions(
         points, normals, width, height, jump, params.smoothness_deg * M_PI / 180.0,
         params.curvature_threshold, params.max_seed_plane_distance_at_1m_m, min_segment, count);
     *growing_s += Seconds(t0);
     return cluster_of_pixel;
   }
-  auto t0 = std::chrono::steady_clock::now();
-  auto normals = std::make_shared<Normals>();
-  pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
-  estimator.setNormalEstimationMethod(estimator.COVARIANCE_MATRIX);
-  estimator.setBorderPolicy(estimator.BORDER_POLICY_MIRROR);
-  estimator.setMaxDepthChangeFactor(static_cast<float>(jump));
-  estimator.setNormalSmoothingSize(static_cast<float>(window_px));
-  estimator.setInputCloud(cloud);
-  estimator.compute(*normals);
-  *normals_s += Seconds(t0);
-  t0 = std::chrono::steady_clock::now();
-  std::vector<char> usable(n, 0);
-  auto indices = std::make_shared<pcl::Indices>();
-  indices->reserve(n);
-  for (size_t i = 0; i < n; ++i) {
-    const pcl::Normal& nm = (*normals)[i];
-    if (free(i) && std::isfinite(nm.normal_x) && std::isfinite(nm.curvature) &&
-        std::isfinite((*cloud)[i].z)) {
-      usable[i] = 1;
-      indices->push_back(static_cast<pcl::index_t>(i));
-    }
-  }
-  cluster_of_pixel.assign(n, -1);
-  if (!indices->empty()) {
-    OrganizedRegionGrowing growing(width, height, usable, jump);
-    growing.setInputCloud(cloud);
-    growing.setInputNormals(normals);
-    growing.setIndices(indices);
-    growing.setSearchMethod(std::make_shared<NoSearch>());
-    growing.setNumberOfNeighbours(8);
-    growing.setMinClusterSize(min_segment);
-    growing.setMaxClusterSize(std::numeric_limits<int>::max());
-    // Every pixel of a segment within smoothness_deg of its seed's normal: in PCL's smooth
-    // mode (neighbour to neighbour) segments leak across the blurred normals of a 120° crease.
-    growing.setSmoothModeFlag(false);
-    growing.setSmoothnessThreshold(static_cast<float>(params.smoothness_deg * M_PI / 180.0));
-    growing.setCurvatureTestFlag(true);
-    growing.setCurvatureThreshold(static_cast<float>(params.curvature_threshold));
-    growing.setResidualTestFlag(false);
-    std::vector<pcl::PointIndices> pcl_clusters;
-    growing.extract(pcl_clusters);
-    for (const pcl::PointIndices& cluster : pcl_clusters) {
-      for (pcl::index_t i : cluster.indices) cluster_of_pixel[static_cast<size_t>(i)] = *count;
-      ++*count;
-    }
-  }
-  *growing_s += Seconds(t0);
-  return cluster_of_pixel;
+  internal::PclClusterRequest request;
+  request.points = &points;
+  request.width = width;
+  request.height = height;
+  request.jump_factor = jump;
+  request.window_px = window_px;
+  request.taken = taken;
+  request.min_segment = min_segment;
+  request.smoothness_rad = params.smoothness_deg * M_PI / 180.0;
+  request.curvature_threshold = params.curvature_threshold;
+  return internal::LoadPclBackend().cluster(request, count, normals_s, growing_s);
 }
 
-// 1. Small holes filled, then the organized cloud (NaN where no depth); a PCL copy of it only
-// for the PCL backend (nullptr otherwise).
-std::shared_ptr<Cloud> OrganizedPoints(const DepthImage& depth, const PerceptionParams& params,
-                                       SceneFeatures* features) {
+// 1. Small holes filled, then the organized cloud (NaN where no depth).
+void OrganizedPoints(const DepthImage& depth, const PerceptionParams& params,
+                     SceneFeatures* features) {
   const core::CameraIntrinsics& k = depth.intrinsics;
   const int width = k.width;
   const int height = k.height;
@@ -277,12 +176,6 @@ std::shared_ptr<Cloud> OrganizedPoints(const DepthImage& depth, const Perception
                                                     ray_y[static_cast<size_t>(v)] * z[i], z[i]);
     }
   }
-  if (params.backend != PerceptionParams::Backend::kPcl) return nullptr;
-  auto cloud = std::make_shared<Cloud>(static_cast<std::uint32_t>(width),
-                                       static_cast<std::uint32_t>(height));
-  cloud->is_dense = false;
-  for (size_t i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = features->points_C[i];
-  return cloud;
 }
 
 // One pass's clusters of min_px to max_px (excluded) pixels with their plane fits: those planar
@@ -321,7 +214,6 @@ void AddPlanarSegments(const PerceptionParams& params, const std::vector<std::in
 
 // 4. Depth edges: NaN boundaries, occluding and occluded pixels (ours, or PCL's organized edges).
 std::vector<std::uint8_t> PixelEdges(const SceneFeatures& features,
-                                     const std::shared_ptr<Cloud>& cloud,
                                      const PerceptionParams& params) {
   const int width = features.intrinsics.width;
   const int height = features.intrinsics.height;
@@ -329,24 +221,8 @@ std::vector<std::uint8_t> PixelEdges(const SceneFeatures& features,
   if (params.backend == PerceptionParams::Backend::kOrganized) {
     return internal::ClassifyDepthEdges(features.points_C, width, height, jump, Scaled(50, width));
   }
-  std::vector<std::uint8_t> pixel_edges(features.points_C.size(),
-                                        static_cast<std::uint8_t>(PixelEdge::kNone));
-  pcl::OrganizedEdgeBase<pcl::PointXYZ, pcl::Label> edges;
-  edges.setInputCloud(cloud);
-  edges.setDepthDisconThreshold(jump);
-  edges.setMaxSearchNeighbors(Scaled(50, width));
-  edges.setEdgeType(edges.EDGELABEL_NAN_BOUNDARY | edges.EDGELABEL_OCCLUDING |
-                    edges.EDGELABEL_OCCLUDED);
-  pcl::PointCloud<pcl::Label> labels;
-  std::vector<pcl::PointIndices> label_indices;
-  edges.compute(labels, label_indices);
-  const PixelEdge kinds[] = {PixelEdge::kNanBoundary, PixelEdge::kOccluding, PixelEdge::kOccluded};
-  for (size_t kind = 0; kind < 3 && kind < label_indices.size(); ++kind) {
-    for (pcl::index_t i : label_indices[kind].indices) {
-      pixel_edges[static_cast<size_t>(i)] = static_cast<std::uint8_t>(kinds[kind]);
-    }
-  }
-  return pixel_edges;
+  return internal::LoadPclBackend().pixel_edges(features.points_C, width, height, jump,
+                                                Scaled(50, width));
 }
 
 }  // namespace
@@ -366,7 +242,7 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   SceneFeatures features;
   features.intrinsics = k;
   auto t0 = std::chrono::steady_clock::now();
-  const std::shared_ptr<Cloud> cloud = OrganizedPoints(depth, params, &features);
+  OrganizedPoints(depth, params, &features);
   features.hole_fill_s = Seconds(t0);
 
   // 2.–3. Normals and region growing over pixels with finite normals and curvature, then a
@@ -387,7 +263,7 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   std::vector<std::int16_t> distance;  // to depth discontinuities, shared by the two passes
   std::vector<int> sizes;
   std::vector<std::int32_t> clusters =
-      Cluster(features.points_C, cloud, width, height, params, main_window_px, nullptr, min_segment,
+      Cluster(features.points_C, width, height, params, main_window_px, nullptr, min_segment,
               &distance, &count, &features.normals_s, &features.segmentation_s);
   t0 = std::chrono::steady_clock::now();
   std::vector<PlaneFit> fits = FitPlanes(features.points_C, clusters, count, &sizes);
@@ -399,7 +275,7 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   const int small_segment = std::min(min_segment, area_scaled(params.min_small_segment_px_vga));
   fits.clear();  // from here on the fine pass's, none without it
   if (params.fine_normal_smoothing_px_vga > 0.0) {
-    clusters = Cluster(features.points_C, cloud, width, height, params, fine_window_px,
+    clusters = Cluster(features.points_C, width, height, params, fine_window_px,
                        &features.segment_of_pixel, small_segment, &distance, &count,
                        &features.normals_s, &features.segmentation_s);
     t0 = std::chrono::steady_clock::now();
@@ -410,7 +286,7 @@ SceneFeatures ExtractFeatures(const DepthImage& depth, const PerceptionParams& p
   }
 
   t0 = std::chrono::steady_clock::now();
-  features.pixel_edges = PixelEdges(features, cloud, params);
+  features.pixel_edges = PixelEdges(features, params);
 
   // 5. Creases between the segments; then the small fine-pass segments join, and the convex
   // creases they form are added. Among the labels before the first creases, they would take the

@@ -72,90 +72,6 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// The text after the first line "key:" or "image_key:" (leading spaces allowed), trimmed.
-std::optional<std::string> YamlValue(const std::string& text, const std::string& key) {
-  std::istringstream lines(text);
-  std::string line;
-  while (std::getline(lines, line)) {
-    const size_t start = line.find_first_not_of(" \t");
-    if (start == std::string::npos) continue;
-    for (const std::string& k : {key, "image_" + key}) {
-      if (line.compare(start, k.size() + 1, k + ":") == 0) {
-        std::string value = line.substr(start + k.size() + 1);
-        const size_t first = value.find_first_not_of(" \t\r");
-        const size_t last = value.find_last_not_of(" \t\r");
-        return first == std::string::npos ? "" : value.substr(first, last - first + 1);
-      }
-    }
-  }
-  return std::nullopt;
-}
-
-// A whole number or decimal, nothing else (strtod without trailing text; finite).
-std::optional<double> StrictNumber(const std::string& text) {
-  const size_t first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return std::nullopt;
-  const size_t last = text.find_last_not_of(" \t\r\n");
-  const std::string t = text.substr(first, last - first + 1);
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(t.c_str(), &end);
-  if (*end != '\0' || errno != 0 || !std::isfinite(value)) return std::nullopt;
-  return value;
-}
-
-// The numbers of the first "[...]" list after `marker` in the text.
-std::optional<std::vector<double>> YamlList(const std::string& text, const std::string& marker) {
-  const size_t at = text.find(marker);
-  if (at == std::string::npos) return std::nullopt;
-  const size_t open = text.find('[', at);
-  const size_t close = text.find(']', open);
-  if (open == std::string::npos || close == std::string::npos) return std::nullopt;
-  std::vector<double> values;
-  std::stringstream in(text.substr(open + 1, close - open - 1));
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    const std::optional<double> value = StrictNumber(item);
-    if (!value) return std::nullopt;
-    values.push_back(*value);
-  }
-  return values;
-}
-
-// A ROS sensor_msgs/CameraInfo YAML (camera_calibration's format or a rostopic echo): width,
-// height and the 3×3 K as "K: [...]", "k: [...]" or "camera_matrix: ... data: [...]".
-io::CameraFile ParseCameraInfoYaml(const std::string& text, const std::string& source) {
-  auto fail = [&](const std::string& what) { throw std::runtime_error(source + ": " + what); };
-  io::CameraFile camera;
-  auto size = [&](const char* key) {
-    const std::optional<std::string> value = YamlValue(text, key);
-    if (!value) fail(std::string(key) + ": missing");
-    const std::optional<double> n = StrictNumber(*value);
-    if (!n || *n != std::floor(*n) || *n < 1 || *n > core::CameraIntrinsics::kMaxSide_px) {
-      fail(std::string(key) + ": expected an integer in [1, " +
-           std::to_string(core::CameraIntrinsics::kMaxSide_px) + "], got \"" +
-           io::Printable(*value, 40) + "\"");
-    }
-    return static_cast<int>(*n);
-  };
-  camera.intrinsics.width = size("width");
-  camera.intrinsics.height = size("height");
-  std::optional<std::vector<double>> k;
-  for (const char* marker : {"\nK:", "\nk:", "camera_matrix:"}) {
-    k = YamlList("\n" + text, marker);
-    if (k) break;
-  }
-  if (!k) fail("K (or camera_matrix.data): missing or not a list of numbers");
-  if (k->size() != 9) fail("K: expected 9 numbers, got " + std::to_string(k->size()));
-  camera.intrinsics.fx = (*k)[0];
-  camera.intrinsics.cx = (*k)[2];
-  camera.intrinsics.fy = (*k)[4];
-  camera.intrinsics.cy = (*k)[5];
-  std::string error;
-  if (!camera.intrinsics.IsValid(&error)) fail(error);
-  return camera;
-}
-
 // The default hand poses when none is given, palm down (hand z along −up), at the highest
 // point where the positioning extractor finds visible free space, up to default_hand_height above
 // the object's top (under a shelf board, lower):
@@ -233,7 +149,7 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
 io::CameraFile LoadCameraFile(const std::string& camera_path) {
   const std::string camera_text = io::ReadTextFile(camera_path);
   return EndsWith(camera_path, ".yaml") || EndsWith(camera_path, ".yml")
-             ? ParseCameraInfoYaml(camera_text, camera_path)
+             ? io::ParseCameraInfoYaml(camera_text, camera_path)
              : io::ParseCameraFile(camera_text, camera_path);
 }
 

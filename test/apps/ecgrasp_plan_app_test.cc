@@ -547,3 +547,27 @@ TEST(EcgraspPlanAppTest, AnOrganizedPcdGivesThePlansOfTheDepthImage) {
   EXPECT_NE(no_module.output.find("/nonexistent/libecgrasp_pcd.so"), std::string::npos);
   EXPECT_EQ(std::count(no_module.output.begin(), no_module.output.end(), '\n'), 1);
 }
+
+// The PCL perception backend is a module loaded on first use: it gives plans as the default
+// backend does, and without it the run fails with one line saying what is missing.
+TEST(EcgraspPlanAppTest, ThePclBackendIsLoadedWhenAsked) {
+  const std::string dir = SceneDir();
+  const std::string params = dir + "_pcl_backend.json";
+  std::ofstream(params) << R"({"perception": {"backend": "pcl"}})";
+  const auto pcl = Plan(dir + " --params " + params);
+  ASSERT_EQ(pcl.exit_code, 0) << pcl.output;
+  EXPECT_NE(pcl.output.find("wall_grasp"), std::string::npos) << pcl.output;
+  ::setenv("ECGRASP_PCL_MODULE", "/nonexistent/libecgrasp_pcl.so", 1);
+  const auto missing = Plan(dir + " --params " + params);
+  const auto default_backend = Plan(dir);
+  ::unsetenv("ECGRASP_PCL_MODULE");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(missing.output.rfind("ecgrasp-plan: perception backend \"pcl\" needs ecgrasp's PCL "
+                                 "module (libecgrasp_pcl.so",
+                                 0),
+            0u)
+      << missing.output;
+  EXPECT_EQ(std::count(missing.output.begin(), missing.output.end(), '\n'), 1) << missing.output;
+  // The default backend never loads it.
+  EXPECT_EQ(default_backend.exit_code, 0) << default_backend.output;
+}

@@ -29,6 +29,15 @@ std::string MessageOf(const std::function<void()>& f) {
   return "";
 }
 
+TEST(ParseNumberTest, NumbersAndNothingElse) {
+  EXPECT_EQ(ParseNumber("2.5"), 2.5);
+  EXPECT_EQ(ParseNumber(" -3e-2\r\n"), -0.03);
+  EXPECT_EQ(ParseNumber("0x10"), 16.0);  // strtod's syntax
+  for (const char* bad : {"", "  ", "0.001abc", "1 2", "1e400", "nan", "inf", "-", "e5"}) {
+    EXPECT_FALSE(ParseNumber(bad).has_value()) << bad;
+  }
+}
+
 TEST(PrintableTest, EscapesControlsAndInvalidUtf8AndKeepsValidUtf8) {
   EXPECT_EQ(Printable("plain text"), "plain text");
   EXPECT_EQ(Printable("wor\nld\t\r"), "wor\\nld\\t\\r");

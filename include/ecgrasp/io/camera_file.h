@@ -21,6 +21,12 @@ std::string FormatCameraFile(const CameraFile& camera);
 /// @throws std::runtime_error naming the source and the field.
 CameraFile ParseCameraFile(const std::string& json_text, const std::string& source);
 
+/// A ROS sensor_msgs/CameraInfo YAML (camera_calibration's format or a rostopic echo): width,
+/// height and the 3×3 K as "K: [...]", "k: [...]" or "camera_matrix: ... data: [...]"; no
+/// pose, depth_scale 0.001. Only these keys are read (no YAML library).
+/// @throws std::runtime_error naming the source and the key.
+CameraFile ParseCameraInfoYaml(const std::string& yaml_text, const std::string& source);
+
 /// object.json: {"frame": "camera"|"world", "center", "rotation_quat_wxyz", "extents_m"}
 /// (full sizes).
 struct ObjectFile {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -22,6 +23,10 @@ void WriteTextFile(const std::string& path, const std::string& text);
 /// checks of ReadTextFile, for binary readers); `what` names the kind of file in messages
 /// ("PNG file"). @throws std::runtime_error naming the path.
 void CheckRegularFile(const std::string& path, std::size_t max_bytes, const char* what);
+
+/// A decimal number and nothing else, surrounding white space allowed: strtod's syntax without
+/// trailing text, finite, not out of range ("1e400" and "0.001abc" are not numbers).
+std::optional<double> ParseNumber(const std::string& text);
 
 /// `text` made safe to print on one line in a message: control characters and bytes that are
 /// not valid UTF-8 become \n, \t, \xNN escapes; the result is cut to about max_chars with

@@ -29,6 +29,8 @@ namespace ecgrasp::perception {
 /// The organized backend (the default) computes 2.–4. itself on the organized grid: the same
 /// quantities without PCL's per-pixel allocations (4. pixel for pixel as PCL's).
 /// @throws std::invalid_argument on inconsistent image sizes or invalid intrinsics.
+/// @throws std::runtime_error if params.backend is kPcl and ecgrasp's PCL module
+/// (libecgrasp_pcl.so, loaded on first use) cannot be loaded.
 SceneFeatures ExtractFeatures(const DepthImage& depth,
                               const PerceptionParams& params = PerceptionParams());
 
