@@ -1,9 +1,12 @@
-// Uses the installed ecgrasp: two ECEs, one transition, one plan; and a PCD read through the
-// installed PCD module (lib/ecgrasp/libecgrasp_pcd.so, found beside the library).
+// Uses the installed ecgrasp: two ECEs, one transition, one plan; a PCD read through the
+// installed PCD module (lib/ecgrasp/libecgrasp_pcd.so, found beside the library); the PCL
+// perception backend through its module.
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <vector>
 
+#include "ecgrasp/perception/extract_features.h"
 #include "ecgrasp/pipeline/plan_from_depth.h"
 #include "ecgrasp/planning/planner.h"
 
@@ -35,6 +38,26 @@ bool ReadsAPcd() {
   }
 }
 
+// The PCL perception backend through the installed module (lib/ecgrasp/libecgrasp_pcl.so) on a
+// 64 x 48 view of a plane 1 m away: found, loaded and run (a pixel edge label per pixel).
+bool RunsThePclBackend() {
+  ecgrasp::core::CameraIntrinsics k{64, 48, 60.0, 60.0, 31.5, 23.5, 0.001};
+  const std::vector<std::uint16_t> units(64 * 48, 1000);
+  ecgrasp::perception::PerceptionParams params;
+  params.backend = ecgrasp::perception::PerceptionParams::Backend::kPcl;
+  try {
+    const auto features = ecgrasp::perception::ExtractFeatures(
+        ecgrasp::perception::DepthImage::FromUnits(k, units), params);
+    int edges = 0;
+    for (std::uint8_t e : features.pixel_edges) edges += e != 0;
+    std::printf("consumer: PCL backend, %d edge pixels\n", edges);
+    return features.pixel_edges.size() == units.size();
+  } catch (const std::exception& e) {
+    std::printf("consumer: %s\n", e.what());
+    return false;
+  }
+}
+
 }  // namespace
 
 int main() {
@@ -54,5 +77,7 @@ int main() {
       ecgrasp::planning::PlanGrasps({free_space, grasp}, Eigen::Isometry3d::Identity());
   const bool ok = result.search.plans.size() == 1 && result.search.plans[0].ece_ids.size() == 2;
   std::printf("consumer: %zu plan(s)\n", result.search.plans.size());
-  return ok && ReadsAPcd() ? 0 : 1;
+  const bool pcd = ReadsAPcd();
+  const bool pcl = RunsThePclBackend();
+  return ok && pcd && pcl ? 0 : 1;
 }
