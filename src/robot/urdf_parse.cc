@@ -3,10 +3,13 @@
 #include <cmath>
 
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include <console_bridge/console.h>
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
@@ -42,6 +45,42 @@ class ScopedOutputHandler {
   ScopedOutputHandler& operator=(const ScopedOutputHandler&) = delete;
 };
 
+// urdfdom builds its link tree with shared pointers from parent to child links: joints that
+// form a cycle make a cycle of them, which is never freed (found by fuzzing). Such a URDF is
+// refused here, before urdfdom sees it; "" if none (or the XML is for urdfdom to refuse).
+std::string LinkCycle(const std::string& urdf_xml) {
+  tinyxml2::XMLDocument document;
+  if (document.Parse(urdf_xml.c_str(), urdf_xml.size()) != tinyxml2::XML_SUCCESS) return "";
+  const tinyxml2::XMLElement* robot = document.FirstChildElement("robot");
+  if (robot == nullptr) return "";
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // link: (joint, parent)
+  for (const tinyxml2::XMLElement* joint = robot->FirstChildElement("joint"); joint != nullptr;
+       joint = joint->NextSiblingElement("joint")) {
+    const tinyxml2::XMLElement* parent = joint->FirstChildElement("parent");
+    const tinyxml2::XMLElement* child = joint->FirstChildElement("child");
+    const char* name = joint->Attribute("name");
+    const char* parent_link = parent != nullptr ? parent->Attribute("link") : nullptr;
+    const char* child_link = child != nullptr ? child->Attribute("link") : nullptr;
+    if (name == nullptr || parent_link == nullptr || child_link == nullptr) continue;
+    const auto [it, inserted] = parent_of.emplace(child_link, std::make_pair(name, parent_link));
+    if (!inserted) {
+      return "link '" + io::Printable(child_link, 60) + "' is the child of joints '" +
+             io::Printable(it->second.first, 60) + "' and '" + io::Printable(name, 60) + "'";
+    }
+  }
+  // Every link has at most one parent: walking up from any link ends at a root, or goes round.
+  for (const auto& entry : parent_of) {
+    std::string link = entry.first;
+    for (std::size_t steps = 0; parent_of.count(link) != 0; ++steps) {
+      if (steps > parent_of.size()) {
+        return "the joints form a cycle through link '" + io::Printable(entry.first, 60) + "'";
+      }
+      link = parent_of.at(link).second;
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string ReadUrdfText(const std::string& path, const char* who) {
@@ -54,6 +93,10 @@ std::string ReadUrdfText(const std::string& path, const char* who) {
 
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::string& source_name,
                                         const char* who) {
+  if (const std::string cycle = LinkCycle(urdf_xml); !cycle.empty()) {
+    throw std::runtime_error(std::string(who) + ": '" + source_name +
+                             "' is not a valid URDF: " + cycle);
+  }
   urdf::ModelInterfaceSharedPtr model;
   CapturingOutputHandler handler;
   {
@@ -61,8 +104,10 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::
     model = urdf::parseURDF(urdf_xml);
   }
   if (model == nullptr) {
-    throw std::runtime_error(std::string(who) + ": '" + source_name + "' is not a valid URDF" +
-                             (handler.messages().empty() ? "" : ": " + handler.messages()));
+    throw std::runtime_error(
+        std::string(who) + ": '" + source_name + "' is not a valid URDF" +
+        // urdfdom's reasons quote the file: escaped, cut (found by fuzzing).
+        (handler.messages().empty() ? "" : ": " + io::Printable(handler.messages(), 300)));
   }
   CheckInertias(*model, source_name, who);
   return model;
@@ -73,9 +118,10 @@ void CheckInertias(const urdf::ModelInterface& model, const std::string& source_
   for (const auto& [name, link] : model.links_) {
     if (link == nullptr || link->inertial == nullptr) continue;
     const urdf::Inertial& in = *link->inertial;
+    const std::string& link_name = name;  // a lambda may not capture a structured binding
     auto fail = [&](const std::string& what) {
       throw std::runtime_error(std::string(who) + ": '" + source_name + "': link '" +
-                               io::Printable(name, 60) + "': inertial: " + what);
+                               io::Printable(link_name, 60) + "': inertial: " + what);
     };
     if (!(std::isfinite(in.mass) && in.mass > 0.0 && in.mass <= 1e4)) {
       fail("mass must be in (0, 1e4] kg");

@@ -351,6 +351,40 @@ TEST(RobotModelTest, BadFilesThrowNamingTheFile) {
                     "type='revolute'><parent link='a'/><child link='b'/></joint></robot>");
   ExpectThrowMentioning<std::runtime_error>([&] { RobotModel::FromUrdfFile(no_limits, "a", "b"); },
                                             "does not specify limits");
+  // urdfdom quotes the file in its reasons: a newline there is escaped (found by fuzzing).
+  try {
+    RobotModel::FromUrdfString(
+        "<robot name='x'><link name='a'/><link name='b'/><joint name='j' type='revolute'>"
+        "<parent link='a'/><child link='b'/><axis xyz='0 1\nx 0'/>"
+        "<limit lower='0' upper='1' effort='1' velocity='1'/></joint></robot>",
+        "a", "b", "axis.urdf");
+    ADD_FAILURE() << "a malformed axis accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    EXPECT_NE(what.find("Malformed axis element"), std::string::npos) << what;
+  }
+  // Joints that form a cycle (urdfdom would leak its link tree; found by fuzzing), or a link
+  // with two parents, are refused before urdfdom builds the tree.
+  auto joint = [](const char* name, const char* parent, const char* child) {
+    return std::string("<joint name='") + name + "' type='fixed'><parent link='" + parent +
+           "'/><child link='" + child + "'/></joint>";
+  };
+  const std::string links = "<robot name='x'><link name='a'/><link name='b'/><link name='c'/>";
+  ExpectThrowMentioning<std::runtime_error>(
+      [&] {
+        RobotModel::FromUrdfString(links + joint("j1", "a", "b") + joint("j2", "b", "c") +
+                                       joint("j3", "c", "b") + "</robot>",
+                                   "a", "c", "cycle.urdf");
+      },
+      "'cycle.urdf' is not a valid URDF: link 'b' is the child of joints 'j1' and 'j3'");
+  ExpectThrowMentioning<std::runtime_error>(
+      [&] {
+        RobotModel::FromUrdfString(
+            links + joint("j1", "b", "c") + joint("j2", "c", "b") + "</robot>", "a", "c",
+            "loop.urdf");
+      },
+      "'loop.urdf' is not a valid URDF: the joints form a cycle through link 'b'");
 }
 
 TEST(RobotModelTest, BadChainsThrowNamingTheLink) {
