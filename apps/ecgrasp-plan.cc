@@ -61,7 +61,10 @@ int Run(int argc, const char* const* argv) {
       "to 0.3 m above the object's top, beside it over its support, or straight above it when "
       "no plan starts beside it)");
   args.AddOption("--out", "FILE", "write plans.json");
-  args.AddOption("--overlay", "FILE", "write an overlay PNG (segments, edges, ECE boxes, plans)");
+  args.AddOption("--overlay", "FILE",
+                 "write an overlay PNG (segments, edges, the plans' ECE boxes, plans numbered, "
+                 "a legend)");
+  args.AddFlag("--overlay-all", "with --overlay: draw every ECE box bright, not only the plans'");
   args.AddOption("--graph", "FILE", "write the ECE graph as Graphviz DOT");
   args.AddOption("--params", "FILE", "parameters JSON (see --print-params)");
   args.AddFlag("--check-collisions",
@@ -213,7 +216,9 @@ int Run(int argc, const char* const* argv) {
     std::printf("wrote %s\n", args.Get("--graph").c_str());
   }
   if (args.Has("--overlay")) {
-    ecgrasp::pipeline::WriteOverlay(inputs, result, args.Get("--overlay"));
+    ecgrasp::pipeline::OverlayOptions overlay;
+    overlay.all_eces = args.Has("--overlay-all");
+    ecgrasp::pipeline::WriteOverlay(inputs, result, args.Get("--overlay"), overlay);
     std::printf("wrote %s\n", args.Get("--overlay").c_str());
   }
   return 0;

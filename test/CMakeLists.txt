@@ -42,6 +42,7 @@ target_include_directories(extract_features_test SYSTEM PRIVATE ${PCL_INCLUDE_DI
 ecgrasp_add_test(pcl_cloud_test perception/pcl_cloud_test.cc ${PCL_LIBRARIES})
 target_include_directories(pcl_cloud_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 ecgrasp_add_test(plan_from_depth_test pipeline/plan_from_depth_test.cc)
+ecgrasp_add_test(overlay_test pipeline/overlay_test.cc)
 # PCD files written by PCL's own writer, in its three encodings.
 ecgrasp_add_test(pcd_input_test pipeline/pcd_input_test.cc ${ECGRASP_PCL_IO_LIBRARY}
                  ${PCL_LIBRARIES})
