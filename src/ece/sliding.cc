@@ -25,9 +25,14 @@ std::vector<Ece> ExtractSliding(const Environment& env, const EceParams& params)
     // on top of the object for {caged}. The rectangle is not shrunk: perception's segments
     // already stop a normal window short of the real boundary.
     const double object_height = 2.0 * object.HalfExtentAlong(n);
+    // The object can be pushed along a surface only if it can rest there: {caged} only on
+    // surfaces tilted from horizontal by at most support_max_tilt_rad (a wall, a 45° slope or
+    // a curtain get the hand alone, {away}).
+    const bool can_rest = n.dot(env.object_up_W()) >= std::cos(params.support_max_tilt_rad);
     for (const auto& [mode, lift] :
          {std::pair{core::ContactMode::kAway, params.slab_half_thickness_m},
           std::pair{core::ContactMode::kCaged, object_height + params.slab_half_thickness_m}}) {
+      if (mode == core::ContactMode::kCaged && !can_rest) continue;
       const core::Obb slab(rect.center() + lift * n, rect.rotation(),
                            Eigen::Vector3d(rect.half_extents().x(), rect.half_extents().y(),
                                            params.slab_half_thickness_m));

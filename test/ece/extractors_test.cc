@@ -1,5 +1,7 @@
 #include "ecgrasp/ece/extractors.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -89,6 +91,31 @@ TEST(ExtractorsTest, ExtractEcesIsTheSixExtractorsInOrderNumberedFromZero) {
   ASSERT_EQ(blocked.size(), rest.size());
   EXPECT_EQ(blocked.front().id, 0);
   EXPECT_NE(blocked.front().kind, EceKind::kPositioning);
+}
+
+// The object is pushed ({caged}) only along surfaces it can rest on: tilted from the world's
+// horizontal (the banana scene's camera pose gives z up) by at most support_max_tilt_rad.
+// Walls, the curtain and the amplifier's sides keep only the hand alone ({away}).
+TEST(ExtractorsTest, CagedSlidingOnlyOnSurfacesTheObjectCanRestOn) {
+  const Perceived& b = Banana();
+  const EceParams params;
+  const double cos_max = std::cos(params.support_max_tilt_rad);
+  int caged = 0, away_level = 0, away_tilted = 0;
+  for (const Ece& e : ExtractSliding(b.env, params)) {
+    const Eigen::Vector3d normal = e.obb.rotation().col(2);  // the slab's thin axis
+    const bool level = normal.z() >= cos_max;
+    if (e.modes.Contains(core::ContactMode::kCaged)) {
+      EXPECT_TRUE(level) << "caged sliding on a surface tilted "
+                         << std::acos(std::clamp(normal.z(), -1.0, 1.0)) << " rad";
+      ++caged;
+    } else {
+      ++(level ? away_level : away_tilted);
+    }
+  }
+  EXPECT_GT(away_tilted, 3);  // the scene has walls: the rule is exercised
+  // Every level surface keeps its {caged} slab; the object's own top has {away} only.
+  EXPECT_GT(caged, 0);
+  EXPECT_EQ(caged, away_level - 1);
 }
 
 TEST(ExtractorsTest, InvalidParamsOrNoFeaturesThrow) {
