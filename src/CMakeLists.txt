@@ -118,8 +118,17 @@ install(TARGETS ecgrasp_pcl LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/ecgrasp
 add_dependencies(ecgrasp ecgrasp_pcl)
 # URDF parsing stays out of the public headers (robot/robot_model.h).
 target_link_libraries(ecgrasp PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2)
-# FCL and OctoMap stay behind robot::OccupancyMap's pimpl.
-target_link_libraries(ecgrasp PRIVATE fcl)
+# FCL and OctoMap are a module too (robot/occupancy_backend.h), behind robot::OccupancyMap's
+# pimpl: FCL's ~29 000 symbol relocations were most of the loader's work at every start.
+add_library(ecgrasp_fcl MODULE fcl_backend/fcl_backend.cc)
+ecgrasp_set_warnings(ecgrasp_fcl)
+target_include_directories(ecgrasp_fcl PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
+                                               "${PROJECT_SOURCE_DIR}/include")
+target_link_libraries(ecgrasp_fcl PRIVATE Eigen3::Eigen fcl)
+set_target_properties(ecgrasp_fcl PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/ecgrasp")
+install(TARGETS ecgrasp_fcl LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/ecgrasp")
+add_dependencies(ecgrasp ecgrasp_fcl)
 # Bullet (double precision build, Debian's bullet-float64) stays behind sim::World's pimpl.
 target_link_libraries(ecgrasp PRIVATE PkgConfig::BulletFloat64)
 # Private headers of the library (src/<module>/*.h) are included as "<module>/<name>.h".

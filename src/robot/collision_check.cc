@@ -7,20 +7,15 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
-#include <fcl/geometry/octree/octree.h>
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/collision_object.h>
-#include <octomap/OcTree.h>
 #include <urdf_model/model.h>
 
+#include "core/module_loader.h"
 #include "ecgrasp/control/jump_condition.h"
 #include "ecgrasp/core/check.h"
+#include "robot/occupancy_backend.h"
 #include "robot/urdf_parse.h"
 
 namespace ecgrasp::robot {
@@ -29,39 +24,18 @@ using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
 struct OccupancyMap::Impl {
-  std::shared_ptr<const octomap::OcTree> octree;
-  std::shared_ptr<fcl::OcTree<double>> geometry;
+  double resolution_m = 0.01;
   std::size_t occupied_leaves = 0;
+  std::shared_ptr<void> map;  // the backend's octree; null when nothing is occupied
 
-  // FCL's first contact of `shape` at X_WS with the octree, as its position.
-  std::optional<Vector3d> Collide(const std::shared_ptr<fcl::CollisionGeometry<double>>& shape,
+  std::optional<Vector3d> Collide(internal::ShapeKind kind, const Vector3d& params,
                                   const Isometry3d& X_WS) const {
     if (occupied_leaves == 0) return std::nullopt;
-    fcl::CollisionObject<double> object(shape, X_WS);
-    fcl::CollisionObject<double> map(geometry, Isometry3d::Identity());
-    fcl::CollisionRequest<double> request(1, true);
-    fcl::CollisionResult<double> result;
-    fcl::collide(&object, &map, request, result);
-    if (!result.isCollision()) return std::nullopt;
-    Vector3d p = result.getContact(0).pos;
-    if (!p.allFinite()) p = X_WS.translation();
-    return p;
+    return internal::LoadOccupancyBackend().collide(map.get(), kind, params, X_WS);
   }
 };
 
 namespace {
-
-std::shared_ptr<OccupancyMap::Impl> MakeImpl(std::shared_ptr<octomap::OcTree> tree) {
-  tree->updateInnerOccupancy();
-  tree->prune();
-  auto impl = std::make_shared<OccupancyMap::Impl>();
-  for (auto it = tree->begin_leafs(); it != tree->end_leafs(); ++it) {
-    if (tree->isNodeOccupied(*it)) ++impl->occupied_leaves;
-  }
-  impl->octree = tree;
-  impl->geometry = std::make_shared<fcl::OcTree<double>>(impl->octree);
-  return impl;
-}
 
 // X_WS of a shape along a → b (its z axis), centred between them.
 Isometry3d AlongSegment(const Vector3d& a, const Vector3d& b) {
@@ -76,7 +50,8 @@ Isometry3d AlongSegment(const Vector3d& a, const Vector3d& b) {
 
 }  // namespace
 
-OccupancyMap::OccupancyMap() : impl_(MakeImpl(std::make_shared<octomap::OcTree>(0.01))) {}
+// An empty map needs no octree: FCL and OctoMap are loaded only for a map of points.
+OccupancyMap::OccupancyMap() : impl_(std::make_shared<Impl>()) {}
 
 OccupancyMap::OccupancyMap(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
 
@@ -87,51 +62,69 @@ OccupancyMap OccupancyMap::FromPoints(const std::vector<Vector3d>& points_W, dou
       "robot::OccupancyMap: resolution_m must be in [0.001, 1] m, got " << resolution_m);
   ECGRASP_THROW_UNLESS(std::isfinite(margin_m) && margin_m >= 0.0,
                        "robot::OccupancyMap: margin_m must be >= 0, got " << margin_m);
-  auto tree = std::make_shared<octomap::OcTree>(resolution_m);
+  std::vector<Vector3d> kept;
+  kept.reserve(points_W.size());
   for (const Vector3d& p : points_W) {
     if (!p.allFinite()) continue;
     if (free_box && free_box->Contains(p, margin_m)) continue;
-    octomap::OcTreeKey key;
-    // Outside the octree's range (±32768 leaves) a point cannot be stored: not an obstacle near
-    // a robot either.
-    if (!tree->coordToKeyChecked(
-            octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                             static_cast<float>(p.z())),
-            key)) {
-      continue;
-    }
-    tree->updateNode(key, true, /*lazy_eval=*/true);
+    kept.push_back(p);
   }
-  return OccupancyMap(MakeImpl(std::move(tree)));
+  auto impl = std::make_shared<Impl>();
+  impl->resolution_m = resolution_m;
+  const internal::OccupancyBackend& backend = internal::LoadOccupancyBackend();
+  impl->map = std::shared_ptr<void>(backend.create(kept, resolution_m, &impl->occupied_leaves),
+                                    backend.destroy);
+  return OccupancyMap(std::move(impl));
 }
 
-double OccupancyMap::resolution_m() const { return impl_->octree->getResolution(); }
+double OccupancyMap::resolution_m() const { return impl_->resolution_m; }
 
 std::size_t OccupancyMap::num_occupied_leaves() const { return impl_->occupied_leaves; }
 
 std::optional<Vector3d> OccupancyMap::CollideBox(const Isometry3d& X_WS,
                                                  const Vector3d& half_extents_m) const {
-  return impl_->Collide(std::make_shared<fcl::Box<double>>(2.0 * half_extents_m), X_WS);
+  return impl_->Collide(internal::ShapeKind::kBox, half_extents_m, X_WS);
 }
 
 std::optional<Vector3d> OccupancyMap::CollideCapsule(const Vector3d& a_W, const Vector3d& b_W,
                                                      double radius_m) const {
   const double length = (b_W - a_W).norm();
   if (length < 1e-9) return CollideSphere(a_W, radius_m);
-  return impl_->Collide(std::make_shared<fcl::Capsule<double>>(radius_m, length),
+  return impl_->Collide(internal::ShapeKind::kCapsule, Vector3d(radius_m, length, 0.0),
                         AlongSegment(a_W, b_W));
 }
 
 std::optional<Vector3d> OccupancyMap::CollideCylinder(const Isometry3d& X_WS, double radius_m,
                                                       double length_m) const {
-  return impl_->Collide(std::make_shared<fcl::Cylinder<double>>(radius_m, length_m), X_WS);
+  return impl_->Collide(internal::ShapeKind::kCylinder, Vector3d(radius_m, length_m, 0.0), X_WS);
 }
 
 std::optional<Vector3d> OccupancyMap::CollideSphere(const Vector3d& p_W, double radius_m) const {
   Isometry3d X = Isometry3d::Identity();
   X.translation() = p_W;
-  return impl_->Collide(std::make_shared<fcl::Sphere<double>>(radius_m), X);
+  return impl_->Collide(internal::ShapeKind::kSphere, Vector3d(radius_m, 0.0, 0.0), X);
 }
+
+namespace internal {
+
+const OccupancyBackend& LoadOccupancyBackend() {
+  static std::string error;
+  static const OccupancyBackend* backend = [] {
+    using Entry = const OccupancyBackend* (*)();
+    const auto entry = reinterpret_cast<Entry>(core::internal::LoadModuleSymbol(
+        "libecgrasp_fcl.so", "ecgrasp_fcl_backend", "ECGRASP_FCL_MODULE", &error));
+    return entry != nullptr ? entry() : nullptr;
+  }();
+  if (backend == nullptr) {
+    throw std::runtime_error(
+        "collision checks need ecgrasp's FCL module (libecgrasp_fcl.so, built with FCL and "
+        "OctoMap): " +
+        error.substr(0, 300));
+  }
+  return *backend;
+}
+
+}  // namespace internal
 
 std::vector<LinkShape> ArmLinkShapes(const RobotModel& model, const std::string& urdf_path) {
   const char* who = "robot::ArmLinkShapes";

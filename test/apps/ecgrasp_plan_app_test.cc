@@ -571,3 +571,20 @@ TEST(EcgraspPlanAppTest, ThePclBackendIsLoadedWhenAsked) {
   // The default backend never loads it.
   EXPECT_EQ(default_backend.exit_code, 0) << default_backend.output;
 }
+
+// FCL and OctoMap are a module too, loaded for the first collision check.
+TEST(EcgraspPlanAppTest, TheCollisionModuleIsLoadedForTheCheckOnly) {
+  const std::string dir = SceneDir();
+  ::setenv("ECGRASP_FCL_MODULE", "/nonexistent/libecgrasp_fcl.so", 1);
+  const auto missing = Plan(dir + " --check-collisions");
+  const auto unchecked = Plan(dir);
+  ::unsetenv("ECGRASP_FCL_MODULE");
+  // The plan summary comes first; the check's failure is the last line.
+  EXPECT_EQ(missing.exit_code, 2);
+  const std::size_t last = missing.output.rfind('\n', missing.output.size() - 2);
+  const std::string last_line = missing.output.substr(last == std::string::npos ? 0 : last + 1);
+  EXPECT_EQ(last_line.rfind("ecgrasp-plan: collision checks need ecgrasp's FCL module", 0), 0u)
+      << missing.output;
+  EXPECT_NE(last_line.find("/nonexistent/libecgrasp_fcl.so"), std::string::npos) << last_line;
+  EXPECT_EQ(unchecked.exit_code, 0) << unchecked.output;
+}
