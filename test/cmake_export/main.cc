@@ -1,6 +1,6 @@
 // Uses the installed ecgrasp: two ECEs, one transition, one plan; a PCD read through the
 // installed PCD module (lib/ecgrasp/libecgrasp_pcd.so, found beside the library); the PCL
-// perception backend through its module.
+// perception backend and the collision checks through theirs.
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -9,6 +9,7 @@
 #include "ecgrasp/perception/extract_features.h"
 #include "ecgrasp/pipeline/plan_from_depth.h"
 #include "ecgrasp/planning/planner.h"
+#include "ecgrasp/robot/collision_check.h"
 
 namespace {
 
@@ -58,6 +59,22 @@ bool RunsThePclBackend() {
   }
 }
 
+// The collision checks through the installed FCL module (lib/ecgrasp/libecgrasp_fcl.so): a
+// sphere of 5 cm around a measured point touches it, one 1 m away does not.
+bool RunsTheFclModule() {
+  try {
+    const auto map = ecgrasp::robot::OccupancyMap::FromPoints({Eigen::Vector3d(0.3, 0.2, 0.1)});
+    const bool near = map.CollideSphere(Eigen::Vector3d(0.32, 0.2, 0.1), 0.05).has_value();
+    const bool far = map.CollideSphere(Eigen::Vector3d(1.3, 0.2, 0.1), 0.05).has_value();
+    std::printf("consumer: FCL module, %zu occupied leaf, near %d, far %d\n",
+                map.num_occupied_leaves(), near, far);
+    return map.num_occupied_leaves() == 1 && near && !far;
+  } catch (const std::exception& e) {
+    std::printf("consumer: %s\n", e.what());
+    return false;
+  }
+}
+
 }  // namespace
 
 int main() {
@@ -79,5 +96,6 @@ int main() {
   std::printf("consumer: %zu plan(s)\n", result.search.plans.size());
   const bool pcd = ReadsAPcd();
   const bool pcl = RunsThePclBackend();
-  return ok && pcd && pcl ? 0 : 1;
+  const bool fcl = RunsTheFclModule();
+  return ok && pcd && pcl && fcl ? 0 : 1;
 }
