@@ -19,6 +19,7 @@
 #include "ecgrasp/io/plan_file.h"
 #include "ecgrasp/io/png_image.h"
 #include "ecgrasp/scene/render_outputs.h"
+#include "scratch_dir.h"
 
 namespace {
 
@@ -28,7 +29,7 @@ const std::string kScenes = std::string(ECGRASP_DATA_DIR) + "/scenes/";
 const std::string& SceneDir() {
   static const std::string dir = [] {
     // One folder per process: ctest runs these tests in parallel processes.
-    const std::string d = ::testing::TempDir() + "/plan_app_table_wall_" + std::to_string(getpid());
+    const std::string d = ecgrasp::test::ScratchDir() + "/table_wall";
     ecgrasp::scene::RenderToDirectory(
         ecgrasp::scene::ReadSceneFile(kScenes + "table_wall/scene.json"), d);
     return d;
@@ -112,7 +113,7 @@ TEST(EcgraspPlanAppTest, TheReadmeShowsWhatTheDemoPrints) {
   ASSERT_NE(end, std::string::npos);
   const std::string shown = readme.substr(begin + marker.size(), end - begin - marker.size());
 
-  const std::string dir = ::testing::TempDir() + "/plan_app_banana_" + std::to_string(getpid());
+  const std::string dir = ecgrasp::test::ScratchDir() + "/banana";
   ecgrasp::scene::RenderToDirectory(ecgrasp::scene::ReadSceneFile(kScenes + "banana/scene.json"),
                                     dir);
   const auto run = Plan(dir + " --out " + dir + "/plans.json --overlay " + dir +
@@ -306,7 +307,7 @@ TEST(EcgraspPlanAppTest, HostileInputsGiveOneLineNamingTheFileWithoutRunningAway
   const long limit_kb = 200L << 10;
 #endif
   const std::string base = SceneDir();
-  const std::string d = ::testing::TempDir() + "/plan_app_hostile_" + std::to_string(getpid());
+  const std::string d = ecgrasp::test::ScratchDir() + "/hostile";
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   const std::string nested = std::string(100000, '[') + std::string(100000, ']');

@@ -12,6 +12,7 @@
 
 #include "ecgrasp/io/png_image.h"
 #include "pipeline/rendered_inputs.h"
+#include "scratch_dir.h"
 
 namespace ecgrasp::pipeline {
 namespace {
@@ -42,7 +43,7 @@ TEST(OverlayTest, ThePlansEcesAreBrightTheOthersFaint) {
   }
   ASSERT_GT(off_plan_sliding, 5);
 
-  const std::string dir = ::testing::TempDir() + "/overlay_test_" + std::to_string(getpid());
+  const std::string dir = test::ScratchDir() + "/overlay";
   WriteOverlay(inputs, result, dir + "_plans.png");
   OverlayOptions all;
   all.all_eces = true;

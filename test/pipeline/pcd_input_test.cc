@@ -19,6 +19,7 @@
 #include "ecgrasp/pipeline/plan_from_depth.h"
 #include "ecgrasp/scene/render_outputs.h"
 #include "perception/organized_cloud.h"
+#include "scratch_dir.h"
 
 namespace ecgrasp::pipeline {
 namespace {
@@ -34,7 +35,7 @@ struct Banana {
 const Banana& BananaFrame() {
   static const Banana banana = [] {
     Banana b;
-    b.dir = ::testing::TempDir() + "/pcd_input_banana_" + std::to_string(getpid());
+    b.dir = test::ScratchDir() + "/banana";
     scene::RenderToDirectory(
         scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/banana/scene.json"), b.dir);
     b.from_png = LoadPlanInputs(b.dir + "/depth.png", b.dir + "/camera.json",
