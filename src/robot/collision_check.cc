@@ -108,20 +108,10 @@ std::optional<Vector3d> OccupancyMap::CollideSphere(const Vector3d& p_W, double 
 namespace internal {
 
 const OccupancyBackend& LoadOccupancyBackend() {
-  static std::string error;
-  static const OccupancyBackend* backend = [] {
-    using Entry = const OccupancyBackend* (*)();
-    const auto entry = reinterpret_cast<Entry>(core::internal::LoadModuleSymbol(
-        "libecgrasp_fcl.so", "ecgrasp_fcl_backend", "ECGRASP_FCL_MODULE", &error));
-    return entry != nullptr ? entry() : nullptr;
-  }();
-  if (backend == nullptr) {
-    throw std::runtime_error(
-        "collision checks need ecgrasp's FCL module (libecgrasp_fcl.so, built with FCL and "
-        "OctoMap): " +
-        error.substr(0, 300));
-  }
-  return *backend;
+  return core::internal::LoadBackendModule<OccupancyBackend>(
+      "libecgrasp_fcl.so", "ecgrasp_fcl_backend", "ECGRASP_FCL_MODULE",
+      "collision checks need ecgrasp's FCL module (libecgrasp_fcl.so, built with FCL and "
+      "OctoMap)");
 }
 
 }  // namespace internal
