@@ -674,7 +674,11 @@ class Builder {
                               o_.contact_speed_m_per_s, up_, ContactForce(e));
       core::Wrench predicted;
       predicted.force_N = Tangent(n_wall, up_) * ContactForce(e);
-      AddMode(std::move(mode), {WrenchSwitch(predicted)}, o_.wrench_hold_s, 0.0,
+      // The wall's threshold, as for a caged slide into it: the box's friction or a gentle
+      // slope it climbs is not a wall.
+      WrenchChange wall_pushes_back = WrenchSwitch(predicted);
+      wall_pushes_back.force_threshold_N = o_.wall_contact_force_N;
+      AddMode(std::move(mode), {wall_pushes_back}, o_.wrench_hold_s, 0.0,
               "the object did not meet the wall");
       X_hand_.translation() = p - o_.push_overshoot_m * direction;
       object_center_ = target_object;
