@@ -49,7 +49,8 @@ int Run(int argc, const char* const* argv) {
       "ecgrasp-graph ECE_FILE [options]",
       "Builds the transition graph of a set of environmental-constraint exploitations (ECEs)\n"
       "with the five-term rule of Eppner & Brock 2015, Sec. III, finds the start ECE that\n"
-      "contains the current hand pose, and prints every plan from it to a grasp.\n"
+      "contains the current hand pose, and prints plans from it to a grasp: one per goal,\n"
+      "its path with the fewest ECEs (--all-paths: every simple path).\n"
       "ECE_FILE is an ECE set or plans.json file (format \"ecgrasp.plans\", see README.md).",
       "Exit status: 0 on success (also when no plan exists: the summary says why),\n"
       "2 on bad arguments or a bad input file.\n\n"
@@ -66,6 +67,9 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--why", "I,J", "explain the pair of ECE ids I -> J (repeatable)", true);
   args.AddOption("--max-length", "N", "longest plan, in ECEs, 1..64 (default 12)");
   args.AddOption("--max-plans", "N", "most plans returned, 1..1000000 (default 10000)");
+  args.AddFlag("--all-paths",
+               "every simple path to every goal (the paper's enumeration), not one plan per goal "
+               "(its fewest ECEs, then the lowest ids)");
 
   if (const auto code = args.ParseOrExitCode("ecgrasp-graph", argc, argv)) return *code;
   if (args.positionals().size() != 1) {
@@ -77,6 +81,7 @@ int Run(int argc, const char* const* argv) {
   ecgrasp::planning::PlannerOptions options;
   options.search.max_plan_length = args.GetInt("--max-length", 12, 1, 64);
   options.search.max_plans = args.GetInt("--max-plans", 10000, 1, 1000000);
+  options.search.all_paths = args.Has("--all-paths");
   std::vector<std::pair<int, int>> why;
   for (const std::string& pair : args.GetAll("--why")) why.push_back(ParsePair(pair));
 
@@ -103,7 +108,11 @@ int Run(int argc, const char* const* argv) {
   std::map<EceKind, int> plan_counts;
   for (const auto& plan : result.search.plans) ++plan_counts[plan.grasp_kind];
   std::cout << "plans: " << result.search.plans.size();
-  if (!result.search.plans.empty()) std::cout << " (" << CountByKind(plan_counts) << ")";
+  if (!result.search.plans.empty()) {
+    std::cout << " (" << CountByKind(plan_counts) << ")"
+              << (options.search.all_paths ? ", every path"
+                                           : ", one per goal (--all-paths for every path)");
+  }
   if (!result.search.reason.empty()) std::cout << " — " << result.search.reason;
   std::cout << "\n";
   if (result.search.length_limit_hit) {

@@ -35,8 +35,9 @@ int Run(int argc, const char* const* argv) {
       "Plans grasps that exploit environmental constraints from one depth image: planar\n"
       "segments and convex/concave edges (shadow edges rejected), the six EC exploitations\n"
       "(positioning, caging, sliding, surface, wall and edge grasps), their transition graph\n"
-      "and every plan from the current hand pose to a grasp. SCENE_DIR holds depth.png,\n"
-      "camera.json and object.json (as ecgrasp-render writes them). Instead of a depth image,\n"
+      "and plans from the current hand pose to a grasp: one per final grasp, its path with\n"
+      "the fewest ECEs (--all-paths: every path). SCENE_DIR holds depth.png, camera.json and\n"
+      "object.json (as ecgrasp-render writes them). Instead of a depth image,\n"
       "--cloud takes an organized PCD (PCL's format: ascii, binary or binary_compressed).",
       "Frames: with pose_world_camera in camera.json everything is in that world frame;\n"
       "otherwise gravity is taken from the support plane under the object (the summary says\n"
@@ -70,6 +71,9 @@ int Run(int argc, const char* const* argv) {
   args.AddFlag("--check-collisions",
                "check every plan's free-space hand motions against the measured points and "
                "mark each plan in the listing and in plans.json (collision_check)");
+  args.AddFlag("--all-paths",
+               "list every path to every grasp (the paper's enumeration; search.all_paths), not "
+               "one plan per final grasp (its fewest ECEs)");
   args.AddFlag("--print-params", "print the parameters in use as JSON and exit");
   args.AddFlag("--explain",
                "list every pair of ECEs that is not connected, with the failing terms");
@@ -80,6 +84,7 @@ int Run(int argc, const char* const* argv) {
     params = ecgrasp::pipeline::ParsePipelineParams(ecgrasp::io::ReadTextFile(args.Get("--params")),
                                                     args.Get("--params"));
   }
+  if (args.Has("--all-paths")) params.search.all_paths = true;
   if (args.Has("--print-params")) {
     std::cout << ecgrasp::pipeline::FormatPipelineParams(params);
     return 0;
@@ -150,9 +155,12 @@ int Run(int argc, const char* const* argv) {
   }
   std::map<EceKind, int> plan_counts;
   for (const auto& p : result.planner.search.plans) ++plan_counts[p.grasp_kind];
-  std::printf("plans: %zu (%s)%s%s\n", result.planner.search.plans.size(),
-              CountByKind(plan_counts).c_str(), result.planner.search.reason.empty() ? "" : " — ",
-              result.planner.search.reason.c_str());
+  const auto& search = result.planner.search;
+  std::printf("plans: %zu (%s)%s%s%s\n", search.plans.size(), CountByKind(plan_counts).c_str(),
+              search.plans.empty() || search.all_paths
+                  ? (search.all_paths ? ", every path" : "")
+                  : ", one per final grasp (--all-paths for every path)",
+              search.reason.empty() ? "" : " — ", search.reason.c_str());
   if (result.planner.search.expansion_limit_hit) {
     std::printf(
         "  note: the search stopped at its step limit (search.max_expansions); more "

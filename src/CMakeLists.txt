@@ -19,6 +19,7 @@ add_library(ecgrasp
   ece/positioning.cc
   ece/sliding.cc
   ece/surface_grasp.cc
+  ece/object_reach.cc
   ece/wall_grasp.cc
   scene/ground_truth.cc
   scene/render_outputs.cc

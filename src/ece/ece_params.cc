@@ -29,6 +29,7 @@ bool EceParams::IsValid(std::string* error) const {
       {"grasp_tolerance_rad", grasp_tolerance_rad, 0.0, M_PI, false},
       {"wall_approach_tilt_rad", wall_approach_tilt_rad, 0.0, M_PI_2, false},
       {"edge_approach_tilt_rad", edge_approach_tilt_rad, 0.0, M_PI_2, false},
+      {"support_max_step_m", support_max_step_m, 0.0, 1.0, false},
       {"sliding_min_area_m2", sliding_min_area_m2, 0.0, 100.0, false},
       {"slab_half_thickness_m", slab_half_thickness_m, 0.0, 1.0, true},
       {"rectangle_cell_m", rectangle_cell_m, 0.001, 1.0, false},

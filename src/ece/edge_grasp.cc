@@ -12,6 +12,8 @@ std::vector<Ece> ExtractEdgeGrasps(const Environment& env, const EceParams& para
   const core::Obb& object = env.object_W;
   for (const EnvironmentEdge& e : env.edges) {
     if (e.kind != perception::EdgeKind::kConvex) continue;
+    // A rim of a surface the object can be pushed along (not a box top or keyboard beside it).
+    if (!ObjectCanReach(env, e.support, params)) continue;
     if (e.dihedral_rad < params.edge_min_dihedral_rad ||
         e.dihedral_rad > params.edge_max_dihedral_rad) {
       continue;

@@ -25,10 +25,10 @@ std::vector<Ece> ExtractSliding(const Environment& env, const EceParams& params)
     // on top of the object for {caged}. The rectangle is not shrunk: perception's segments
     // already stop a normal window short of the real boundary.
     const double object_height = 2.0 * object.HalfExtentAlong(n);
-    // The object can be pushed along a surface only if it can rest there: {caged} only on
-    // surfaces tilted from horizontal by at most support_max_tilt_rad (a wall, a 45° slope or
-    // a curtain get the hand alone, {away}).
-    const bool can_rest = n.dot(env.object_up_W()) >= std::cos(params.support_max_tilt_rad);
+    // The object can be pushed only along a surface it can get to and rest on: {caged} only
+    // on its support and surfaces level with it (ObjectCanReach; a wall, a 45° slope, a
+    // curtain, a box top or a keyboard beside the object get the hand alone, {away}).
+    const bool can_rest = ObjectCanReach(env, s.segment, params);
     for (const auto& [mode, lift] :
          {std::pair{core::ContactMode::kAway, params.slab_half_thickness_m},
           std::pair{core::ContactMode::kCaged, object_height + params.slab_half_thickness_m}}) {

@@ -13,6 +13,8 @@ std::vector<Ece> ExtractWallGrasps(const Environment& env, const EceParams& para
   const core::Obb& object = env.object_W;
   for (const EnvironmentEdge& e : env.edges) {
     if (e.kind != perception::EdgeKind::kConcave || e.wall < 0) continue;
+    // Between a wall and a surface the object can be pushed along.
+    if (!ObjectCanReach(env, e.support, params)) continue;
     if (e.dihedral_rad < params.wall_min_dihedral_rad ||
         e.dihedral_rad > params.wall_max_dihedral_rad) {
       continue;

@@ -331,6 +331,9 @@ PlanFile ParsePlanFile(const std::string& json_text, const std::string& source_n
     if (const json* v = r.Find(*search, "search", "expansion_limit_hit")) {
       file.expansion_limit_hit = r.Boolean(*v, "search.expansion_limit_hit");
     }
+    if (const json* v = r.Find(*search, "search", "all_paths")) {
+      file.all_paths = r.Boolean(*v, "search.all_paths");
+    }
     if (const json* v = r.Find(*search, "search", "no_plan_reason")) {
       file.no_plan_reason = r.String(*v, "search.no_plan_reason");
     }
@@ -385,6 +388,7 @@ std::string FormatPlanFile(const PlanFile& file) {
     search["length_limit_hit"] = file.length_limit_hit;
     search["count_limit_hit"] = file.count_limit_hit;
     search["expansion_limit_hit"] = file.expansion_limit_hit;
+    search["all_paths"] = file.all_paths;
     search["no_plan_reason"] = file.no_plan_reason;
     root["search"] = std::move(search);
   }
@@ -420,6 +424,7 @@ void SetPlans(const planning::PlanSearchResult& search, PlanFile* file) {
   file->length_limit_hit = search.length_limit_hit;
   file->count_limit_hit = search.count_limit_hit;
   file->expansion_limit_hit = search.expansion_limit_hit;
+  file->all_paths = search.all_paths;
   file->no_plan_reason = search.reason;
 }
 

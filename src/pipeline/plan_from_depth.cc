@@ -381,6 +381,7 @@ const std::vector<EceField>& EceFields() {
       {"wall_approach_tilt_rad", &E::wall_approach_tilt_rad},
       {"edge_approach_tilt_rad", &E::edge_approach_tilt_rad},
       {"support_max_tilt_rad", &E::support_max_tilt_rad},
+      {"support_max_step_m", &E::support_max_step_m},
       {"sliding_min_area_m2", &E::sliding_min_area_m2},
       {"slab_half_thickness_m", &E::slab_half_thickness_m},
       {"rectangle_cell_m", &E::rectangle_cell_m},
@@ -437,7 +438,8 @@ std::string FormatPipelineParams(const PipelineParams& p) {
   j["search"] = {{"max_plan_length", p.search.max_plan_length},
                  {"max_plans", p.search.max_plans},
                  {"stop_at_first_goal", p.search.stop_at_first_goal},
-                 {"max_expansions", p.search.max_expansions}};
+                 {"max_expansions", p.search.max_expansions},
+                 {"all_paths", p.search.all_paths}};
   return j.dump(2) + "\n";
 }
 
@@ -500,6 +502,8 @@ PipelineParams ParsePipelineParams(const std::string& json_text, const std::stri
       p.search.max_expansions = v.get<long long>();
     } else if (key == "stop_at_first_goal") {
       p.search.stop_at_first_goal = r.Boolean(v, path);
+    } else if (key == "all_paths") {
+      p.search.all_paths = r.Boolean(v, path);
     } else {
       return false;
     }

@@ -1,5 +1,6 @@
 #include "ecgrasp/planning/find_plans.h"
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,58 @@ std::vector<char> ReachesAGoal(const std::vector<std::vector<int>>& successors,
   return reaches;
 }
 
+// One path per goal: breadth-first from the start over vertices that reach a goal, each
+// vertex's parent the first to discover it. The queue holds each level in the lexicographic
+// order of the vertices' paths (in successor order), so a goal's parent chain is its
+// lexicographically smallest shortest path. The search is not cut at max_plan_length: a goal
+// whose shortest path is longer is left out and reported (length_limit_hit).
+void BestPathPerGoal(const std::vector<std::vector<int>>& successors,
+                     const std::vector<char>& is_goal, const std::vector<char>& useful, int start,
+                     const PlanSearchOptions& options, PathSearchResult* result) {
+  const std::size_t n = successors.size();
+  std::vector<int> parent(n, -1);
+  std::vector<int> length(n, 0);  // vertices on the best path, 0 = not reached
+  length[static_cast<size_t>(start)] = 1;
+  std::vector<int> queue{start};
+  std::vector<int> goals;
+  long long expansions = 0;
+  for (std::size_t k = 0; k < queue.size() && !result->expansion_limit_hit; ++k) {
+    const int v = queue[k];
+    if (v != start && is_goal[static_cast<size_t>(v)]) {
+      if (length[static_cast<size_t>(v)] > options.max_plan_length) {
+        result->length_limit_hit = true;
+      } else {
+        goals.push_back(v);
+      }
+      if (options.stop_at_first_goal) continue;
+    }
+    for (const int w : successors[static_cast<size_t>(v)]) {
+      if (length[static_cast<size_t>(w)] != 0 || !useful[static_cast<size_t>(w)]) continue;
+      if (++expansions > options.max_expansions) {
+        result->expansion_limit_hit = true;
+        break;
+      }
+      length[static_cast<size_t>(w)] = length[static_cast<size_t>(v)] + 1;
+      parent[static_cast<size_t>(w)] = v;
+      queue.push_back(w);
+    }
+  }
+  std::vector<std::vector<int>> paths;
+  for (const int goal : goals) {
+    std::vector<int> path;
+    for (int v = goal; v != -1; v = parent[static_cast<size_t>(v)]) path.push_back(v);
+    paths.emplace_back(path.rbegin(), path.rend());
+  }
+  std::sort(paths.begin(), paths.end());
+  for (std::vector<int>& path : paths) {
+    if (static_cast<int>(result->paths.size()) == options.max_plans) {
+      result->count_limit_hit = true;
+      break;
+    }
+    result->paths.push_back(std::move(path));
+  }
+}
+
 }  // namespace
 
 PathSearchResult FindGoalPaths(const std::vector<std::vector<int>>& successors,
@@ -79,11 +132,16 @@ PathSearchResult FindGoalPaths(const std::vector<std::vector<int>>& successors,
     return true;
   };
 
+  result.all_paths = options.all_paths;
   const bool start_is_goal = is_goal[static_cast<size_t>(start)] != 0;
   if (start_is_goal) record();
   if (start_is_goal && options.stop_at_first_goal) return result;
 
   if (!useful[static_cast<size_t>(start)]) return result;
+  if (!options.all_paths) {
+    BestPathPerGoal(successors, is_goal, useful, start, options, &result);
+    return result;
+  }
   std::vector<char> on_path(static_cast<size_t>(n), 0);
   on_path[static_cast<size_t>(start)] = 1;
   std::vector<Frame> stack{{start, 0}};
@@ -139,6 +197,7 @@ PlanSearchResult FindPlans(const EceGraph& graph, int start_vertex,
   result.length_limit_hit = paths.length_limit_hit;
   result.count_limit_hit = paths.count_limit_hit;
   result.expansion_limit_hit = paths.expansion_limit_hit;
+  result.all_paths = paths.all_paths;
   for (const std::vector<int>& path : paths.paths) {
     Plan plan;
     for (int v : path) plan.ece_ids.push_back(graph.ece(v).id);

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include <sys/stat.h>
@@ -131,6 +132,75 @@ TEST(EcgraspPlanAppTest, TheReadmeShowsWhatTheDemoPrints) {
     start = stop + 1;
   }
   EXPECT_EQ(printed, shown);
+}
+
+// The plan lines ("  K: 0 positioning -> ... -> N kind") of a summary, without their numbers.
+std::vector<std::string> PlanSteps(const std::string& output) {
+  std::vector<std::string> lines;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t colon = line.find(": ");
+    if (line.rfind("  ", 0) == 0 && colon != std::string::npos &&
+        line.find(" -> ") != std::string::npos) {
+      lines.push_back(line.substr(colon + 2));
+    }
+  }
+  return lines;
+}
+
+// By default one plan per final grasp, the shortest path to it; --all-paths (or
+// search.all_paths) lists every path, the default's among them. table_wall has two paths to
+// one of its wall grasps.
+TEST(EcgraspPlanAppTest, OnePlanPerFinalGraspUnlessAllPathsAreAsked) {
+  const std::string out = SceneDir() + "_paths";
+  std::filesystem::create_directories(out);
+  const auto best = Plan(SceneDir() + " --out " + out + "/best.json");
+  const auto all = Plan(SceneDir() + " --all-paths --out " + out + "/all.json");
+  ASSERT_EQ(best.exit_code, 0) << best.output;
+  ASSERT_EQ(all.exit_code, 0) << all.output;
+  EXPECT_NE(best.output.find("one per final grasp"), std::string::npos) << best.output;
+  EXPECT_NE(all.output.find("every path"), std::string::npos) << all.output;
+  const std::vector<std::string> best_lines = PlanSteps(best.output);
+  const std::vector<std::string> all_lines = PlanSteps(all.output);
+  ASSERT_FALSE(best_lines.empty());
+  EXPECT_GT(all_lines.size(), best_lines.size());
+  // The default's plans are a subsequence of every path, one per final grasp, each as short as
+  // the shortest path to its grasp.
+  auto last_ece = [](const std::string& line) { return line.substr(line.rfind(" -> ") + 4); };
+  auto length = [](const std::string& line) {
+    std::size_t n = 1;
+    for (std::size_t at = line.find(" -> "); at != std::string::npos;
+         at = line.find(" -> ", at + 1))
+      ++n;
+    return n;
+  };
+  std::size_t at = 0;
+  std::set<std::string> grasps;
+  for (const std::string& line : best_lines) {
+    while (at < all_lines.size() && all_lines[at] != line) ++at;
+    EXPECT_LT(at, all_lines.size()) << line << " is not among every path";
+    EXPECT_TRUE(grasps.insert(last_ece(line)).second) << "two plans end at " << last_ece(line);
+    for (const std::string& other : all_lines) {
+      if (last_ece(other) == last_ece(line)) {
+        EXPECT_LE(length(line), length(other)) << other;
+      }
+    }
+  }
+  std::set<std::string> all_grasps;
+  for (const std::string& line : all_lines) all_grasps.insert(last_ece(line));
+  EXPECT_EQ(grasps, all_grasps);
+  EXPECT_FALSE(ecgrasp::io::ReadPlanFile(out + "/best.json").all_paths);
+  EXPECT_TRUE(ecgrasp::io::ReadPlanFile(out + "/all.json").all_paths);
+
+  // The same from the parameters file; a value that is not a boolean is named.
+  const std::string params = out + "/params.json";
+  std::ofstream(params) << R"({"search": {"all_paths": true}})";
+  auto run = Plan(SceneDir() + " --params " + params);
+  EXPECT_EQ(PlanSteps(run.output), all_lines) << run.output;
+  std::ofstream(params) << R"({"search": {"all_paths": 1}})";
+  run = Plan(SceneDir() + " --params " + params);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find(params + ": search.all_paths"), std::string::npos) << run.output;
 }
 
 TEST(EcgraspPlanAppTest, PrintParamsAndParamsFile) {

@@ -93,29 +93,122 @@ TEST(ExtractorsTest, ExtractEcesIsTheSixExtractorsInOrderNumberedFromZero) {
   EXPECT_NE(blocked.front().kind, EceKind::kPositioning);
 }
 
-// The object is pushed ({caged}) only along surfaces it can rest on: tilted from the world's
-// horizontal (the banana scene's camera pose gives z up) by at most support_max_tilt_rad.
-// Walls, the curtain and the amplifier's sides keep only the hand alone ({away}).
-TEST(ExtractorsTest, CagedSlidingOnlyOnSurfacesTheObjectCanRestOn) {
+// The object is pushed ({caged}) only along surfaces it can get to and rest on: tilted from the
+// world's horizontal (the banana scene's camera pose gives z up) by at most
+// support_max_tilt_rad, and level with its support within support_max_step_m. Walls, the
+// curtain and the amplifier's sides keep only the hand alone ({away}), and so do the tops of
+// the amplifier and the other boxes. Judged here from each slab's own plane against the
+// object box's lowest point in W (not the support segment the rule uses): clearly level
+// surfaces (within 1 cm) must be caged, clearly stepped ones (over 2 cm) not.
+TEST(ExtractorsTest, CagedSlidingOnlyOnSurfacesTheObjectCanReach) {
   const Perceived& b = Banana();
   const EceParams params;
   const double cos_max = std::cos(params.support_max_tilt_rad);
-  int caged = 0, away_level = 0, away_tilted = 0;
+  const core::Obb& object = b.env.object_W;
+  const double bottom_z = object.center().z() - object.HalfExtentAlong(Eigen::Vector3d::UnitZ());
+  const double object_height = 2.0 * object.HalfExtentAlong(Eigen::Vector3d::UnitZ());
+  int away_tilted = 0, away_stepped = 0, away_level = 0;
+  std::vector<Eigen::Vector3d> caged_on, level_away_on;  // the surface point under each slab
   for (const Ece& e : ExtractSliding(b.env, params)) {
-    const Eigen::Vector3d normal = e.obb.rotation().col(2);  // the slab's thin axis
-    const bool level = normal.z() >= cos_max;
-    if (e.modes.Contains(core::ContactMode::kCaged)) {
-      EXPECT_TRUE(level) << "caged sliding on a surface tilted "
-                         << std::acos(std::clamp(normal.z(), -1.0, 1.0)) << " rad";
-      ++caged;
-    } else {
-      ++(level ? away_level : away_tilted);
+    const Eigen::Vector3d n = e.obb.rotation().col(2);  // the slab's thin axis
+    const bool is_caged = e.modes.Contains(core::ContactMode::kCaged);
+    if (n.z() < cos_max) {
+      EXPECT_FALSE(is_caged) << "caged sliding on a surface tilted "
+                             << std::acos(std::clamp(n.z(), -1.0, 1.0)) << " rad";
+      ++away_tilted;
+      continue;
+    }
+    // The slab lies its lift above the surface: the palm on the surface or on the object.
+    const double lift = params.slab_half_thickness_m + (is_caged ? object_height : 0.0);
+    const Eigen::Vector3d p = e.obb.center() - lift * n;
+    const Eigen::Vector3d d = object.center() - p;
+    const double step = p.z() + (n.x() * d.x() + n.y() * d.y()) / -n.z() - bottom_z;
+    if (is_caged) {
+      EXPECT_LE(std::abs(step), 0.02) << "caged sliding on a surface " << step << " m off";
+      caged_on.push_back(p);
+    } else if (std::abs(step) > 0.02) {
+      ++away_stepped;
+    } else if (std::abs(step) < 0.01) {
+      ++away_level;
+      level_away_on.push_back(p);
     }
   }
-  EXPECT_GT(away_tilted, 3);  // the scene has walls: the rule is exercised
-  // Every level surface keeps its {caged} slab; the object's own top has {away} only.
-  EXPECT_GT(caged, 0);
-  EXPECT_EQ(caged, away_level - 1);
+  EXPECT_GT(away_tilted, 3);   // the scene has walls: the tilt rule is exercised
+  EXPECT_GT(away_stepped, 3);  // and box tops beside the object: the step rule is exercised
+  // Every clearly level surface (the object's support among them) keeps its {caged} slab.
+  EXPECT_GT(away_level, 0);
+  for (const Eigen::Vector3d& p : level_away_on) {
+    bool found = false;
+    for (const Eigen::Vector3d& q : caged_on) found |= (p - q).norm() < 0.005;
+    EXPECT_TRUE(found) << "no caged slab on the level surface at " << p.transpose();
+  }
+}
+
+// table_edge with clutter beside the object on the table: a 12 cm box and a 3 cm "keyboard".
+// The object cannot be pushed up onto either, so no ECE may use their tops: no {caged} slab
+// and no edge grasp at their height (ground truth: the tops' heights from the scene file),
+// while the table's own rims keep their edge grasps. With the step rule switched off
+// (support_max_step_m = 1 m) both tops get them, so the test exercises the rule.
+TEST(ExtractorsTest, NoGraspOnClutterTopsTheObjectCannotBePushedOnto) {
+  scene::Scene s =
+      scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/table_edge/scene.json");
+  const double table_top = 0.72;
+  auto add_box = [&](const std::string& name, const Eigen::Vector3d& center,
+                     const Eigen::Vector3d& extents) {
+    scene::Primitive box;
+    box.name = name;
+    box.label = "clutter";
+    box.X_WP.translation() = center;
+    box.extents_m = extents;
+    s.primitives.push_back(box);
+    return center.z() + 0.5 * extents.z();
+  };
+  const double box_top =
+      add_box("box", {0.62, 0.0, table_top + 0.06}, Eigen::Vector3d(0.12, 0.12, 0.12));
+  const double keyboard_top =
+      add_box("keyboard", {0.62, 0.3, table_top + 0.015}, Eigen::Vector3d(0.16, 0.42, 0.03));
+  const scene::RenderedFrame frame = scene::Render(s);
+  const perception::SceneFeatures features =
+      perception::ExtractFeatures(perception::DepthImage::FromUnits(frame.intrinsics, frame.depth));
+  const core::Obb object(s.object.X_WO.translation(), s.object.X_WO.linear(),
+                         0.5 * s.object.extents_m);
+  const double object_height = s.object.extents_m.z();
+
+  // Counts per height of the surface an ECE uses: the table's, the box's or the keyboard's.
+  struct Counts {
+    int caged_table = 0, caged_clutter = 0, edge_table = 0, edge_clutter = 0;
+  };
+  auto count = [&](const EceParams& params) {
+    const Environment env = MakeEnvironment(features, s.camera.X_WC, object, false,
+                                            params.support_max_tilt_rad, params.rectangle_cell_m);
+    Counts c;
+    auto on = [&](double z, double top) { return std::abs(z - top) < 0.01; };
+    for (const Ece& e : ExtractHandIndependentEces(env, params)) {
+      const Eigen::Vector3d n = e.obb.rotation().col(2);
+      if (e.kind == EceKind::kSliding && e.modes.Contains(core::ContactMode::kCaged)) {
+        const double z = (e.obb.center() - (object_height + params.slab_half_thickness_m) * n).z();
+        if (on(z, table_top)) ++c.caged_table;
+        if (on(z, box_top) || on(z, keyboard_top)) ++c.caged_clutter;
+      }
+      if (e.kind == EceKind::kEdgeGrasp) {
+        // The box straddles the edge, its half height above it.
+        const double z = e.obb.center().z() - e.obb.half_extents().z();
+        if (on(z, table_top)) ++c.edge_table;
+        if (on(z, box_top) || on(z, keyboard_top)) ++c.edge_clutter;
+      }
+    }
+    return c;
+  };
+  const Counts with_rule = count(EceParams());
+  EXPECT_GT(with_rule.caged_table, 0);
+  EXPECT_GT(with_rule.edge_table, 0);
+  EXPECT_EQ(with_rule.caged_clutter, 0);
+  EXPECT_EQ(with_rule.edge_clutter, 0);
+  EceParams no_rule;
+  no_rule.support_max_step_m = 1.0;
+  const Counts without = count(no_rule);
+  EXPECT_GE(without.caged_clutter, 2);  // the box's and the keyboard's tops
+  EXPECT_GT(without.edge_clutter, 0);
 }
 
 TEST(ExtractorsTest, InvalidParamsOrNoFeaturesThrow) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <map>
 #include <random>
 #include <set>
 
@@ -34,40 +35,95 @@ Paths BruteForcePaths(const Paths& successors, const std::vector<char>& goal, in
   return paths;
 }
 
+// The paper's full enumeration of simple paths.
+PlanSearchOptions AllPaths() {
+  PlanSearchOptions options;
+  options.all_paths = true;
+  return options;
+}
+
+// Independent reference for the default search: for each goal, the shortest of the brute-force
+// paths, the lexicographically smallest among equals; sorted.
+Paths BestOfEach(const Paths& all) {
+  std::map<int, std::vector<int>> best;
+  for (const std::vector<int>& path : all) {
+    auto [it, inserted] = best.emplace(path.back(), path);
+    const std::vector<int>& b = it->second;
+    if (!inserted && (path.size() < b.size() || (path.size() == b.size() && path < b))) {
+      it->second = path;
+    }
+  }
+  Paths paths;
+  for (const auto& [goal, path] : best) paths.push_back(path);
+  std::sort(paths.begin(), paths.end());
+  return paths;
+}
+
 TEST(FindGoalPathsTest, Diamond) {
   // 0 → {1, 2} → 3 (goal).
   const Paths successors = {{1, 2}, {3}, {3}, {}};
   const std::vector<char> goal = {0, 0, 0, 1};
-  const PathSearchResult result = FindGoalPaths(successors, goal, 0);
+  const PathSearchResult result = FindGoalPaths(successors, goal, 0, AllPaths());
   EXPECT_EQ(result.paths, (Paths{{0, 1, 3}, {0, 2, 3}}));
+  EXPECT_TRUE(result.all_paths);
   EXPECT_FALSE(result.length_limit_hit);
   EXPECT_FALSE(result.count_limit_hit);
+  // By default one path per goal: equally short, the lexicographically smaller.
+  const PathSearchResult best = FindGoalPaths(successors, goal, 0);
+  EXPECT_EQ(best.paths, (Paths{{0, 1, 3}}));
+  EXPECT_FALSE(best.all_paths);
+}
+
+TEST(FindGoalPathsTest, OnePathPerGoalIsTheShortest) {
+  // 0 → 1 → 2 → 4 (goal), 0 → 3 → 4, 2 → 5 (goal), 3 → 6 → 5: goal 4 by 0-3-4 (3 vertices, not
+  // the lexicographically smaller 0-1-2-4), goal 5 by 0-1-2-5 (equal length to 0-3-6-5,
+  // smaller). Sorted by vertex sequence.
+  const Paths successors = {{1, 3}, {2}, {4, 5}, {4, 6}, {}, {}, {5}};
+  const std::vector<char> goal = {0, 0, 0, 0, 1, 1, 0};
+  EXPECT_EQ(FindGoalPaths(successors, goal, 0).paths, (Paths{{0, 1, 2, 5}, {0, 3, 4}}));
+  EXPECT_EQ(FindGoalPaths(successors, goal, 0, AllPaths()).paths.size(), 4u);
+  // Through goals when asked: with 4 → 5, 0-3-4-5 is as short as 0-1-2-5 but larger.
+  Paths through_goals = successors;
+  through_goals[4] = {5};
+  PlanSearchOptions through;
+  through.stop_at_first_goal = false;
+  EXPECT_EQ(FindGoalPaths(through_goals, goal, 0, through).paths, (Paths{{0, 1, 2, 5}, {0, 3, 4}}));
+  through_goals[2] = {4};  // now 0-1-2-5 is gone: 5 only through the goal 4
+  EXPECT_EQ(FindGoalPaths(through_goals, goal, 0, through).paths, (Paths{{0, 3, 4}, {0, 3, 4, 5}}));
+  EXPECT_EQ(FindGoalPaths(through_goals, goal, 0).paths, (Paths{{0, 3, 4}, {0, 3, 6, 5}}));
 }
 
 TEST(FindGoalPathsTest, CyclesAreNotRevisited) {
   // 0 ⇄ 1 ⇄ 2, 1 → 3 (goal), 2 → 0.
   const Paths successors = {{1}, {0, 2, 3}, {1, 0, 3}, {}};
   const std::vector<char> goal = {0, 0, 0, 1};
-  const PathSearchResult result = FindGoalPaths(successors, goal, 0);
+  const PathSearchResult result = FindGoalPaths(successors, goal, 0, AllPaths());
   EXPECT_EQ(result.paths, (Paths{{0, 1, 2, 3}, {0, 1, 3}}));
+  EXPECT_EQ(FindGoalPaths(successors, goal, 0).paths, (Paths{{0, 1, 3}}));
 }
 
 TEST(FindGoalPathsTest, UnreachableGoalGivesNoPath) {
   const Paths successors = {{1}, {0}, {3}, {}};
   const std::vector<char> goal = {0, 0, 0, 1};
   EXPECT_TRUE(FindGoalPaths(successors, goal, 0).paths.empty());
+  EXPECT_TRUE(FindGoalPaths(successors, goal, 0, AllPaths()).paths.empty());
 }
 
 TEST(FindGoalPathsTest, StopsAtTheFirstGoalUnlessAsked) {
   // 0 → 1 (goal) → 2 (goal).
   const Paths successors = {{1}, {2}, {}};
   const std::vector<char> goal = {0, 1, 1};
-  EXPECT_EQ(FindGoalPaths(successors, goal, 0).paths, (Paths{{0, 1}}));
-  PlanSearchOptions through;
-  through.stop_at_first_goal = false;
-  EXPECT_EQ(FindGoalPaths(successors, goal, 0, through).paths, (Paths{{0, 1}, {0, 1, 2}}));
-  // A start that is a goal is a one-vertex plan.
-  EXPECT_EQ(FindGoalPaths(successors, goal, 1).paths, (Paths{{1}}));
+  for (const bool all : {false, true}) {
+    PlanSearchOptions options;
+    options.all_paths = all;
+    EXPECT_EQ(FindGoalPaths(successors, goal, 0, options).paths, (Paths{{0, 1}}));
+    PlanSearchOptions through = options;
+    through.stop_at_first_goal = false;
+    EXPECT_EQ(FindGoalPaths(successors, goal, 0, through).paths, (Paths{{0, 1}, {0, 1, 2}}));
+    // A start that is a goal is a one-vertex plan.
+    EXPECT_EQ(FindGoalPaths(successors, goal, 1, options).paths, (Paths{{1}}));
+    EXPECT_EQ(FindGoalPaths(successors, goal, 1, through).paths, (Paths{{1}, {1, 2}}));
+  }
 }
 
 TEST(FindGoalPathsTest, LimitsAreReportedWhenHit) {
@@ -77,7 +133,7 @@ TEST(FindGoalPathsTest, LimitsAreReportedWhenHit) {
   successors[0].push_back(9);
   std::vector<char> goal(10, 0);
   goal[9] = 1;
-  PlanSearchOptions options;
+  PlanSearchOptions options = AllPaths();
   options.max_plan_length = 5;
   PathSearchResult result = FindGoalPaths(successors, goal, 0, options);
   EXPECT_EQ(result.paths, (Paths{{0, 9}}));
@@ -85,6 +141,20 @@ TEST(FindGoalPathsTest, LimitsAreReportedWhenHit) {
   options.max_plan_length = 10;
   result = FindGoalPaths(successors, goal, 0, options);
   EXPECT_EQ(result.paths.size(), 2u);
+  EXPECT_FALSE(result.length_limit_hit);
+  // One per goal: the shortcut, and no limit matters (the goal is reached within it).
+  options.all_paths = false;
+  options.max_plan_length = 5;
+  result = FindGoalPaths(successors, goal, 0, options);
+  EXPECT_EQ(result.paths, (Paths{{0, 9}}));
+  EXPECT_FALSE(result.length_limit_hit);
+  successors[0] = {1};  // the chain alone: 10 vertices
+  result = FindGoalPaths(successors, goal, 0, options);
+  EXPECT_TRUE(result.paths.empty());
+  EXPECT_TRUE(result.length_limit_hit);
+  options.max_plan_length = 10;
+  result = FindGoalPaths(successors, goal, 0, options);
+  EXPECT_EQ(result.paths.size(), 1u);
   EXPECT_FALSE(result.length_limit_hit);
 
   // Complete DAG on 8 vertices into goal 7: 2^6 = 64 paths; keep 10.
@@ -94,7 +164,7 @@ TEST(FindGoalPathsTest, LimitsAreReportedWhenHit) {
   }
   std::vector<char> last(8, 0);
   last[7] = 1;
-  options = PlanSearchOptions();
+  options = AllPaths();
   EXPECT_EQ(FindGoalPaths(dag, last, 0, options).paths.size(), 64u);
   options.max_plans = 10;
   result = FindGoalPaths(dag, last, 0, options);
@@ -102,6 +172,18 @@ TEST(FindGoalPathsTest, LimitsAreReportedWhenHit) {
   EXPECT_TRUE(result.count_limit_hit);
   options.max_plans = 64;
   EXPECT_FALSE(FindGoalPaths(dag, last, 0, options).count_limit_hit);
+  // One per goal: the count limit cuts goals. A star 0 → 1..20, every leaf a goal.
+  Paths star(21);
+  for (int v = 1; v <= 20; ++v) star[0].push_back(v);
+  std::vector<char> leaves(21, 1);
+  leaves[0] = 0;
+  options = PlanSearchOptions();
+  options.max_plans = 5;
+  result = FindGoalPaths(star, leaves, 0, options);
+  EXPECT_EQ(result.paths, (Paths{{0, 1}, {0, 2}, {0, 3}, {0, 4}, {0, 5}}));
+  EXPECT_TRUE(result.count_limit_hit);
+  options.max_plans = 20;
+  EXPECT_FALSE(FindGoalPaths(star, leaves, 0, options).count_limit_hit);
 }
 
 // 20 mutually linked vertices and no goal: 20! simple paths, which the search once walked
@@ -114,16 +196,22 @@ TEST(FindGoalPathsTest, AGraphWithoutAReachableGoalIsAnsweredAtOnce) {
     }
   }
   std::vector<char> goal(21, 0);
-  PathSearchResult result = FindGoalPaths(clique, goal, 0);
+  PathSearchResult result = FindGoalPaths(clique, goal, 0, AllPaths());
   EXPECT_TRUE(result.paths.empty());
   EXPECT_FALSE(result.length_limit_hit || result.count_limit_hit || result.expansion_limit_hit);
   goal[20] = 1;  // a goal nothing links to
-  result = FindGoalPaths(clique, goal, 0);
+  result = FindGoalPaths(clique, goal, 0, AllPaths());
   EXPECT_TRUE(result.paths.empty());
   EXPECT_FALSE(result.expansion_limit_hit);
-  // Linked from vertex 19 only: every path ends ... 19 → 20. The step limit bounds the search.
+  // Linked from vertex 19 only: every path ends ... 19 → 20. One per goal takes 20 steps.
   clique[19].push_back(20);
   PlanSearchOptions options;
+  options.max_expansions = 20;
+  result = FindGoalPaths(clique, goal, 0, options);
+  EXPECT_EQ(result.paths, (Paths{{0, 19, 20}}));
+  EXPECT_FALSE(result.expansion_limit_hit);
+  // Every path: the step limit bounds the search.
+  options = AllPaths();
   options.max_expansions = 100000;
   result = FindGoalPaths(clique, goal, 0, options);
   EXPECT_TRUE(result.expansion_limit_hit);
@@ -159,9 +247,10 @@ TEST(FindGoalPathsTest, MatchesBruteForceOnRandomGraphs) {
       }
     }
     Paths expected = BruteForcePaths(successors, goal, 0);
-    Paths got = FindGoalPaths(successors, goal, 0).paths;
+    Paths got = FindGoalPaths(successors, goal, 0, AllPaths()).paths;
     EXPECT_EQ(got, expected) << "trial " << trial;  // same DFS order, too
     EXPECT_EQ(std::set<std::vector<int>>(got.begin(), got.end()).size(), got.size());
+    EXPECT_EQ(FindGoalPaths(successors, goal, 0).paths, BestOfEach(expected)) << "trial " << trial;
   }
 }
 

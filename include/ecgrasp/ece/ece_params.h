@@ -33,6 +33,11 @@ struct EceParams {
   double edge_approach_tilt_rad = 0.52;
   /// A support is a segment whose normal is within this angle of "up" [rad].
   double support_max_tilt_rad = 0.35;
+  /// The object can be pushed from its support onto a surface it can rest on whose plane, on
+  /// the vertical through the object, is at most this far above or below the support's (a
+  /// table seen in pieces, a mat; not a 3 cm keyboard or a book) [m]. Without a support seen
+  /// under the object, the box's lowest point stands for it.
+  double support_max_step_m = 0.015;
   /// Sliding: segments smaller than this are not slid on [m²]; slab half thickness [m] (palm
   /// positions from touching the surface, or the object, to a palm above it);
   /// inscribed-rectangle grid cell [m].

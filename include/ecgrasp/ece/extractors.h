@@ -40,6 +40,15 @@ std::vector<Ece> ExtractWallGrasps(const Environment& env, const EceParams& para
 /// on the surface; C = {caged, grasped}.
 std::vector<Ece> ExtractEdgeGrasps(const Environment& env, const EceParams& params);
 
+/// Where the object can be: on its support, or on a surface it can be pushed to from there.
+/// True iff surface s is not the object's, is tilted from the object's "up" by at most
+/// support_max_tilt_rad (it can rest there), and its plane, where the vertical through the
+/// object's centre meets it, is within support_max_step_m of the support's plane (of the box's
+/// lowest point without a support). {caged} sliding ECEs exist only on such surfaces, and wall
+/// and edge grasps only on their edges. Coplanar surfaces that a gap separates from the support
+/// count too: the rule does not follow the surfaces' outlines.
+bool ObjectCanReach(const Environment& env, int s, const EceParams& params);
+
 /// The five whose ECEs do not depend on the hand pose (all but positioning), in the order
 /// caging, sliding, surface, wall, edge; ids left 0.
 /// @throws std::invalid_argument on invalid params.

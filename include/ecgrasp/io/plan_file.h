@@ -55,6 +55,8 @@ struct PlanFile {
   bool length_limit_hit = false;
   bool count_limit_hit = false;
   bool expansion_limit_hit = false;  ///< the search stopped at its step limit
+  /// Every path to every grasp (true) or one plan per final grasp (false, the default).
+  bool all_paths = false;
   std::string no_plan_reason;
 
   /// Wall-clock time per stage [s], by stage name.

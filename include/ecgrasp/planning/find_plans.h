@@ -25,6 +25,12 @@ struct PlanSearchOptions {
   /// (expansion_limit_hit). Simple paths through a densely linked graph are exponentially many:
   /// this bounds time (10 million steps: 0.32 s on one core, measured) whatever the graph.
   long long max_expansions = 10'000'000;
+  /// false (the default): one plan per goal ECE (per distinct final grasp), its best path: the
+  /// fewest ECEs (the fewest control switches, each a chance to fail), ties broken by the
+  /// lexicographically smallest sequence of vertices, found by a breadth-first search in
+  /// O(V + E). true: every simple path to a goal, the paper's enumeration (exponentially many
+  /// in a densely linked graph).
+  bool all_paths = false;
 
   /// The limits' ranges: max_plan_length 1..64, max_plans 1..1 000 000, max_expansions
   /// 1..1e10 (the plans' memory is bounded by max_plans × max_plan_length).
@@ -41,6 +47,8 @@ struct PlanSearchResult {
   bool count_limit_hit = false;
   /// The search stopped after max_expansions steps: more plans may exist.
   bool expansion_limit_hit = false;
+  /// Every path (true) or one per goal (false): PlanSearchOptions::all_paths.
+  bool all_paths = false;
   /// Why plans is empty ("" otherwise).
   std::string reason;
 };
@@ -51,14 +59,21 @@ struct PathSearchResult {
   bool length_limit_hit = false;
   bool count_limit_hit = false;
   bool expansion_limit_hit = false;
+  bool all_paths = false;
 };
 
-/// The search behind FindPlans on a plain graph: every simple path from `start` to a vertex v
-/// with is_goal[v], by an iterative depth-first search with an on-path bitset that never enters a
-/// vertex from which no goal can be reached (so a graph without a reachable goal is answered at
-/// once, and dead ends cost nothing), within options.max_expansions steps. `successors[v]`
-/// lists v's successors; they are visited in that order. A start that is itself a goal yields
-/// the one-vertex path. @throws std::invalid_argument on sizes that disagree, a successor out
+/// The search behind FindPlans on a plain graph. It never enters a vertex from which no goal
+/// can be reached (so a graph without a reachable goal is answered at once, and dead ends cost
+/// nothing) and stops after options.max_expansions steps. `successors[v]` lists v's
+/// successors; they are visited in that order. A start that is itself a goal yields the
+/// one-vertex path.
+/// - options.all_paths: every simple path from `start` to a vertex v with is_goal[v], by an
+///   iterative depth-first search with an on-path bitset, in lexicographic order of the paths
+///   (in successor order).
+/// - otherwise: for each goal reachable within max_plan_length vertices, the path with the
+///   fewest vertices, and among those the lexicographically smallest (in successor order), by
+///   a breadth-first search; paths in lexicographic order (a subsequence of all_paths' list).
+///   @throws std::invalid_argument on sizes that disagree, a successor out
 /// of range, a bad start or non-positive limits.
 PathSearchResult FindGoalPaths(const std::vector<std::vector<int>>& successors,
                                const std::vector<char>& is_goal, int start,
