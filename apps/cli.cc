@@ -145,6 +145,22 @@ std::optional<int> ArgParser::ParseOrExitCode(const std::string& name, int argc,
   return std::nullopt;
 }
 
+std::uint64_t ParseSeed(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  unsigned long long value = 0;
+  try {
+    if (text.empty() || text[0] == '-' || text[0] == '+') throw std::invalid_argument("");
+    value = std::stoull(text, &used, 10);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) {
+    throw std::invalid_argument("option " + option + ": expected an integer in [0, 2^64), got \"" +
+                                text + "\"");
+  }
+  return static_cast<std::uint64_t>(value);
+}
+
 int Main(const char* name, int argc, char** argv, int (*run)(int, const char* const*)) {
   try {
     return run(argc, argv);

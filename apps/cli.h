@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -57,6 +58,10 @@ class ArgParser {
   std::vector<std::string> positionals_;
   bool help_requested_ = false;
 };
+
+/// A random seed given as `option`'s value: a decimal integer in [0, 2^64).
+/// @throws std::invalid_argument naming the option otherwise.
+std::uint64_t ParseSeed(const std::string& option, const std::string& text);
 
 /// Runs an app's Run(argc, argv): the one place that catches exceptions, printing
 /// "name: what" to stderr and returning 2.

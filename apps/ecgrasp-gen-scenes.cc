@@ -16,22 +16,6 @@
 
 namespace {
 
-std::uint64_t ParseSeed(const std::string& text) {
-  std::size_t used = 0;
-  unsigned long long value = 0;
-  try {
-    if (text.empty() || text[0] == '-' || text[0] == '+') throw std::invalid_argument("");
-    value = std::stoull(text, &used, 10);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) {
-    throw std::invalid_argument("option --seed: expected an integer in [0, 2^64), got \"" + text +
-                                "\"");
-  }
-  return static_cast<std::uint64_t>(value);
-}
-
 int Run(int argc, const char* const* argv) {
   ecgrasp::cli::ArgParser args(
       "ecgrasp-gen-scenes --out DIR [options]",
@@ -64,7 +48,8 @@ int Run(int argc, const char* const* argv) {
   }
   const std::filesystem::path out = args.Get("--out");
   const int count = args.GetInt("--count", 30, 1, 100000);
-  const std::uint64_t seed = args.Has("--seed") ? ParseSeed(args.Get("--seed")) : 0;
+  const std::uint64_t seed =
+      args.Has("--seed") ? ecgrasp::cli::ParseSeed("--seed", args.Get("--seed")) : 0;
 
   // One scene at a time: written as soon as it is made (100 000 scenes held at once took
   // 1.7 GB before the first was written).

@@ -21,6 +21,8 @@ add_library(ecgrasp
   ece/surface_grasp.cc
   ece/object_reach.cc
   ece/wall_grasp.cc
+  eval/evaluate.cc
+  eval/judge.cc
   scene/ground_truth.cc
   scene/render_outputs.cc
   scene/renderer.cc

@@ -47,6 +47,8 @@ ecgrasp_add_test(overlay_test pipeline/overlay_test.cc)
 ecgrasp_add_test(pcd_input_test pipeline/pcd_input_test.cc ${ECGRASP_PCL_IO_LIBRARY}
                  ${PCL_LIBRARIES})
 target_include_directories(pcd_input_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+ecgrasp_add_test(judge_test eval/judge_test.cc)
+ecgrasp_add_test(evaluate_test eval/evaluate_test.cc nlohmann_json::nlohmann_json)
 ecgrasp_add_test(real_scenes_test pipeline/real_scenes_test.cc nlohmann_json::nlohmann_json)
 ecgrasp_add_test(ecgrasp_graph_app_test apps/ecgrasp_graph_app_test.cc)
 add_dependencies(ecgrasp_graph_app_test ecgrasp-graph)
@@ -56,6 +58,8 @@ ecgrasp_add_test(ecgrasp_gen_scenes_app_test apps/ecgrasp_gen_scenes_app_test.cc
 add_dependencies(ecgrasp_gen_scenes_app_test ecgrasp-gen-scenes)
 ecgrasp_add_test(ecgrasp_plan_app_test apps/ecgrasp_plan_app_test.cc ${OpenCV_LIBS})
 add_dependencies(ecgrasp_plan_app_test ecgrasp-plan)
+ecgrasp_add_test(ecgrasp_eval_app_test apps/ecgrasp_eval_app_test.cc nlohmann_json::nlohmann_json)
+add_dependencies(ecgrasp_eval_app_test ecgrasp-eval)
 
 # A consumer project built against the *installed* package (OMPL's habit).
 add_test(NAME cmake_export_consumer

@@ -1,0 +1,69 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ecgrasp/ece/ece.h"
+#include "ecgrasp/eval/judge.h"
+#include "ecgrasp/pipeline/plan_from_depth.h"
+#include "ecgrasp/scene/scene.h"
+
+namespace ecgrasp::eval {
+
+/// One plan's final grasp, judged against the ground truth.
+struct PlanVerdict {
+  int plan = 0;  ///< 1-based, as ecgrasp-plan lists it
+  ece::EceKind grasp_kind = ece::EceKind::kSurfaceGrasp;
+  int grasp_ece = 0;  ///< the final ECE's id
+  bool real = false;
+  std::string reason;
+};
+
+/// A scene rendered, planned and judged.
+struct SceneResult {
+  std::string name;
+  /// The generator's kind (the name's part before the first '_': desk, shelf, kitchen), or the
+  /// whole name.
+  std::string kind;
+  std::map<ece::EceKind, int> eces;
+  int graph_vertices = 0;
+  int graph_edges = 0;
+  std::vector<PlanVerdict> plans;
+  std::string no_plan_reason;  ///< why plans is empty ("" otherwise)
+  double plan_time_s = 0.0;    ///< PlanFromDepth, wall clock
+};
+
+/// Renders `scene` (its sensor model), plans on the depth image with `params` (the default hand
+/// pose, as ecgrasp-plan), and judges every plan's final grasp with JudgeGrasp on the scene's
+/// ground truth. @throws std::invalid_argument on invalid parameters, std::runtime_error as the
+/// renderer does.
+SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelineParams& params = {},
+                          const JudgeOptions& judge = {});
+
+/// Counts over scenes (all of them, or one kind).
+struct Totals {
+  int scenes = 0;
+  int scenes_with_plan = 0;
+  int plans = 0;
+  int min_plans = 0;  ///< fewest plans in a scene
+  std::map<ece::EceKind, int> plans_by_kind;
+  std::map<ece::EceKind, int> real_by_kind;
+  int real = 0;
+  double plan_time_s = 0.0;
+};
+
+Totals Summarize(const std::vector<SceneResult>& results, const std::string& kind = "");
+
+/// results.json (format "ecgrasp.eval"): every scene with its counts and verdicts, and the totals
+/// overall and per kind.
+std::string FormatResultsJson(const std::vector<SceneResult>& results);
+/// results.csv: one row per plan (scene, kind, plan, grasp_kind, grasp_ece, real, reason), and
+/// a row with plan 0 for a scene without plans.
+std::string FormatResultsCsv(const std::vector<SceneResult>& results);
+/// report.md: the totals per scene kind and overall (plans per scene, scenes with a plan,
+/// final grasps by kind and the share on a real feature the object can reach), a table per
+/// scene, and the reasons of the grasps judged not real, counted.
+std::string FormatReportMarkdown(const std::vector<SceneResult>& results);
+
+}  // namespace ecgrasp::eval

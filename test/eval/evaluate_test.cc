@@ -1,0 +1,138 @@
+#include "ecgrasp/eval/evaluate.h"
+
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "ecgrasp/scene/scene_generator.h"
+
+namespace ecgrasp::eval {
+namespace {
+
+const std::string kScenes = std::string(ECGRASP_DATA_DIR) + "/scenes/";
+
+// table_edge with a 12 cm box and a 3 cm keyboard beside the object. Without the object-reach
+// rule (support_max_step_m = 1 m, the planner before it) plans end at edge grasps along the
+// box's top, which the judge calls not real; with it every final grasp is real, and the
+// table's rim and the wall grasp against the box's side remain.
+TEST(EvaluateTest, TheReachRuleRemovesExactlyTheGraspsJudgedNotReal) {
+  scene::Scene s = scene::ReadSceneFile(kScenes + "table_edge/scene.json");
+  s.name = "table_edge_box";
+  for (const auto& [name, center, extents] :
+       {std::tuple{"box", Eigen::Vector3d(0.62, 0.0, 0.78), Eigen::Vector3d(0.12, 0.12, 0.12)},
+        std::tuple{"keyboard", Eigen::Vector3d(0.62, 0.3, 0.735),
+                   Eigen::Vector3d(0.16, 0.42, 0.03)}}) {
+    scene::Primitive box;
+    box.name = name;
+    box.label = "clutter";
+    box.X_WP.translation() = center;
+    box.extents_m = extents;
+    s.primitives.push_back(box);
+  }
+  pipeline::PipelineParams no_rule;
+  no_rule.eces.support_max_step_m = 1.0;
+  const SceneResult before = EvaluateScene(s, no_rule);
+  const SceneResult after = EvaluateScene(s);
+  EXPECT_EQ(before.kind, "table");
+  int on_box = 0;
+  for (const PlanVerdict& v : before.plans) {
+    if (!v.real) {
+      EXPECT_EQ(v.grasp_kind, ece::EceKind::kEdgeGrasp) << v.reason;
+      EXPECT_NE(v.reason.find("box / box, whose faces the object cannot be pushed onto"),
+                std::string::npos)
+          << v.reason;
+      ++on_box;
+    }
+  }
+  EXPECT_GT(on_box, 0);
+  ASSERT_FALSE(after.plans.empty());
+  bool rim = false, wall = false;
+  for (const PlanVerdict& v : after.plans) {
+    EXPECT_TRUE(v.real) << v.plan << ": " << v.reason;
+    rim |= v.reason == "on the convex edge of table / table";
+    wall |= v.reason == "on the concave edge of table / box";
+  }
+  EXPECT_TRUE(rim);
+  EXPECT_TRUE(wall);
+  EXPECT_EQ(Summarize({after}).real, static_cast<int>(after.plans.size()));
+  EXPECT_EQ(static_cast<int>(before.plans.size()) - on_box, static_cast<int>(after.plans.size()));
+}
+
+// Issue 16's acceptance on generated clutter: on 30 scenes (seed 1) no plan ends at a feature
+// the object cannot reach, nor on the object's own edges or a crease bent too little or
+// too much (judged with the ground truth). Grasps on no true feature at all (perception's
+// false edges) are counted, not failed: at most 2 of the plans.
+TEST(EvaluateTest, NoGeneratedPlanEndsWhereTheObjectCannotGo) {
+  std::vector<SceneResult> results;
+  for (int i = 0; i < 30; ++i)
+    results.push_back(EvaluateScene(scene::GenerateClutterSceneAt(i, 1)));
+  int plans = 0, on_nothing = 0;
+  for (const SceneResult& r : results) {
+    for (const PlanVerdict& v : r.plans) {
+      ++plans;
+      if (v.real) continue;
+      EXPECT_EQ(v.reason.rfind("on no true ", 0), 0u)
+          << r.name << " plan " << v.plan << ": " << v.reason;
+      ++on_nothing;
+    }
+  }
+  EXPECT_GE(plans, 60);
+  EXPECT_LE(on_nothing, 2);
+  EXPECT_GE(Summarize(results).scenes_with_plan, 26);
+}
+
+SceneResult Made(const std::string& name, std::vector<std::pair<ece::EceKind, bool>> plans) {
+  SceneResult r;
+  r.name = name;
+  r.kind = name.substr(0, name.find('_'));
+  int k = 0;
+  for (const auto& [kind, real] : plans) {
+    r.plans.push_back({++k, kind, 10 + k, real, real ? "on it" : "on \"nothing\", here"});
+  }
+  if (plans.empty()) r.no_plan_reason = "no goal";
+  return r;
+}
+
+TEST(EvaluateTest, TotalsAndFilesCountWhatTheScenesHold) {
+  using ece::EceKind;
+  const std::vector<SceneResult> results = {
+      Made("desk_000", {{EceKind::kEdgeGrasp, true}, {EceKind::kEdgeGrasp, false}}),
+      Made("shelf_001", {}),
+      Made("desk_002", {{EceKind::kSurfaceGrasp, true},
+                        {EceKind::kWallGrasp, true},
+                        {EceKind::kWallGrasp, false}})};
+  const Totals all = Summarize(results);
+  EXPECT_EQ(all.scenes, 3);
+  EXPECT_EQ(all.scenes_with_plan, 2);
+  EXPECT_EQ(all.plans, 5);
+  EXPECT_EQ(all.min_plans, 0);
+  EXPECT_EQ(all.real, 3);
+  EXPECT_EQ(all.plans_by_kind.at(EceKind::kWallGrasp), 2);
+  EXPECT_EQ(all.real_by_kind.at(EceKind::kWallGrasp), 1);
+  const Totals desk = Summarize(results, "desk");
+  EXPECT_EQ(desk.scenes, 2);
+  EXPECT_EQ(desk.min_plans, 2);
+
+  const nlohmann::json j = nlohmann::json::parse(FormatResultsJson(results));
+  EXPECT_EQ(j["format"], "ecgrasp.eval");
+  EXPECT_EQ(j["totals"]["plans"], 5);
+  EXPECT_EQ(j["totals"]["by_grasp_kind"]["edge_grasp"]["real"], 1);
+  EXPECT_EQ(j["totals_by_scene_kind"]["shelf"]["scenes_with_plan"], 0);
+  EXPECT_EQ(j["scenes"].size(), 3u);
+  EXPECT_EQ(j["scenes"][1]["no_plan_reason"], "no goal");
+
+  const std::string csv = FormatResultsCsv(results);
+  EXPECT_EQ(csv.rfind("scene,kind,plan,grasp_kind,grasp_ece,real,reason\n", 0), 0u);
+  EXPECT_NE(csv.find("desk_000,desk,2,edge_grasp,12,0,\"on \"\"nothing\"\", here\"\n"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find("shelf_001,shelf,0,,,,no goal\n"), std::string::npos) << csv;
+
+  const std::string md = FormatReportMarkdown(results);
+  EXPECT_NE(md.find("| all: 3 | 2 | 5 (1.67, 0) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("- 1 × edge_grasp: on \"nothing\", here"), std::string::npos) << md;
+}
+
+}  // namespace
+}  // namespace ecgrasp::eval
