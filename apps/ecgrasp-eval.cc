@@ -55,7 +55,9 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--generate", "N", "evaluate N generated clutter scenes, 1..100000");
   args.AddOption("--seed", "S", "the generator's seed, an integer >= 0 (default 0)");
   args.AddOption("--scenes", "PATH",
-                 "a scene.json, or a folder holding one (repeatable; instead of --generate)", true);
+                 "a scene.json, or a folder holding one; more may follow (--scenes A B C) or the "
+                 "option be repeated; instead of --generate",
+                 true);
   args.AddOption("--out", "REPORT_DIR", "write results.json, results.csv, report.md here");
   args.AddOption("--params", "FILE", "pipeline parameters JSON, as ecgrasp-plan --params");
   args.AddFlag("--all-paths", "judge every path to every grasp, not one plan per final grasp");
@@ -63,8 +65,12 @@ int Run(int argc, const char* const* argv) {
   if (const auto code = args.ParseOrExitCode("ecgrasp-eval", argc, argv)) return *code;
 
   const bool generate = args.Has("--generate");
-  const std::vector<std::string> given = args.GetAll("--scenes");
-  if (generate == !given.empty() || !args.positionals().empty()) {
+  // --scenes A B C: the option takes A, the rest are positionals; both are scenes.
+  std::vector<std::string> given = args.GetAll("--scenes");
+  if (!given.empty()) {
+    given.insert(given.end(), args.positionals().begin(), args.positionals().end());
+  }
+  if (generate == !given.empty() || (given.empty() && !args.positionals().empty())) {
     std::cerr << "ecgrasp-eval: give --generate N or --scenes PATH... (see --help)\n";
     return 2;
   }

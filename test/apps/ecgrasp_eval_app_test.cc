@@ -69,6 +69,7 @@ TEST(EcgraspEvalAppTest, BadArgumentsGiveOneLineAndExit2) {
   } cases[] = {
       {"--generate 3", "missing --out REPORT_DIR"},
       {"--out " + out, "give --generate N or --scenes PATH"},
+      {kScenes + "banana --out " + out, "give --generate N or --scenes PATH"},
       {"--generate 3 --scenes " + kScenes + "banana --out " + out,
        "give --generate N or --scenes PATH"},
       {"--generate 0 --out " + out, "--generate"},
