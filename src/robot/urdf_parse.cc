@@ -47,10 +47,15 @@ class ScopedOutputHandler {
 
 // urdfdom builds its link tree with shared pointers from parent to child links: joints that
 // form a cycle make a cycle of them, which is never freed (found by fuzzing). Such a URDF is
-// refused here, before urdfdom sees it; "" if none (or the XML is for urdfdom to refuse).
+// refused here, before urdfdom sees it, and so is XML that is not well-formed: urdfdom's parser
+// reads some of it anyway (a cycle hidden behind a broken tag leaked; found by fuzzing too).
+// "" if neither (or the XML is for urdfdom to refuse).
 std::string LinkCycle(const std::string& urdf_xml) {
   tinyxml2::XMLDocument document;
-  if (document.Parse(urdf_xml.c_str(), urdf_xml.size()) != tinyxml2::XML_SUCCESS) return "";
+  if (document.Parse(urdf_xml.c_str(), urdf_xml.size()) != tinyxml2::XML_SUCCESS) {
+    return std::string("not well-formed XML (") + document.ErrorName() + " at line " +
+           std::to_string(document.ErrorLineNum()) + ")";
+  }
   const tinyxml2::XMLElement* robot = document.FirstChildElement("robot");
   if (robot == nullptr) return "";
   std::map<std::string, std::pair<std::string, std::string>> parent_of;  // link: (joint, parent)

@@ -385,6 +385,15 @@ TEST(RobotModelTest, BadFilesThrowNamingTheFile) {
             "loop.urdf");
       },
       "'loop.urdf' is not a valid URDF: the joints form a cycle through link 'b'");
+  // The same cycle behind a broken tag, which urdfdom's parser reads past (it leaked; found by
+  // fuzzing): XML that is not well-formed is refused first.
+  ExpectThrowMentioning<std::runtime_error>(
+      [&] {
+        RobotModel::FromUrdfString(
+            links + "<=ylinder/>" + joint("j1", "b", "c") + joint("j2", "c", "b") + "</robot>", "a",
+            "c", "broken.urdf");
+      },
+      "'broken.urdf' is not a valid URDF: not well-formed XML (XML_ERROR_PARSING at line 1)");
 }
 
 TEST(RobotModelTest, BadChainsThrowNamingTheLink) {
