@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cli.h"
 #include "ecgrasp/eval/evaluate.h"
 #include "ecgrasp/io/text_file.h"
+#include "ecgrasp/robot/robot_model.h"
 #include "ecgrasp/scene/scene_generator.h"
 
 namespace {
@@ -32,6 +34,16 @@ void PrintTotals(const std::string& name, const ecgrasp::eval::Totals& t) {
       kind(EceKind::kSurfaceGrasp).c_str(), kind(EceKind::kWallGrasp).c_str(),
       kind(EceKind::kEdgeGrasp).c_str(), t.real, t.plans,
       t.plans > 0 ? 100.0 * t.real / t.plans : 0.0);
+  if (t.simulated == 0) return;
+  auto ran = [&](EceKind k) {
+    const int run = t.simulated_by_kind.count(k) ? t.simulated_by_kind.at(k) : 0;
+    const int ok = t.success_by_kind.count(k) ? t.success_by_kind.at(k) : 0;
+    return std::to_string(ok) + "/" + std::to_string(run);
+  };
+  std::printf("%-8s simulated: surface %s, wall %s, edge %s, all %d/%d (%.0f %%) in %.1f s\n", "",
+              ran(EceKind::kSurfaceGrasp).c_str(), ran(EceKind::kWallGrasp).c_str(),
+              ran(EceKind::kEdgeGrasp).c_str(), t.successes, t.simulated,
+              100.0 * t.successes / t.simulated, t.sim_time_s);
 }
 
 int Run(int argc, const char* const* argv) {
@@ -45,7 +57,7 @@ int Run(int argc, const char* const* argv) {
       "grasp on a true concave edge, of a face level with that support; see README).\n"
       "Scenes come from the clutter generator (--generate, desk/shelf/kitchen in turn, as\n"
       "ecgrasp-gen-scenes makes them) or from scene.json files (--scenes FILE or DIR holding\n"
-      "scene.json).",
+      "scene.json). With --sim every plan is also executed on the simulated WAM + BH-262.",
       "Writes REPORT_DIR/results.json, results.csv and report.md, and prints the totals per\n"
       "scene kind and overall. Exit status: 0 when every scene was evaluated (also with plans\n"
       "judged not real), 2 on bad arguments or input (the file named).\n\n"
@@ -61,6 +73,13 @@ int Run(int argc, const char* const* argv) {
   args.AddOption("--out", "REPORT_DIR", "write results.json, results.csv, report.md here");
   args.AddOption("--params", "FILE", "pipeline parameters JSON, as ecgrasp-plan --params");
   args.AddFlag("--all-paths", "judge every path to every grasp, not one plan per final grasp");
+  args.AddFlag("--sim",
+               "also execute every plan in simulation, as ecgrasp-sim --plans does (the scene's "
+               "robot on its true geometry; ~0.5 s per plan)");
+  args.AddOption("--urdf", "FILE",
+                 "with --sim: robot URDF (default: the installed/bundled wam7_bh262.urdf)");
+  args.AddFlag("--no-collision-check",
+               "with --sim: run plans whose free-space motions hit the measured points too");
   args.AddFlag("--quiet", "print only the totals, not one line per scene");
   if (const auto code = args.ParseOrExitCode("ecgrasp-eval", argc, argv)) return *code;
 
@@ -89,6 +108,17 @@ int Run(int argc, const char* const* argv) {
                                                     args.Get("--params"));
   }
   if (args.Has("--all-paths")) params.search.all_paths = true;
+  if (!args.Has("--sim") && (args.Has("--urdf") || args.Has("--no-collision-check"))) {
+    std::cerr << "ecgrasp-eval: --urdf and --no-collision-check go with --sim\n";
+    return 2;
+  }
+  std::optional<ecgrasp::eval::SimOptions> sim;
+  if (args.Has("--sim")) {
+    sim.emplace();
+    sim->urdf_path = args.Get("--urdf", ecgrasp::cli::DefaultUrdf());
+    sim->collision_check = !args.Has("--no-collision-check");
+    ecgrasp::robot::RobotModel::FromUrdfFile(sim->urdf_path);  // a bad URDF fails before any work
+  }
 
   // Scenes are read (and generated) one at a time, so the first bad file is named before any
   // work and a long run holds one scene at a time.
@@ -108,14 +138,19 @@ int Run(int argc, const char* const* argv) {
   for (int i = 0; i < count; ++i) {
     const ecgrasp::scene::Scene scene =
         generate ? ecgrasp::scene::GenerateClutterSceneAt(i, seed) : read[static_cast<size_t>(i)];
-    results.push_back(ecgrasp::eval::EvaluateScene(scene, params));
+    results.push_back(ecgrasp::eval::EvaluateScene(scene, params, {}, sim ? &*sim : nullptr));
     const ecgrasp::eval::SceneResult& r = results.back();
     if (!args.Has("--quiet")) {
-      int real = 0;
-      for (const auto& v : r.plans) real += v.real ? 1 : 0;
-      std::printf("[%d/%d] %s: %zu plans, %d real%s%s (%.0f ms)\n", i + 1, count, r.name.c_str(),
-                  r.plans.size(), real, r.plans.empty() ? " — " : "", r.no_plan_reason.c_str(),
-                  1e3 * r.plan_time_s);
+      int real = 0, succeeded = 0;
+      for (const auto& v : r.plans) {
+        real += v.real ? 1 : 0;
+        succeeded += v.outcome == "success" ? 1 : 0;
+      }
+      const std::string simulated =
+          r.simulated ? ", " + std::to_string(succeeded) + " succeeded in simulation" : "";
+      std::printf("[%d/%d] %s: %zu plans, %d real%s%s%s (%.0f ms)\n", i + 1, count, r.name.c_str(),
+                  r.plans.size(), real, simulated.c_str(), r.plans.empty() ? " — " : "",
+                  r.no_plan_reason.c_str(), 1e3 * (r.plan_time_s + r.sim_time_s));
       std::fflush(stdout);
     }
   }

@@ -28,21 +28,6 @@
 
 namespace {
 
-// The installed URDF (<prefix>/share/ecgrasp/urdf) next to this executable's <prefix>/bin, or
-// the source tree's.
-std::string DefaultUrdf() {
-  char buffer[4096];
-  const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
-  if (n > 0) {
-    buffer[n] = '\0';
-    std::string exe(buffer);
-    const std::string installed =
-        exe.substr(0, exe.find_last_of('/')) + "/../share/ecgrasp/urdf/wam7_bh262.urdf";
-    if (std::ifstream(installed)) return installed;
-  }
-  return ECGRASP_SOURCE_DATA_DIR "/urdf/wam7_bh262.urdf";
-}
-
 Eigen::VectorXd ParseJoints(const std::string& text) {
   std::vector<double> values;
   std::stringstream in(text);
@@ -100,10 +85,17 @@ int RunPlans(const ecgrasp::cli::ArgParser& args, const ecgrasp::scene::Scene& s
   std::vector<ecgrasp::sim::PlanExecution> runs;
   int rejected = 0;
   for (const int k : selected) {
+    ecgrasp::sim::ExecutionOptions options;
+    std::optional<ecgrasp::sim::FrameRecorder> frames;
+    if (args.Has("--frames")) {
+      frames.emplace(scene, args.Get("--frames"), "plan_" + std::to_string(k + 1) + "_");
+      options.on_frame = frames->AsCallback();
+    }
     ecgrasp::control::CheckedAutomaton checked;
     try {
-      checked = ecgrasp::sim::AutomatonForPlan(scene, plans, k, params, automaton_options,
-                                               checker ? &*checker : nullptr);
+      runs.push_back(ecgrasp::sim::RunPlanOfFile(scene, urdf, params, model, plans, k,
+                                                 automaton_options, checker ? &*checker : nullptr,
+                                                 options, &checked));
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(args.Get("--plans") + ": plan " + std::to_string(k + 1) + ": " +
                                   e.what());
@@ -118,22 +110,11 @@ int RunPlans(const ecgrasp::cli::ArgParser& args, const ecgrasp::scene::Scene& s
       ecgrasp::io::WriteAutomatonXmlFile(checked.automaton, path);
       std::printf("wrote %s\n", path.c_str());
     }
-    if (check && !checked.collision_free) {
+    if (runs.back().result.outcome == "collision") {
       ++rejected;
-      runs.push_back(ecgrasp::sim::RejectedByCollisionCheck(plans, k, checked.first_hit));
-    } else {
-      ecgrasp::sim::ExecutionOptions options;
-      std::optional<ecgrasp::sim::FrameRecorder> frames;
-      if (args.Has("--frames")) {
-        frames.emplace(scene, args.Get("--frames"), "plan_" + std::to_string(k + 1) + "_");
-        options.on_frame = frames->AsCallback();
-      }
-      runs.push_back(ecgrasp::sim::SimulatePlan(scene, urdf, params, model, plans, k,
-                                                checked.automaton, options));
-      if (frames) {
-        std::printf("wrote %zu frames %s/plan_%d_*.png\n", frames->paths().size(),
-                    args.Get("--frames").c_str(), k + 1);
-      }
+    } else if (frames) {
+      std::printf("wrote %zu frames %s/plan_%d_*.png\n", frames->paths().size(),
+                  args.Get("--frames").c_str(), k + 1);
     }
     std::printf("%s\n", ecgrasp::sim::DescribeExecution(runs.back()).c_str());
     std::fflush(stdout);
@@ -231,7 +212,7 @@ int Run(int argc, const char* const* argv) {
   const Eigen::VectorXd q_hold =
       args.Has("--arm-q") ? ParseJoints(args.Get("--arm-q"))
                           : (Eigen::VectorXd(7) << 0.0, -1.5, 0.0, 2.9, 0.0, 0.0, 0.0).finished();
-  const std::string urdf = args.Get("--urdf", DefaultUrdf());
+  const std::string urdf = args.Get("--urdf", ecgrasp::cli::DefaultUrdf());
 
   const ecgrasp::scene::Scene scene = ecgrasp::scene::ReadSceneFile(args.Get("--scene"));
   if (args.Has("--plans")) {

@@ -1,8 +1,10 @@
 #include "ecgrasp/eval/evaluate.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -10,6 +12,7 @@
 
 #include "ecgrasp/scene/ground_truth.h"
 #include "ecgrasp/scene/renderer.h"
+#include "ecgrasp/sim/run_plans.h"
 
 namespace ecgrasp::eval {
 namespace {
@@ -64,6 +67,24 @@ ordered_json TotalsJson(const Totals& t) {
   }
   j["by_grasp_kind"] = std::move(by_kind);
   j["plan_time_s"] = t.plan_time_s;
+  if (t.simulated > 0) {
+    ordered_json simulation;
+    simulation["plans"] = t.simulated;
+    simulation["successes"] = t.successes;
+    ordered_json kinds = ordered_json::object();
+    for (const ece::EceKind kind : kGraspKinds) {
+      const auto run = t.simulated_by_kind.find(kind);
+      const auto ok = t.success_by_kind.find(kind);
+      kinds[std::string(ece::ToString(kind))] = {
+          {"plans", run == t.simulated_by_kind.end() ? 0 : run->second},
+          {"successes", ok == t.success_by_kind.end() ? 0 : ok->second}};
+    }
+    simulation["by_grasp_kind"] = std::move(kinds);
+    simulation["outcomes"] = t.outcomes;
+    simulation["failure_reasons"] = t.failure_reasons;
+    simulation["sim_time_s"] = t.sim_time_s;
+    j["simulation"] = std::move(simulation);
+  }
   return j;
 }
 
@@ -78,7 +99,9 @@ std::string CsvField(const std::string& text) {
 void TotalsTable(const std::vector<std::pair<std::string, Totals>>& rows, std::ostream& out) {
   out << "| scenes | with a plan | plans (per scene, fewest) | surface real | wall real | edge "
          "real | all real |\n|---|---|---|---|---|---|---|\n";
-  for (const auto& [name, t] : rows) {
+  for (const auto& row : rows) {
+    const std::string& name = row.first;
+    const Totals& t = row.second;
     auto kind = [&](ece::EceKind k) {
       const int plans = t.plans_by_kind.count(k) ? t.plans_by_kind.at(k) : 0;
       const int real = t.real_by_kind.count(k) ? t.real_by_kind.at(k) : 0;
@@ -92,10 +115,62 @@ void TotalsTable(const std::vector<std::pair<std::string, Totals>>& rows, std::o
   }
 }
 
+// A failure's mode and reason with every number replaced by '#' (so that failures of one kind
+// count together): "# edge_grasp (ECE #): protrude | the object was not pushed over the edge
+// within # s".
+std::string FailureKind(const PlanVerdict& v) {
+  std::string text = v.failed_mode + " | " + v.sim_reason;
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    if (std::isdigit(static_cast<unsigned char>(text[i])) ||
+        (text[i] == '-' && i + 1 < text.size() &&
+         std::isdigit(static_cast<unsigned char>(text[i + 1])) &&
+         (i == 0 || !std::isalnum(static_cast<unsigned char>(text[i - 1]))))) {
+      ++i;
+      while (i < text.size() && (std::isalnum(static_cast<unsigned char>(text[i])) ||
+                                 text[i] == '.' || (text[i] == '-' && (text[i - 1] == 'e')))) {
+        ++i;
+      }
+      out += '#';
+    } else {
+      out += text[i++];
+    }
+  }
+  return out;
+}
+
+void SimulationTables(const std::vector<std::pair<std::string, Totals>>& rows, std::ostream& out) {
+  out << "\n## Simulated\n\n| scenes | surface | wall | edge | all | outcomes | time [s] |\n"
+         "|---|---|---|---|---|---|---|\n";
+  for (const auto& row : rows) {
+    const std::string& name = row.first;
+    const Totals& t = row.second;
+    auto kind = [&](ece::EceKind k) {
+      const int run = t.simulated_by_kind.count(k) ? t.simulated_by_kind.at(k) : 0;
+      const int ok = t.success_by_kind.count(k) ? t.success_by_kind.at(k) : 0;
+      return std::to_string(ok) + "/" + std::to_string(run) + " (" + Percent(ok, run) + ")";
+    };
+    std::string outcomes;
+    for (const auto& [outcome, count] : t.outcomes) {
+      outcomes += (outcomes.empty() ? "" : ", ") + outcome + " " + std::to_string(count);
+    }
+    out << "| " << name << " | " << kind(ece::EceKind::kSurfaceGrasp) << " | "
+        << kind(ece::EceKind::kWallGrasp) << " | " << kind(ece::EceKind::kEdgeGrasp) << " | "
+        << t.successes << "/" << t.simulated << " (" << Percent(t.successes, t.simulated) << ") | "
+        << outcomes << " | " << Fixed(t.sim_time_s, 1) << " |\n";
+  }
+  const Totals& all = rows.back().second;
+  std::vector<std::pair<int, std::string>> counted;
+  for (const auto& [reason, count] : all.failure_reasons) counted.emplace_back(-count, reason);
+  std::sort(counted.begin(), counted.end());
+  out << "\nWhy the others did not succeed (numbers replaced by #):\n\n";
+  for (const auto& [count, reason] : counted) out << "- " << -count << " × " << reason << "\n";
+}
+
 }  // namespace
 
 SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelineParams& params,
-                          const JudgeOptions& judge) {
+                          const JudgeOptions& judge, const SimOptions* sim) {
   SceneResult result;
   result.name = scene.name;
   result.kind = KindOf(scene.name);
@@ -124,7 +199,36 @@ SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelinePar
   for (const planning::Plan& plan : planned.planner.search.plans) {
     const ece::Ece& grasp = graph.ece(*graph.VertexOfId(plan.ece_ids.back()));
     const GraspJudgement j = JudgeGrasp(truth, context, grasp, judge);
-    result.plans.push_back({++number, grasp.kind, grasp.id, j.real, j.reason});
+    PlanVerdict v;
+    v.plan = ++number;
+    v.grasp_kind = grasp.kind;
+    v.grasp_ece = grasp.id;
+    v.real = j.real;
+    v.reason = j.reason;
+    result.plans.push_back(std::move(v));
+  }
+  if (sim != nullptr && !result.plans.empty()) {
+    const auto sim_start = std::chrono::steady_clock::now();
+    result.simulated = true;
+    const io::PlanFile file = pipeline::ToPlanFile(planned, params.eces.so3_level);
+    const robot::RobotModel model = robot::RobotModel::FromUrdfFile(sim->urdf_path);
+    std::optional<robot::MotionCollisionChecker> checker;
+    if (sim->collision_check) {
+      checker.emplace(sim::SceneCollisionChecker(scene, model, sim->urdf_path));
+    }
+    for (std::size_t k = 0; k < result.plans.size(); ++k) {
+      const sim::PlanExecution run =
+          sim::RunPlanOfFile(scene, sim->urdf_path, sim->physics, model, file, static_cast<int>(k),
+                             {}, checker ? &*checker : nullptr);
+      PlanVerdict& v = result.plans[k];
+      v.outcome = run.result.outcome;
+      v.sim_reason = run.result.reason;
+      v.failed_mode = run.result.failed_mode;
+      v.simulated_s = run.result.simulated_s;
+      v.sim_wall_s = run.result.wall_s;
+    }
+    result.sim_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_start).count();
   }
   return result;
 }
@@ -141,11 +245,22 @@ Totals Summarize(const std::vector<SceneResult>& results, const std::string& kin
     t.min_plans = first ? plans : std::min(t.min_plans, plans);
     first = false;
     t.plan_time_s += r.plan_time_s;
+    t.sim_time_s += r.sim_time_s;
     for (const PlanVerdict& v : r.plans) {
       ++t.plans_by_kind[v.grasp_kind];
       if (v.real) {
         ++t.real_by_kind[v.grasp_kind];
         ++t.real;
+      }
+      if (v.outcome.empty()) continue;
+      ++t.simulated;
+      ++t.simulated_by_kind[v.grasp_kind];
+      ++t.outcomes[v.outcome];
+      if (v.outcome == "success") {
+        ++t.successes;
+        ++t.success_by_kind[v.grasp_kind];
+      } else {
+        ++t.failure_reasons[v.outcome + " | " + FailureKind(v)];
       }
     }
   }
@@ -172,15 +287,25 @@ std::string FormatResultsJson(const std::vector<SceneResult>& results) {
     s["graph"] = {{"vertices", r.graph_vertices}, {"edges", r.graph_edges}};
     ordered_json plans = ordered_json::array();
     for (const PlanVerdict& v : r.plans) {
-      plans.push_back({{"plan", v.plan},
-                       {"grasp_kind", std::string(ece::ToString(v.grasp_kind))},
-                       {"grasp_ece", v.grasp_ece},
-                       {"real", v.real},
-                       {"reason", v.reason}});
+      ordered_json p = {{"plan", v.plan},
+                        {"grasp_kind", std::string(ece::ToString(v.grasp_kind))},
+                        {"grasp_ece", v.grasp_ece},
+                        {"real", v.real},
+                        {"reason", v.reason}};
+      if (!v.outcome.empty()) {
+        p["outcome"] = v.outcome;
+        p["sim_reason"] = v.sim_reason;
+        p["failed_mode"] = v.failed_mode;
+        p["simulated_s"] = v.simulated_s;
+        p["sim_wall_s"] = v.sim_wall_s;
+      }
+      plans.push_back(std::move(p));
     }
     s["plans"] = std::move(plans);
     s["no_plan_reason"] = r.no_plan_reason;
     s["plan_time_s"] = r.plan_time_s;
+    s["simulated"] = r.simulated;
+    s["sim_time_s"] = r.sim_time_s;
     scenes.push_back(std::move(s));
   }
   root["scenes"] = std::move(scenes);
@@ -189,16 +314,19 @@ std::string FormatResultsJson(const std::vector<SceneResult>& results) {
 
 std::string FormatResultsCsv(const std::vector<SceneResult>& results) {
   std::ostringstream out;
-  out << "scene,kind,plan,grasp_kind,grasp_ece,real,reason\n";
+  out << "scene,kind,plan,grasp_kind,grasp_ece,real,reason,outcome,failed_mode,sim_reason,"
+         "simulated_s\n";
   for (const SceneResult& r : results) {
     if (r.plans.empty()) {
       out << CsvField(r.name) << "," << CsvField(r.kind) << ",0,,,," << CsvField(r.no_plan_reason)
-          << "\n";
+          << ",,,,\n";
     }
     for (const PlanVerdict& v : r.plans) {
       out << CsvField(r.name) << "," << CsvField(r.kind) << "," << v.plan << ","
           << ece::ToString(v.grasp_kind) << "," << v.grasp_ece << "," << (v.real ? 1 : 0) << ","
-          << CsvField(v.reason) << "\n";
+          << CsvField(v.reason) << "," << v.outcome << "," << CsvField(v.failed_mode) << ","
+          << CsvField(v.sim_reason) << ","
+          << (v.outcome.empty() ? std::string() : Fixed(v.simulated_s, 2)) << "\n";
     }
   }
   return out.str();
@@ -212,6 +340,7 @@ std::string FormatReportMarkdown(const std::vector<SceneResult>& results) {
   for (const std::string& kind : Kinds(results)) rows.emplace_back(kind, Summarize(results, kind));
   rows.emplace_back("all", Summarize(results));
   TotalsTable(rows, out);
+  if (Summarize(results).simulated > 0) SimulationTables(rows, out);
   out << "\n## Scenes\n\n| scene | ECEs | plans | real | not real |\n|---|---|---|---|---|\n";
   std::map<std::string, int> reasons;
   for (const SceneResult& r : results) {

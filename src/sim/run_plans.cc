@@ -121,6 +121,22 @@ PlanExecution RejectedByCollisionCheck(const io::PlanFile& plans, int plan_index
   return run;
 }
 
+PlanExecution RunPlanOfFile(const scene::Scene& scene, const std::string& urdf_path,
+                            const PhysicsParams& physics, const robot::RobotModel& model,
+                            const io::PlanFile& plans, int plan_index,
+                            const control::AutomatonOptions& automaton_options,
+                            const robot::MotionCollisionChecker* checker,
+                            const ExecutionOptions& options, control::CheckedAutomaton* automaton) {
+  const control::CheckedAutomaton checked =
+      AutomatonForPlan(scene, plans, plan_index, physics, automaton_options, checker);
+  if (automaton != nullptr) *automaton = checked;
+  if (checker != nullptr && !checked.collision_free) {
+    return RejectedByCollisionCheck(plans, plan_index, checked.first_hit);
+  }
+  return SimulatePlan(scene, urdf_path, physics, model, plans, plan_index, checked.automaton,
+                      options);
+}
+
 std::string FormatExecutionReport(const std::string& scene_name,
                                   const std::vector<PlanExecution>& runs) {
   ordered_json j;

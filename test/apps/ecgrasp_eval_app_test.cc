@@ -61,6 +61,20 @@ TEST(EcgraspEvalAppTest, ShippedScenesAreJudged) {
   for (const auto& p : j["scenes"][0]["plans"]) EXPECT_TRUE(p["real"].get<bool>()) << p.dump();
 }
 
+// --sim executes every plan: table_open's surface grasp lifts the box.
+TEST(EcgraspEvalAppTest, SimulationRunsEveryPlan) {
+  const std::string out = ecgrasp::test::ScratchDir() + "/eval_sim";
+  const auto run = Eval("--scenes " + kScenes + "table_open --sim --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("table_open: 1 plans, 1 real, 1 succeeded in simulation"),
+            std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("simulated: surface 1/1"), std::string::npos) << run.output;
+  const nlohmann::json j = nlohmann::json::parse(ecgrasp::io::ReadTextFile(out + "/results.json"));
+  EXPECT_EQ(j["totals"]["simulation"]["successes"], 1);
+  EXPECT_EQ(j["scenes"][0]["plans"][0]["outcome"], "success");
+}
+
 TEST(EcgraspEvalAppTest, BadArgumentsGiveOneLineAndExit2) {
   const std::string out = ecgrasp::test::ScratchDir() + "/eval_bad";
   const std::string missing = out + "/nowhere/scene.json";
@@ -77,6 +91,8 @@ TEST(EcgraspEvalAppTest, BadArgumentsGiveOneLineAndExit2) {
       {"--scenes " + kScenes + "banana --seed 2 --out " + out, "--seed goes with --generate"},
       {"--scenes " + missing + " --out " + out, missing},
       {"--generate 1 --params " + out + "/none.json --out " + out, out + "/none.json"},
+      {"--generate 1 --urdf x.urdf --out " + out, "--urdf and --no-collision-check go with --sim"},
+      {"--generate 1 --sim --urdf " + out + "/none.urdf --out " + out, out + "/none.urdf"},
   };
   for (const auto& c : cases) {
     const auto run = Eval(c.arguments);

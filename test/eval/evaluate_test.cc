@@ -82,13 +82,34 @@ TEST(EvaluateTest, NoGeneratedPlanEndsWhereTheObjectCannotGo) {
   EXPECT_GE(Summarize(results).scenes_with_plan, 26);
 }
 
+// table_open's one plan executed: the simulation's outcome lands in the verdict.
+TEST(EvaluateTest, SimulatedPlansCarryTheirOutcome) {
+  SimOptions sim;
+  sim.urdf_path = std::string(ECGRASP_DATA_DIR) + "/urdf/wam7_bh262.urdf";
+  const SceneResult r =
+      EvaluateScene(scene::ReadSceneFile(kScenes + "table_open/scene.json"), {}, {}, &sim);
+  ASSERT_EQ(r.plans.size(), 1u);
+  EXPECT_TRUE(r.simulated);
+  EXPECT_EQ(r.plans[0].outcome, "success")
+      << r.plans[0].failed_mode << ": " << r.plans[0].sim_reason;
+  EXPECT_GT(r.plans[0].simulated_s, 5.0);
+  EXPECT_GT(r.sim_time_s, 0.0);
+  EXPECT_EQ(Summarize({r}).success_by_kind.at(ece::EceKind::kSurfaceGrasp), 1);
+}
+
 SceneResult Made(const std::string& name, std::vector<std::pair<ece::EceKind, bool>> plans) {
   SceneResult r;
   r.name = name;
   r.kind = name.substr(0, name.find('_'));
   int k = 0;
   for (const auto& [kind, real] : plans) {
-    r.plans.push_back({++k, kind, 10 + k, real, real ? "on it" : "on \"nothing\", here"});
+    PlanVerdict v;
+    v.plan = ++k;
+    v.grasp_kind = kind;
+    v.grasp_ece = 10 + k;
+    v.real = real;
+    v.reason = real ? "on it" : "on \"nothing\", here";
+    r.plans.push_back(v);
   }
   if (plans.empty()) r.no_plan_reason = "no goal";
   return r;
@@ -123,11 +144,52 @@ TEST(EvaluateTest, TotalsAndFilesCountWhatTheScenesHold) {
   EXPECT_EQ(j["scenes"][1]["no_plan_reason"], "no goal");
 
   const std::string csv = FormatResultsCsv(results);
-  EXPECT_EQ(csv.rfind("scene,kind,plan,grasp_kind,grasp_ece,real,reason\n", 0), 0u);
-  EXPECT_NE(csv.find("desk_000,desk,2,edge_grasp,12,0,\"on \"\"nothing\"\", here\"\n"),
+  EXPECT_EQ(csv.rfind("scene,kind,plan,grasp_kind,grasp_ece,real,reason,outcome,failed_mode,"
+                      "sim_reason,simulated_s\n",
+                      0),
+            0u);
+  EXPECT_NE(csv.find("desk_000,desk,2,edge_grasp,12,0,\"on \"\"nothing\"\", here\",,,,\n"),
             std::string::npos)
       << csv;
-  EXPECT_NE(csv.find("shelf_001,shelf,0,,,,no goal\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("shelf_001,shelf,0,,,,no goal,,,,\n"), std::string::npos) << csv;
+  EXPECT_EQ(all.simulated, 0);
+  EXPECT_EQ(j["totals"].count("simulation"), 0u);
+
+  // Simulated: successes per kind, outcomes, and failure reasons with numbers as '#'.
+  std::vector<SceneResult> simulated = results;
+  const char* outcomes[] = {"success", "failure", "success", "collision", "unreachable"};
+  int k = 0;
+  for (SceneResult& r : simulated) {
+    r.simulated = !r.plans.empty();
+    for (PlanVerdict& v : r.plans) {
+      v.outcome = outcomes[k++];
+      if (v.outcome != "success") {
+        v.failed_mode = "7 sliding (ECE 12): push";
+        v.sim_reason = "no contact within 3.25 s at -0.5 m, 1e-3 N";
+      }
+    }
+  }
+  const Totals run = Summarize(simulated);
+  EXPECT_EQ(run.simulated, 5);
+  EXPECT_EQ(run.successes, 2);
+  EXPECT_EQ(run.success_by_kind.at(EceKind::kEdgeGrasp), 1);
+  EXPECT_EQ(run.success_by_kind.at(EceKind::kSurfaceGrasp), 1);
+  EXPECT_EQ(run.simulated_by_kind.at(EceKind::kWallGrasp), 2);
+  EXPECT_EQ(run.outcomes.at("collision"), 1);
+  EXPECT_EQ(
+      run.failure_reasons.at("failure | # sliding (ECE #): push | no contact within # s at # m, "
+                             "# N"),
+      1);
+  EXPECT_EQ(run.failure_reasons.size(), 3u);
+  const nlohmann::json js = nlohmann::json::parse(FormatResultsJson(simulated));
+  EXPECT_EQ(js["totals"]["simulation"]["successes"], 2);
+  EXPECT_EQ(js["totals"]["simulation"]["by_grasp_kind"]["wall_grasp"]["plans"], 2);
+  EXPECT_EQ(js["scenes"][0]["plans"][1]["outcome"], "failure");
+  EXPECT_NE(FormatReportMarkdown(simulated).find("## Simulated"), std::string::npos);
+  EXPECT_NE(
+      FormatResultsCsv(simulated).find(
+          ",failure,7 sliding (ECE 12): push,\"no contact within 3.25 s at -0.5 m, 1e-3 N\","),
+      std::string::npos);
 
   const std::string md = FormatReportMarkdown(results);
   EXPECT_NE(md.find("| all: 3 | 2 | 5 (1.67, 0) |"), std::string::npos) << md;

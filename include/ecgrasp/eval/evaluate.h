@@ -8,6 +8,7 @@
 #include "ecgrasp/eval/judge.h"
 #include "ecgrasp/pipeline/plan_from_depth.h"
 #include "ecgrasp/scene/scene.h"
+#include "ecgrasp/sim/physics_params.h"
 
 namespace ecgrasp::eval {
 
@@ -18,6 +19,14 @@ struct PlanVerdict {
   int grasp_ece = 0;  ///< the final ECE's id
   bool real = false;
   std::string reason;
+  /// With simulation: "success", "failure", "unreachable" or "collision" (rejected by the
+  /// collision check; not run), why not a success, the mode it happened in, and the simulated
+  /// and wall-clock time. Empty outcome: not simulated.
+  std::string outcome;
+  std::string sim_reason;
+  std::string failed_mode;
+  double simulated_s = 0.0;
+  double sim_wall_s = 0.0;
 };
 
 /// A scene rendered, planned and judged.
@@ -32,14 +41,26 @@ struct SceneResult {
   std::vector<PlanVerdict> plans;
   std::string no_plan_reason;  ///< why plans is empty ("" otherwise)
   double plan_time_s = 0.0;    ///< PlanFromDepth, wall clock
+  double sim_time_s = 0.0;     ///< every plan's collision check and simulation, wall clock
+  bool simulated = false;
+};
+
+/// Executing every plan in simulation, as ecgrasp-sim --plans does (the scene's robot, its true
+/// geometry).
+struct SimOptions {
+  std::string urdf_path;
+  sim::PhysicsParams physics;
+  /// Check the free-space motions against the measured points first (ecgrasp-sim's default).
+  bool collision_check = true;
 };
 
 /// Renders `scene` (its sensor model), plans on the depth image with `params` (the default hand
 /// pose, as ecgrasp-plan), and judges every plan's final grasp with JudgeGrasp on the scene's
-/// ground truth. @throws std::invalid_argument on invalid parameters, std::runtime_error as the
-/// renderer does.
+/// ground truth; with `sim`, executes every plan (sim::RunPlanOfFile). @throws
+/// std::invalid_argument on invalid parameters, std::runtime_error as the renderer and the
+/// simulator do.
 SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelineParams& params = {},
-                          const JudgeOptions& judge = {});
+                          const JudgeOptions& judge = {}, const SimOptions* sim = nullptr);
 
 /// Counts over scenes (all of them, or one kind).
 struct Totals {
@@ -51,6 +72,15 @@ struct Totals {
   std::map<ece::EceKind, int> real_by_kind;
   int real = 0;
   double plan_time_s = 0.0;
+  /// Simulation (plans of simulated scenes): plans run or rejected, successes, per grasp kind;
+  /// outcomes counted; the reasons of the others with numbers replaced by '#', counted.
+  int simulated = 0;
+  int successes = 0;
+  std::map<ece::EceKind, int> simulated_by_kind;
+  std::map<ece::EceKind, int> success_by_kind;
+  std::map<std::string, int> outcomes;
+  std::map<std::string, int> failure_reasons;
+  double sim_time_s = 0.0;
 };
 
 Totals Summarize(const std::vector<SceneResult>& results, const std::string& kind = "");

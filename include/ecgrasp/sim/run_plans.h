@@ -60,6 +60,18 @@ PlanExecution SimulatePlan(const scene::Scene& scene, const std::string& urdf_pa
 PlanExecution RejectedByCollisionCheck(const io::PlanFile& plans, int plan_index,
                                        const control::MotionHit& hit);
 
+/// Plan `plan_index` of `plans` as ecgrasp-sim runs it: its automaton (AutomatonForPlan, with
+/// the `checker` when given), then rejected by the collision check when no pre-grasp
+/// orientation is free, else simulated (SimulatePlan). *automaton (if given) receives the
+/// automaton built. @throws as AutomatonForPlan and SimulatePlan.
+PlanExecution RunPlanOfFile(const scene::Scene& scene, const std::string& urdf_path,
+                            const PhysicsParams& physics, const robot::RobotModel& model,
+                            const io::PlanFile& plans, int plan_index,
+                            const control::AutomatonOptions& automaton_options,
+                            const robot::MotionCollisionChecker* checker,
+                            const ExecutionOptions& options = {},
+                            control::CheckedAutomaton* automaton = nullptr);
+
 /// The runs as JSON ("format": "ecgrasp.execution", "version": 1; README.md, "File formats"):
 /// per plan its outcome, reason, failed mode, object rise, hold slip, finger contacts, the arm's
 /// first environment contact, simulated and wall time, and every mode entered (name, entry and
