@@ -1,16 +1,23 @@
 // ecgrasp-eval: the paper's Section V measured instead of inspected — scenes generated or given,
 // each rendered, planned and every plan's final grasp judged against the ground truth.
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <thread>
+#include <tuple>
 #include <vector>
 
 #include "cli.h"
 #include "ecgrasp/eval/evaluate.h"
+#include "ecgrasp/eval/run.h"
 #include "ecgrasp/io/text_file.h"
 #include "ecgrasp/robot/robot_model.h"
 #include "ecgrasp/scene/scene_generator.h"
@@ -40,16 +47,69 @@ void PrintTotals(const std::string& name, const ecgrasp::eval::Totals& t) {
     const int ok = t.success_by_kind.count(k) ? t.success_by_kind.at(k) : 0;
     return std::to_string(ok) + "/" + std::to_string(run);
   };
-  std::printf("%-8s simulated: surface %s, wall %s, edge %s, all %d/%d (%.0f %%) in %.1f s\n", "",
-              ran(EceKind::kSurfaceGrasp).c_str(), ran(EceKind::kWallGrasp).c_str(),
+  std::printf("%-8s simulated: surface %s, wall %s, edge %s, all %d/%d (%.0f %%), %.1f s of work\n",
+              "", ran(EceKind::kSurfaceGrasp).c_str(), ran(EceKind::kWallGrasp).c_str(),
               ran(EceKind::kEdgeGrasp).c_str(), t.successes, t.simulated,
               100.0 * t.successes / t.simulated, t.sim_time_s);
 }
 
-int Run(int argc, const char* const* argv) {
+// Prints the totals per scene kind and overall, and writes the report.
+void Report(const std::vector<ecgrasp::eval::SceneResult>& results, const std::string& out) {
+  ecgrasp::eval::WriteReport(results, out);
+  std::vector<std::string> kinds;
+  for (const auto& r : results) {
+    if (std::find(kinds.begin(), kinds.end(), r.kind) == kinds.end()) kinds.push_back(r.kind);
+  }
+  for (const std::string& kind : kinds) PrintTotals(kind, ecgrasp::eval::Summarize(results, kind));
+  PrintTotals("all", ecgrasp::eval::Summarize(results));
+  std::printf("wrote %s/results.json, results.csv, report.md\n", out.c_str());
+}
+
+// "ecgrasp-eval merge --out DIR SHARD_DIR...".
+int Merge(int argc, const char* const* argv) {
   ecgrasp::cli::ArgParser args(
-      "ecgrasp-eval (--generate N [--seed S] | --scenes SCENE_JSON_OR_DIR...) --out REPORT_DIR "
-      "[options]",
+      "ecgrasp-eval merge --out REPORT_DIR SHARD_DIR...",
+      "Joins the report folders of the shards of one run (ecgrasp-eval --shard I/N, I = 1..N,\n"
+      "on one machine or many) into one report, the same in its numbers as a single run's.",
+      "Exit status: 0 when merged, 2 when a shard is missing, unfinished, given twice or of\n"
+      "another run (the folder named).");
+  args.AddOption("--out", "REPORT_DIR", "write results.json, results.csv, report.md here");
+  if (const auto code = args.ParseOrExitCode("ecgrasp-eval merge", argc, argv)) return *code;
+  if (args.Get("--out").empty() || args.positionals().empty()) {
+    std::cerr << "ecgrasp-eval merge: give --out REPORT_DIR and the shard folders (see --help)\n";
+    return 2;
+  }
+  Report(ecgrasp::eval::MergeShards(args.positionals()), args.Get("--out"));
+  return 0;
+}
+
+// "I/N" with 1 <= I <= N <= 100000.
+std::pair<int, int> ParseShard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  const std::optional<double> i =
+      slash == std::string::npos ? std::nullopt : ecgrasp::io::ParseNumber(text.substr(0, slash));
+  const std::optional<double> n =
+      slash == std::string::npos ? std::nullopt : ecgrasp::io::ParseNumber(text.substr(slash + 1));
+  if (!i || !n || *i != std::floor(*i) || *n != std::floor(*n) || *i < 1 || *n > 100000 ||
+      *i > *n) {
+    throw std::invalid_argument("option --shard: expected I/N with 1 <= I <= N <= 100000, got \"" +
+                                text + "\"");
+  }
+  return {static_cast<int>(*i), static_cast<int>(*n)};
+}
+
+std::string Clock(double seconds) {
+  const int s = static_cast<int>(std::lround(seconds));
+  char text[32];
+  std::snprintf(text, sizeof text, "%d:%02d", s / 60, s % 60);
+  return text;
+}
+
+int Run(int argc, const char* const* argv) {
+  if (argc >= 2 && std::string(argv[1]) == "merge") return Merge(argc - 1, argv + 1);
+  ecgrasp::cli::ArgParser args(
+      "ecgrasp-eval (--generate N [--seed S] | --scenes PATH...) --out REPORT_DIR [options]\n"
+      "       ecgrasp-eval merge --out REPORT_DIR SHARD_DIR...",
       "Evaluates the planner on many scenes: each is rendered through its sensor model, planned\n"
       "as ecgrasp-plan plans it, and every plan's final grasp is judged against the renderer's\n"
       "ground truth: real when it uses a true feature the object can be pushed to (a surface\n"
@@ -57,13 +117,18 @@ int Run(int argc, const char* const* argv) {
       "grasp on a true concave edge, of a face level with that support; see README).\n"
       "Scenes come from the clutter generator (--generate, desk/shelf/kitchen in turn, as\n"
       "ecgrasp-gen-scenes makes them) or from scene.json files (--scenes FILE or DIR holding\n"
-      "scene.json). With --sim every plan is also executed on the simulated WAM + BH-262.",
+      "scene.json). With --sim every plan is also executed on the simulated WAM + BH-262.\n"
+      "Each scene's result is kept in REPORT_DIR/scenes/: a re-run of the same run skips the\n"
+      "scenes done (--force: all again). --shard I/N evaluates every N-th scene, so that a\n"
+      "scheduler (a Slurm job array, GNU parallel over ssh, Kubernetes Indexed Jobs) spreads\n"
+      "a run over machines; 'ecgrasp-eval merge' joins the shards' folders.",
       "Writes REPORT_DIR/results.json, results.csv and report.md, and prints the totals per\n"
-      "scene kind and overall. Exit status: 0 when every scene was evaluated (also with plans\n"
-      "judged not real), 2 on bad arguments or input (the file named).\n\n"
+      "scene kind and overall; on a terminal a progress bar, otherwise one line per scene.\n"
+      "Exit status: 0 when every scene was evaluated (also with plans judged not real or\n"
+      "failing in simulation), 2 on bad arguments or input (the file named).\n\n"
       "Example:\n"
       "  ecgrasp-eval --generate 30 --seed 1 --out build/eval\n"
-      "  ecgrasp-eval --scenes data/scenes/banana data/scenes/table_wall --out build/eval-shipped");
+      "  ecgrasp-eval --scenes data/scenes/*/ --sim --out build/eval-shipped");
   args.AddOption("--generate", "N", "evaluate N generated clutter scenes, 1..100000");
   args.AddOption("--seed", "S", "the generator's seed, an integer >= 0 (default 0)");
   args.AddOption("--scenes", "PATH",
@@ -80,7 +145,10 @@ int Run(int argc, const char* const* argv) {
                  "with --sim: robot URDF (default: the installed/bundled wam7_bh262.urdf)");
   args.AddFlag("--no-collision-check",
                "with --sim: run plans whose free-space motions hit the measured points too");
-  args.AddFlag("--quiet", "print only the totals, not one line per scene");
+  args.AddOption("--jobs", "N", "scenes evaluated at once, in N processes (default: all cores)");
+  args.AddOption("--shard", "I/N", "evaluate scenes I-1, I-1+N, I-1+2N, ... only (1 <= I <= N)");
+  args.AddFlag("--force", "evaluate every scene again, also those REPORT_DIR holds");
+  args.AddFlag("--quiet", "print only the totals: no progress");
   if (const auto code = args.ParseOrExitCode("ecgrasp-eval", argc, argv)) return *code;
 
   const bool generate = args.Has("--generate");
@@ -102,45 +170,61 @@ int Run(int argc, const char* const* argv) {
     std::cerr << "ecgrasp-eval: missing --out REPORT_DIR (see --help)\n";
     return 2;
   }
-  ecgrasp::pipeline::PipelineParams params;
+  ecgrasp::eval::RunOptions options;
   if (args.Has("--params")) {
-    params = ecgrasp::pipeline::ParsePipelineParams(ecgrasp::io::ReadTextFile(args.Get("--params")),
-                                                    args.Get("--params"));
+    options.params = ecgrasp::pipeline::ParsePipelineParams(
+        ecgrasp::io::ReadTextFile(args.Get("--params")), args.Get("--params"));
   }
-  if (args.Has("--all-paths")) params.search.all_paths = true;
+  if (args.Has("--all-paths")) options.params.search.all_paths = true;
   if (!args.Has("--sim") && (args.Has("--urdf") || args.Has("--no-collision-check"))) {
     std::cerr << "ecgrasp-eval: --urdf and --no-collision-check go with --sim\n";
     return 2;
   }
-  std::optional<ecgrasp::eval::SimOptions> sim;
   if (args.Has("--sim")) {
-    sim.emplace();
-    sim->urdf_path = args.Get("--urdf", ecgrasp::cli::DefaultUrdf());
-    sim->collision_check = !args.Has("--no-collision-check");
-    ecgrasp::robot::RobotModel::FromUrdfFile(sim->urdf_path);  // a bad URDF fails before any work
+    options.sim.emplace();
+    options.sim->urdf_path = args.Get("--urdf", ecgrasp::cli::DefaultUrdf());
+    options.sim->collision_check = !args.Has("--no-collision-check");
+    ecgrasp::robot::RobotModel::FromUrdfFile(options.sim->urdf_path);  // fails before any work
+  }
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  options.jobs = args.GetInt("--jobs", cores, 1, 1024);
+  if (args.Has("--shard")) {
+    std::tie(options.shard, options.shard_count) = ParseShard(args.Get("--shard"));
+  }
+  options.force = args.Has("--force");
+
+  ecgrasp::eval::SceneSet scenes;
+  if (generate) {
+    scenes.generate = args.GetInt("--generate", 0, 1, 100000);
+    if (args.Has("--seed")) scenes.seed = ecgrasp::cli::ParseSeed("--seed", args.Get("--seed"));
+  } else {
+    for (const std::string& path : given) {
+      const std::string file =
+          fs::is_directory(path) ? (fs::path(path) / "scene.json").string() : path;
+      ecgrasp::scene::ReadSceneFile(file);  // the first bad file is named before any work
+      scenes.files.push_back(file);
+    }
   }
 
-  // Scenes are read (and generated) one at a time, so the first bad file is named before any
-  // work and a long run holds one scene at a time.
-  std::vector<std::string> files;
-  for (const std::string& path : given) {
-    files.push_back(fs::is_directory(path) ? (fs::path(path) / "scene.json").string() : path);
-  }
-  const int count =
-      generate ? args.GetInt("--generate", 0, 1, 100000) : static_cast<int>(files.size());
-  const std::uint64_t seed =
-      args.Has("--seed") ? ecgrasp::cli::ParseSeed("--seed", args.Get("--seed")) : 0;
-  std::vector<ecgrasp::scene::Scene> read;
-  for (const std::string& file : files) read.push_back(ecgrasp::scene::ReadSceneFile(file));
-
-  fs::create_directories(out);
-  std::vector<ecgrasp::eval::SceneResult> results;
-  for (int i = 0; i < count; ++i) {
-    const ecgrasp::scene::Scene scene =
-        generate ? ecgrasp::scene::GenerateClutterSceneAt(i, seed) : read[static_cast<size_t>(i)];
-    results.push_back(ecgrasp::eval::EvaluateScene(scene, params, {}, sim ? &*sim : nullptr));
-    const ecgrasp::eval::SceneResult& r = results.back();
-    if (!args.Has("--quiet")) {
+  const bool bar = !args.Has("--quiet") && isatty(STDOUT_FILENO);
+  const auto start = std::chrono::steady_clock::now();
+  int resumed = -1;  // scenes found done before the first one was evaluated
+  auto on_scene = [&](int done, int total, const ecgrasp::eval::SceneResult& r) {
+    if (args.Has("--quiet")) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (resumed < 0 && elapsed > 0.5) resumed = done - 1;
+    if (bar) {
+      const int width = 30;
+      const int filled = width * done / total;
+      const int fresh = done - std::max(resumed, 0);
+      const std::string eta =
+          fresh > 0 && done < total ? ", " + Clock(elapsed / fresh * (total - done)) + " left" : "";
+      std::printf("\r[%s%s] %d/%d scenes, %s%s   ", std::string(filled, '#').c_str(),
+                  std::string(width - filled, ' ').c_str(), done, total, Clock(elapsed).c_str(),
+                  eta.c_str());
+      if (done == total) std::printf("\n");
+    } else {
       int real = 0, succeeded = 0;
       for (const auto& v : r.plans) {
         real += v.real ? 1 : 0;
@@ -148,25 +232,13 @@ int Run(int argc, const char* const* argv) {
       }
       const std::string simulated =
           r.simulated ? ", " + std::to_string(succeeded) + " succeeded in simulation" : "";
-      std::printf("[%d/%d] %s: %zu plans, %d real%s%s%s (%.0f ms)\n", i + 1, count, r.name.c_str(),
+      std::printf("[%d/%d] %s: %zu plans, %d real%s%s%s (%.0f ms)\n", done, total, r.name.c_str(),
                   r.plans.size(), real, simulated.c_str(), r.plans.empty() ? " — " : "",
                   r.no_plan_reason.c_str(), 1e3 * (r.plan_time_s + r.sim_time_s));
-      std::fflush(stdout);
     }
-  }
-  ecgrasp::io::WriteTextFile((fs::path(out) / "results.json").string(),
-                             ecgrasp::eval::FormatResultsJson(results));
-  ecgrasp::io::WriteTextFile((fs::path(out) / "results.csv").string(),
-                             ecgrasp::eval::FormatResultsCsv(results));
-  ecgrasp::io::WriteTextFile((fs::path(out) / "report.md").string(),
-                             ecgrasp::eval::FormatReportMarkdown(results));
-  std::vector<std::string> kinds;
-  for (const auto& r : results) {
-    if (std::find(kinds.begin(), kinds.end(), r.kind) == kinds.end()) kinds.push_back(r.kind);
-  }
-  for (const std::string& kind : kinds) PrintTotals(kind, ecgrasp::eval::Summarize(results, kind));
-  PrintTotals("all", ecgrasp::eval::Summarize(results));
-  std::printf("wrote %s/results.json, results.csv, report.md\n", out.c_str());
+    std::fflush(stdout);
+  };
+  Report(ecgrasp::eval::RunEvaluation(scenes, options, out, on_scene), out);
   return 0;
 }
 

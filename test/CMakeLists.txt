@@ -48,6 +48,7 @@ ecgrasp_add_test(pcd_input_test pipeline/pcd_input_test.cc ${ECGRASP_PCL_IO_LIBR
                  ${PCL_LIBRARIES})
 target_include_directories(pcd_input_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 ecgrasp_add_test(judge_test eval/judge_test.cc)
+ecgrasp_add_test(run_test eval/run_test.cc)
 ecgrasp_add_test(evaluate_test eval/evaluate_test.cc nlohmann_json::nlohmann_json)
 ecgrasp_add_test(real_scenes_test pipeline/real_scenes_test.cc nlohmann_json::nlohmann_json)
 ecgrasp_add_test(ecgrasp_graph_app_test apps/ecgrasp_graph_app_test.cc)

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../io/json_reader.h"
 #include "ecgrasp/scene/ground_truth.h"
 #include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/sim/run_plans.h"
@@ -167,6 +168,38 @@ void SimulationTables(const std::vector<std::pair<std::string, Totals>>& rows, s
   for (const auto& [count, reason] : counted) out << "- " << -count << " × " << reason << "\n";
 }
 
+ordered_json SceneJson(const SceneResult& r) {
+  ordered_json s;
+  s["name"] = r.name;
+  s["kind"] = r.kind;
+  ordered_json eces = ordered_json::object();
+  for (const auto& [kind, count] : r.eces) eces[std::string(ece::ToString(kind))] = count;
+  s["eces"] = std::move(eces);
+  s["graph"] = {{"vertices", r.graph_vertices}, {"edges", r.graph_edges}};
+  ordered_json plans = ordered_json::array();
+  for (const PlanVerdict& v : r.plans) {
+    ordered_json p = {{"plan", v.plan},
+                      {"grasp_kind", std::string(ece::ToString(v.grasp_kind))},
+                      {"grasp_ece", v.grasp_ece},
+                      {"real", v.real},
+                      {"reason", v.reason}};
+    if (!v.outcome.empty()) {
+      p["outcome"] = v.outcome;
+      p["sim_reason"] = v.sim_reason;
+      p["failed_mode"] = v.failed_mode;
+      p["simulated_s"] = v.simulated_s;
+      p["sim_wall_s"] = v.sim_wall_s;
+    }
+    plans.push_back(std::move(p));
+  }
+  s["plans"] = std::move(plans);
+  s["no_plan_reason"] = r.no_plan_reason;
+  s["plan_time_s"] = r.plan_time_s;
+  s["simulated"] = r.simulated;
+  s["sim_time_s"] = r.sim_time_s;
+  return s;
+}
+
 }  // namespace
 
 SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelineParams& params,
@@ -277,37 +310,7 @@ std::string FormatResultsJson(const std::vector<SceneResult>& results) {
     per_kind[kind] = TotalsJson(Summarize(results, kind));
   root["totals_by_scene_kind"] = std::move(per_kind);
   ordered_json scenes = ordered_json::array();
-  for (const SceneResult& r : results) {
-    ordered_json s;
-    s["name"] = r.name;
-    s["kind"] = r.kind;
-    ordered_json eces = ordered_json::object();
-    for (const auto& [kind, count] : r.eces) eces[std::string(ece::ToString(kind))] = count;
-    s["eces"] = std::move(eces);
-    s["graph"] = {{"vertices", r.graph_vertices}, {"edges", r.graph_edges}};
-    ordered_json plans = ordered_json::array();
-    for (const PlanVerdict& v : r.plans) {
-      ordered_json p = {{"plan", v.plan},
-                        {"grasp_kind", std::string(ece::ToString(v.grasp_kind))},
-                        {"grasp_ece", v.grasp_ece},
-                        {"real", v.real},
-                        {"reason", v.reason}};
-      if (!v.outcome.empty()) {
-        p["outcome"] = v.outcome;
-        p["sim_reason"] = v.sim_reason;
-        p["failed_mode"] = v.failed_mode;
-        p["simulated_s"] = v.simulated_s;
-        p["sim_wall_s"] = v.sim_wall_s;
-      }
-      plans.push_back(std::move(p));
-    }
-    s["plans"] = std::move(plans);
-    s["no_plan_reason"] = r.no_plan_reason;
-    s["plan_time_s"] = r.plan_time_s;
-    s["simulated"] = r.simulated;
-    s["sim_time_s"] = r.sim_time_s;
-    scenes.push_back(std::move(s));
-  }
+  for (const SceneResult& r : results) scenes.push_back(SceneJson(r));
   root["scenes"] = std::move(scenes);
   return root.dump(2) + "\n";
 }
@@ -368,6 +371,75 @@ std::string FormatReportMarkdown(const std::vector<SceneResult>& results) {
     for (const auto& [count, reason] : counted) out << "- " << -count << " × " << reason << "\n";
   }
   return out.str();
+}
+
+std::string FormatSceneResultJson(const SceneResult& result, int index) {
+  ordered_json j;
+  j["format"] = "ecgrasp.eval-scene";
+  j["version"] = 1;
+  j["index"] = index;
+  j.update(SceneJson(result));
+  return j.dump(2) + "\n";
+}
+
+SceneResult ParseSceneResultJson(const std::string& text, const std::string& source, int* index) {
+  using io::internal::json;
+  using io::internal::Reader;
+  const Reader r(source);
+  const json root = io::internal::ParseObject(r, text, source);
+  if (r.String(r.Get(root, "", "format"), "format") != "ecgrasp.eval-scene") {
+    r.Fail("format", "expected \"ecgrasp.eval-scene\"");
+  }
+  if (r.Integer(r.Get(root, "", "version"), "version") != 1) r.Fail("version", "expected 1");
+  const int at = r.Integer(r.Get(root, "", "index"), "index");
+  if (at < 0) r.Fail("index", "must be >= 0");
+  if (index != nullptr) *index = at;
+  SceneResult result;
+  result.name = r.String(r.Get(root, "", "name"), "name");
+  result.kind = r.String(r.Get(root, "", "kind"), "kind");
+  const json& eces = r.Get(root, "", "eces");
+  r.ExpectObject(eces, "eces");
+  for (const auto& [kind, count] : eces.items()) {
+    const std::string path = "eces." + kind;
+    try {
+      result.eces[ece::EceKindFromString(kind)] = r.Integer(count, path);
+    } catch (const std::invalid_argument&) {
+      r.Fail(path, "not an ECE kind");
+    }
+  }
+  const json& graph = r.Get(root, "", "graph");
+  result.graph_vertices = r.Integer(r.Get(graph, "graph", "vertices"), "graph.vertices");
+  result.graph_edges = r.Integer(r.Get(graph, "graph", "edges"), "graph.edges");
+  const json& plans = r.Array(r.Get(root, "", "plans"), "plans");
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    const std::string path = Reader::Index("plans", i);
+    const json& p = plans[i];
+    PlanVerdict v;
+    v.plan = r.Integer(r.Get(p, path, "plan"), Reader::Join(path, "plan"));
+    const std::string kind =
+        r.String(r.Get(p, path, "grasp_kind"), Reader::Join(path, "grasp_kind"));
+    try {
+      v.grasp_kind = ece::EceKindFromString(kind);
+    } catch (const std::invalid_argument&) {
+      r.Fail(Reader::Join(path, "grasp_kind"), "not an ECE kind");
+    }
+    v.grasp_ece = r.Integer(r.Get(p, path, "grasp_ece"), Reader::Join(path, "grasp_ece"));
+    v.real = r.Boolean(r.Get(p, path, "real"), Reader::Join(path, "real"));
+    v.reason = r.String(r.Get(p, path, "reason"), Reader::Join(path, "reason"));
+    if (const json* outcome = r.Find(p, path, "outcome")) {
+      v.outcome = r.String(*outcome, Reader::Join(path, "outcome"));
+      v.sim_reason = r.String(r.Get(p, path, "sim_reason"), Reader::Join(path, "sim_reason"));
+      v.failed_mode = r.String(r.Get(p, path, "failed_mode"), Reader::Join(path, "failed_mode"));
+      v.simulated_s = r.Number(r.Get(p, path, "simulated_s"), Reader::Join(path, "simulated_s"));
+      v.sim_wall_s = r.Number(r.Get(p, path, "sim_wall_s"), Reader::Join(path, "sim_wall_s"));
+    }
+    result.plans.push_back(std::move(v));
+  }
+  result.no_plan_reason = r.String(r.Get(root, "", "no_plan_reason"), "no_plan_reason");
+  result.plan_time_s = r.Number(r.Get(root, "", "plan_time_s"), "plan_time_s");
+  result.simulated = r.Boolean(r.Get(root, "", "simulated"), "simulated");
+  result.sim_time_s = r.Number(r.Get(root, "", "sim_time_s"), "sim_time_s");
+  return result;
 }
 
 }  // namespace ecgrasp::eval

@@ -23,8 +23,10 @@ TEST(EcgraspEvalAppTest, GeneratedScenesGiveTheReportFiles) {
   const std::string out = ecgrasp::test::ScratchDir() + "/eval_generated";
   const auto run = Eval("--generate 3 --seed 1 --out " + out);
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("[1/3] desk_000: "), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("[3/3] kitchen_002: "), std::string::npos) << run.output;
+  // One line per scene, in the order they finish (two processes by default here).
+  for (const char* line : {"] desk_000: ", "] shelf_001: ", "] kitchen_002: ", "[3/3] "}) {
+    EXPECT_NE(run.output.find(line), std::string::npos) << line << "\n" << run.output;
+  }
   for (const char* kind : {"desk ", "shelf ", "kitchen ", "all "}) {
     EXPECT_NE(run.output.find(std::string("\n") + kind), std::string::npos) << kind;
   }
@@ -75,6 +77,34 @@ TEST(EcgraspEvalAppTest, SimulationRunsEveryPlan) {
   EXPECT_EQ(j["scenes"][0]["plans"][0]["outcome"], "success");
 }
 
+// Two shards and their merge give the single run's results; a re-run resumes.
+TEST(EcgraspEvalAppTest, ShardsMergeIntoTheSingleRun) {
+  const std::string base = ecgrasp::test::ScratchDir() + "/eval_shards";
+  const auto single = Eval("--generate 3 --seed 2 --jobs 1 --out " + base + "/single");
+  ASSERT_EQ(single.exit_code, 0) << single.output;
+  for (const char* shard : {"1/2", "2/2"}) {
+    const std::string dir = base + "/shard" + std::string(1, shard[0]);
+    const auto run = Eval("--generate 3 --seed 2 --shard " + std::string(shard) + " --out " + dir);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+  }
+  const auto merged =
+      Eval("merge --out " + base + "/merged " + base + "/shard2 " + base + "/shard1");
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  EXPECT_EQ(ecgrasp::io::ReadTextFile(base + "/merged/results.csv"),
+            ecgrasp::io::ReadTextFile(base + "/single/results.csv"));
+  const auto missing = Eval("merge --out " + base + "/merged " + base + "/shard2");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("shard 1 of 2 is missing"), std::string::npos) << missing.output;
+  // Resumed: the same report, every scene read back.
+  const auto again = Eval("--generate 3 --seed 2 --out " + base + "/single");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(ecgrasp::io::ReadTextFile(base + "/single/results.csv"),
+            ecgrasp::io::ReadTextFile(base + "/merged/results.csv"));
+  const auto other = Eval("--generate 3 --seed 3 --out " + base + "/single");
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.output.find("holds another run's results"), std::string::npos) << other.output;
+}
+
 TEST(EcgraspEvalAppTest, BadArgumentsGiveOneLineAndExit2) {
   const std::string out = ecgrasp::test::ScratchDir() + "/eval_bad";
   const std::string missing = out + "/nowhere/scene.json";
@@ -92,6 +122,12 @@ TEST(EcgraspEvalAppTest, BadArgumentsGiveOneLineAndExit2) {
       {"--scenes " + missing + " --out " + out, missing},
       {"--generate 1 --params " + out + "/none.json --out " + out, out + "/none.json"},
       {"--generate 1 --urdf x.urdf --out " + out, "--urdf and --no-collision-check go with --sim"},
+      {"--generate 2 --shard 3/2 --out " + out, "option --shard: expected I/N"},
+      {"--generate 2 --shard 0/2 --out " + out, "option --shard: expected I/N"},
+      {"--generate 2 --shard a/b --out " + out, "option --shard: expected I/N"},
+      {"--generate 2 --jobs 0 --out " + out, "--jobs"},
+      {"merge " + out, "give --out REPORT_DIR and the shard folders"},
+      {"merge --out " + out + " " + out + "/none", out + "/none/run.json"},
       {"--generate 1 --sim --urdf " + out + "/none.urdf --out " + out, out + "/none.urdf"},
   };
   for (const auto& c : cases) {

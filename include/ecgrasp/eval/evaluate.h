@@ -88,6 +88,13 @@ Totals Summarize(const std::vector<SceneResult>& results, const std::string& kin
 /// results.json (format "ecgrasp.eval"): every scene with its counts and verdicts, and the totals
 /// overall and per kind.
 std::string FormatResultsJson(const std::vector<SceneResult>& results);
+/// One scene's result as JSON (format "ecgrasp.eval-scene": results.json's entry for the scene,
+/// with `index`, its place in the run), and back. @throws std::runtime_error naming `source` and
+/// the field on a malformed file.
+std::string FormatSceneResultJson(const SceneResult& result, int index);
+SceneResult ParseSceneResultJson(const std::string& text, const std::string& source,
+                                 int* index = nullptr);
+
 /// results.csv: one row per plan (scene, kind, plan, grasp_kind, grasp_ece, real, reason), and
 /// a row with plan 0 for a scene without plans.
 std::string FormatResultsCsv(const std::vector<SceneResult>& results);

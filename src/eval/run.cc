@@ -1,0 +1,282 @@
+// Running an evaluation: per-scene result files (resumable), several processes, shards and
+// their merge. Processes, not threads: every scene's work is independent, and Bullet's
+// profiler and other libraries' globals are not ours to make thread-safe.
+#include "ecgrasp/eval/run.h"
+
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "ecgrasp/io/text_file.h"
+#include "ecgrasp/scene/scene_generator.h"
+#include "ecgrasp/sim/physics_params.h"
+
+namespace ecgrasp::eval {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+std::string SceneFile(const std::string& out_dir, int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06d", index);
+  return (fs::path(out_dir) / "scenes" / (std::string(name) + ".json")).string();
+}
+
+std::string ErrorFile(const std::string& out_dir, int index) {
+  return SceneFile(out_dir, index) + ".error";
+}
+
+// Written whole under another name, then renamed: a reader (this process polling, a resumed run)
+// never sees half a file.
+void WriteAtomically(const std::string& path, const std::string& text) {
+  const std::string partial = path + ".partial";
+  io::WriteTextFile(partial, text);
+  fs::rename(partial, path);
+}
+
+// Evaluates scene `index` into its file; a failure goes into its .error file instead.
+bool EvaluateInto(const SceneSet& scenes, const RunOptions& options, const std::string& out_dir,
+                  int index) {
+  try {
+    const SceneResult result = EvaluateScene(scenes.At(index), options.params, JudgeOptions(),
+                                             options.sim ? &*options.sim : nullptr);
+    WriteAtomically(SceneFile(out_dir, index), FormatSceneResultJson(result, index));
+    return true;
+  } catch (const std::exception& e) {
+    const std::string where = scenes.generate > 0 ? "scene " + std::to_string(index)
+                                                  : scenes.files[static_cast<std::size_t>(index)];
+    WriteAtomically(ErrorFile(out_dir, index), where + ": " + e.what());
+    return false;
+  }
+}
+
+SceneResult ReadScene(const std::string& out_dir, int index) {
+  const std::string path = SceneFile(out_dir, index);
+  int stored = -1;
+  SceneResult result = ParseSceneResultJson(io::ReadTextFile(path), path, &stored);
+  if (stored != index) {
+    throw std::runtime_error(path + ": index: " + std::to_string(stored) + ", expected " +
+                             std::to_string(index));
+  }
+  return result;
+}
+
+ordered_json WithoutShard(const std::string& run_json, const std::string& source) {
+  ordered_json j;
+  try {
+    j = ordered_json::parse(run_json);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(source + ": not valid JSON");
+  }
+  if (!j.is_object() || !j.contains("shard")) throw std::runtime_error(source + ": no shard");
+  j.erase("shard");
+  return j;
+}
+
+void CheckOptions(const SceneSet& scenes, const RunOptions& o) {
+  if (scenes.count() < 1) throw std::invalid_argument("the run has no scenes");
+  if (o.jobs < 1 || o.jobs > 1024) throw std::invalid_argument("jobs must be in [1, 1024]");
+  if (o.shard_count < 1 || o.shard < 1 || o.shard > o.shard_count) {
+    throw std::invalid_argument("shard must be I/N with 1 <= I <= N");
+  }
+}
+
+}  // namespace
+
+scene::Scene SceneSet::At(int i) const {
+  if (i < 0 || i >= count()) throw std::invalid_argument("scene index out of range");
+  if (generate > 0) return scene::GenerateClutterSceneAt(i, seed);
+  return scene::ReadSceneFile(files[static_cast<std::size_t>(i)]);
+}
+
+std::string FormatRunJson(const SceneSet& scenes, const RunOptions& options) {
+  ordered_json j;
+  j["format"] = "ecgrasp.eval-run";
+  j["version"] = 1;
+  if (scenes.generate > 0) {
+    j["scenes"] = {{"generate", scenes.generate}, {"seed", scenes.seed}};
+  } else {
+    j["scenes"] = {{"files", scenes.files}};
+  }
+  j["params"] = ordered_json::parse(pipeline::FormatPipelineParams(options.params));
+  if (options.sim) {
+    j["sim"] = {{"urdf", options.sim->urdf_path},
+                {"collision_check", options.sim->collision_check},
+                {"physics", ordered_json::parse(sim::FormatPhysicsParams(options.sim->physics))}};
+  } else {
+    j["sim"] = nullptr;
+  }
+  j["shard"] = {options.shard, options.shard_count};
+  return j.dump(2) + "\n";
+}
+
+std::vector<SceneResult> RunEvaluation(
+    const SceneSet& scenes, const RunOptions& options, const std::string& out_dir,
+    const std::function<void(int, int, const SceneResult&)>& on_scene) {
+  CheckOptions(scenes, options);
+  fs::create_directories(fs::path(out_dir) / "scenes");
+  const std::string run_path = (fs::path(out_dir) / "run.json").string();
+  const std::string run_json = FormatRunJson(scenes, options);
+  if (fs::exists(run_path) && io::ReadTextFile(run_path) != run_json) {
+    throw std::runtime_error(run_path +
+                             ": the folder holds another run's results (other scenes, "
+                             "parameters, simulation or shard); give another --out");
+  }
+  io::WriteTextFile(run_path, run_json);
+
+  std::vector<int> mine;  // this shard's scenes
+  for (int i = options.shard - 1; i < scenes.count(); i += options.shard_count) mine.push_back(i);
+  const int total = static_cast<int>(mine.size());
+  std::map<int, SceneResult> done;
+  std::vector<int> todo;
+  for (const int i : mine) {
+    fs::remove(ErrorFile(out_dir, i));
+    if (!options.force && fs::exists(SceneFile(out_dir, i))) {
+      done.emplace(i, ReadScene(out_dir, i));
+      if (on_scene) on_scene(static_cast<int>(done.size()), total, done.at(i));
+    } else {
+      fs::remove(SceneFile(out_dir, i));
+      todo.push_back(i);
+    }
+  }
+  auto fail_if_any = [&] {
+    for (const int i : todo) {
+      if (fs::exists(ErrorFile(out_dir, i))) {
+        throw std::runtime_error(io::ReadTextFile(ErrorFile(out_dir, i)));
+      }
+    }
+  };
+  const int workers = std::min(options.jobs, static_cast<int>(todo.size()));
+  if (workers <= 1) {
+    for (const int i : todo) {
+      if (!EvaluateInto(scenes, options, out_dir, i)) fail_if_any();
+      done.emplace(i, ReadScene(out_dir, i));
+      if (on_scene) on_scene(static_cast<int>(done.size()), total, done.at(i));
+    }
+  } else {
+    std::fflush(nullptr);  // nothing buffered is written twice
+    std::vector<pid_t> children;
+    for (int w = 0; w < workers; ++w) {
+      const pid_t pid = fork();
+      if (pid < 0) {
+        for (const pid_t c : children) waitpid(c, nullptr, 0);
+        throw std::runtime_error("could not start a worker process (fork failed)");
+      }
+      if (pid == 0) {
+        bool ok = true;
+        for (std::size_t k = static_cast<std::size_t>(w); k < todo.size() && ok;
+             k += static_cast<std::size_t>(workers)) {
+          ok = EvaluateInto(scenes, options, out_dir, todo[k]);
+        }
+        std::fflush(nullptr);
+        _exit(ok ? 0 : 2);
+      }
+      children.push_back(pid);
+    }
+    // Report scenes as their files appear, until every worker has ended.
+    std::set<pid_t> running(children.begin(), children.end());
+    std::set<int> waiting(todo.begin(), todo.end());
+    bool failed = false;
+    while (true) {
+      pid_t ended;
+      int status = 0;
+      while (!running.empty() && (ended = waitpid(-1, &status, WNOHANG)) > 0) {
+        running.erase(ended);
+        failed |= !WIFEXITED(status) || WEXITSTATUS(status) != 0;
+      }
+      for (auto it = waiting.begin(); it != waiting.end();) {
+        if (!fs::exists(SceneFile(out_dir, *it))) {
+          ++it;
+          continue;
+        }
+        done.emplace(*it, ReadScene(out_dir, *it));
+        if (on_scene) on_scene(static_cast<int>(done.size()), total, done.at(*it));
+        it = waiting.erase(it);
+      }
+      if (running.empty()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    fail_if_any();
+    if (failed || !waiting.empty()) {
+      throw std::runtime_error("a worker process ended without writing scene " +
+                               std::to_string(waiting.empty() ? -1 : *waiting.begin()));
+    }
+  }
+  std::vector<SceneResult> results;
+  for (auto& [i, result] : done) results.push_back(std::move(result));
+  return results;
+}
+
+std::vector<SceneResult> MergeShards(const std::vector<std::string>& dirs) {
+  if (dirs.empty()) throw std::runtime_error("merge: no shard folders given");
+  std::optional<ordered_json> run;
+  std::string first;
+  int shard_count = 0;
+  std::map<int, std::string> shards;  // shard number: folder
+  std::map<int, SceneResult> results;
+  for (const std::string& dir : dirs) {
+    const std::string run_path = (fs::path(dir) / "run.json").string();
+    const std::string text = io::ReadTextFile(run_path);
+    const ordered_json j = ordered_json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.contains("shard") || !j["shard"].is_array() ||
+        j["shard"].size() != 2 || !j["shard"][0].is_number_integer() ||
+        !j["shard"][1].is_number_integer()) {
+      throw std::runtime_error(run_path + ": not an ecgrasp-eval run.json (shard: [I, N])");
+    }
+    const int shard = j["shard"][0].get<int>();
+    const int count = j["shard"][1].get<int>();
+    const ordered_json same = WithoutShard(text, run_path);
+    if (!run) {
+      run = same;
+      first = run_path;
+      shard_count = count;
+    } else if (same != *run || count != shard_count) {
+      throw std::runtime_error(run_path + ": another run than " + first +
+                               " (scenes, parameters, simulation or shard count differ)");
+    }
+    if (!shards.emplace(shard, dir).second) {
+      throw std::runtime_error(run_path + ": shard " + std::to_string(shard) + " given twice (" +
+                               shards.at(shard) + ")");
+    }
+    const int scene_count = (*run)["scenes"].contains("generate")
+                                ? (*run)["scenes"]["generate"].get<int>()
+                                : static_cast<int>((*run)["scenes"]["files"].size());
+    for (int i = shard - 1; i < scene_count; i += count) {
+      if (!fs::exists(SceneFile(dir, i))) {
+        throw std::runtime_error(SceneFile(dir, i) + ": missing (shard " + std::to_string(shard) +
+                                 " not finished)");
+      }
+      results.emplace(i, ReadScene(dir, i));
+    }
+  }
+  for (int s = 1; s <= shard_count; ++s) {
+    if (shards.count(s) == 0) {
+      throw std::runtime_error("merge: shard " + std::to_string(s) + " of " +
+                               std::to_string(shard_count) + " is missing");
+    }
+  }
+  std::vector<SceneResult> all;
+  for (auto& [i, result] : results) all.push_back(std::move(result));
+  return all;
+}
+
+void WriteReport(const std::vector<SceneResult>& results, const std::string& out_dir) {
+  fs::create_directories(out_dir);
+  io::WriteTextFile((fs::path(out_dir) / "results.json").string(), FormatResultsJson(results));
+  io::WriteTextFile((fs::path(out_dir) / "results.csv").string(), FormatResultsCsv(results));
+  io::WriteTextFile((fs::path(out_dir) / "report.md").string(), FormatReportMarkdown(results));
+}
+
+}  // namespace ecgrasp::eval
