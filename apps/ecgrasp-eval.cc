@@ -62,7 +62,7 @@ void Report(const std::vector<ecgrasp::eval::SceneResult>& results, const std::s
   }
   for (const std::string& kind : kinds) PrintTotals(kind, ecgrasp::eval::Summarize(results, kind));
   PrintTotals("all", ecgrasp::eval::Summarize(results));
-  std::printf("wrote %s/results.json, results.csv, report.md\n", out.c_str());
+  std::printf("wrote %s/index.html, results.json, results.csv, report.md\n", out.c_str());
 }
 
 // "ecgrasp-eval merge --out DIR SHARD_DIR...".
@@ -79,7 +79,7 @@ int Merge(int argc, const char* const* argv) {
     std::cerr << "ecgrasp-eval merge: give --out REPORT_DIR and the shard folders (see --help)\n";
     return 2;
   }
-  Report(ecgrasp::eval::MergeShards(args.positionals()), args.Get("--out"));
+  Report(ecgrasp::eval::MergeShards(args.positionals(), args.Get("--out")), args.Get("--out"));
   return 0;
 }
 
@@ -122,7 +122,8 @@ int Run(int argc, const char* const* argv) {
       "scenes done (--force: all again). --shard I/N evaluates every N-th scene, so that a\n"
       "scheduler (a Slurm job array, GNU parallel over ssh, Kubernetes Indexed Jobs) spreads\n"
       "a run over machines; 'ecgrasp-eval merge' joins the shards' folders.",
-      "Writes REPORT_DIR/results.json, results.csv and report.md, and prints the totals per\n"
+      "Writes REPORT_DIR/index.html (the paper's numbers beside ours, charts, every scene's\n"
+      "overlay and verdicts), results.json, results.csv and report.md, and prints the totals per\n"
       "scene kind and overall; on a terminal a progress bar, otherwise one line per scene.\n"
       "Exit status: 0 when every scene was evaluated (also with plans judged not real or\n"
       "failing in simulation), 2 on bad arguments or input (the file named).\n\n"
@@ -135,7 +136,8 @@ int Run(int argc, const char* const* argv) {
                  "a scene.json, or a folder holding one; more may follow (--scenes A B C) or the "
                  "option be repeated; instead of --generate",
                  true);
-  args.AddOption("--out", "REPORT_DIR", "write results.json, results.csv, report.md here");
+  args.AddOption("--out", "REPORT_DIR",
+                 "write index.html, results.json, results.csv, report.md and scenes/ here");
   args.AddOption("--params", "FILE", "pipeline parameters JSON, as ecgrasp-plan --params");
   args.AddFlag("--all-paths", "judge every path to every grasp, not one plan per final grasp");
   args.AddFlag("--sim",

@@ -23,6 +23,7 @@ add_library(ecgrasp
   ece/wall_grasp.cc
   eval/evaluate.cc
   eval/judge.cc
+  eval/report_html.cc
   eval/run.cc
   scene/ground_truth.cc
   scene/render_outputs.cc

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../io/json_reader.h"
+#include "ecgrasp/pipeline/overlay.h"
 #include "ecgrasp/scene/ground_truth.h"
 #include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/sim/run_plans.h"
@@ -203,7 +204,8 @@ ordered_json SceneJson(const SceneResult& r) {
 }  // namespace
 
 SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelineParams& params,
-                          const JudgeOptions& judge, const SimOptions* sim) {
+                          const JudgeOptions& judge, const SimOptions* sim,
+                          const std::string& overlay_png) {
   SceneResult result;
   result.name = scene.name;
   result.kind = KindOf(scene.name);
@@ -218,6 +220,7 @@ SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelinePar
   const pipeline::PlanResult planned = pipeline::PlanFromDepth(inputs, params);
   result.plan_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!overlay_png.empty()) pipeline::WriteOverlay(inputs, planned, overlay_png);
   for (const ece::Ece& e : planned.eces) ++result.eces[e.kind];
   const planning::EceGraph& graph = planned.planner.graph;
   result.graph_vertices = graph.num_vertices();
@@ -395,6 +398,7 @@ SceneResult ParseSceneResultJson(const std::string& text, const std::string& sou
   if (at < 0) r.Fail("index", "must be >= 0");
   if (index != nullptr) *index = at;
   SceneResult result;
+  result.index = at;
   result.name = r.String(r.Get(root, "", "name"), "name");
   result.kind = r.String(r.Get(root, "", "kind"), "kind");
   const json& eces = r.Get(root, "", "eces");

@@ -34,6 +34,11 @@ std::string SceneFile(const std::string& out_dir, int index) {
   return (fs::path(out_dir) / "scenes" / (std::string(name) + ".json")).string();
 }
 
+std::string OverlayFile(const std::string& out_dir, int index) {
+  const std::string json = SceneFile(out_dir, index);
+  return json.substr(0, json.size() - 5) + ".png";
+}
+
 std::string ErrorFile(const std::string& out_dir, int index) {
   return SceneFile(out_dir, index) + ".error";
 }
@@ -50,8 +55,9 @@ void WriteAtomically(const std::string& path, const std::string& text) {
 bool EvaluateInto(const SceneSet& scenes, const RunOptions& options, const std::string& out_dir,
                   int index) {
   try {
-    const SceneResult result = EvaluateScene(scenes.At(index), options.params, JudgeOptions(),
-                                             options.sim ? &*options.sim : nullptr);
+    const SceneResult result =
+        EvaluateScene(scenes.At(index), options.params, JudgeOptions(),
+                      options.sim ? &*options.sim : nullptr, OverlayFile(out_dir, index));
     WriteAtomically(SceneFile(out_dir, index), FormatSceneResultJson(result, index));
     return true;
   } catch (const std::exception& e) {
@@ -148,6 +154,7 @@ std::vector<SceneResult> RunEvaluation(
       if (on_scene) on_scene(static_cast<int>(done.size()), total, done.at(i));
     } else {
       fs::remove(SceneFile(out_dir, i));
+      fs::remove(OverlayFile(out_dir, i));
       todo.push_back(i);
     }
   }
@@ -219,7 +226,8 @@ std::vector<SceneResult> RunEvaluation(
   return results;
 }
 
-std::vector<SceneResult> MergeShards(const std::vector<std::string>& dirs) {
+std::vector<SceneResult> MergeShards(const std::vector<std::string>& dirs,
+                                     const std::string& out_dir) {
   if (dirs.empty()) throw std::runtime_error("merge: no shard folders given");
   std::optional<ordered_json> run;
   std::string first;
@@ -267,6 +275,20 @@ std::vector<SceneResult> MergeShards(const std::vector<std::string>& dirs) {
                                std::to_string(shard_count) + " is missing");
     }
   }
+  if (!out_dir.empty()) {
+    fs::create_directories(fs::path(out_dir) / "scenes");
+    ordered_json whole = *run;
+    whole["shard"] = {1, 1};
+    io::WriteTextFile((fs::path(out_dir) / "run.json").string(), whole.dump(2) + "\n");
+    for (const auto& [i, result] : results) {
+      const std::string& dir = shards.at(i % shard_count + 1);
+      WriteAtomically(SceneFile(out_dir, i), FormatSceneResultJson(result, i));
+      if (fs::exists(OverlayFile(dir, i))) {
+        fs::copy_file(OverlayFile(dir, i), OverlayFile(out_dir, i),
+                      fs::copy_options::overwrite_existing);
+      }
+    }
+  }
   std::vector<SceneResult> all;
   for (auto& [i, result] : results) all.push_back(std::move(result));
   return all;
@@ -277,6 +299,13 @@ void WriteReport(const std::vector<SceneResult>& results, const std::string& out
   io::WriteTextFile((fs::path(out_dir) / "results.json").string(), FormatResultsJson(results));
   io::WriteTextFile((fs::path(out_dir) / "results.csv").string(), FormatResultsCsv(results));
   io::WriteTextFile((fs::path(out_dir) / "report.md").string(), FormatReportMarkdown(results));
+  std::vector<std::string> overlays;
+  for (const SceneResult& r : results) {
+    const bool has = r.index >= 0 && fs::exists(OverlayFile(out_dir, r.index));
+    overlays.push_back(has ? fs::relative(OverlayFile(out_dir, r.index), out_dir).string() : "");
+  }
+  io::WriteTextFile((fs::path(out_dir) / "index.html").string(),
+                    FormatReportHtml(results, overlays));
 }
 
 }  // namespace ecgrasp::eval

@@ -186,6 +186,25 @@ TEST(EvaluateTest, TotalsAndFilesCountWhatTheScenesHold) {
   EXPECT_EQ(js["totals"]["simulation"]["by_grasp_kind"]["wall_grasp"]["plans"], 2);
   EXPECT_EQ(js["scenes"][0]["plans"][1]["outcome"], "failure");
   EXPECT_NE(FormatReportMarkdown(simulated).find("## Simulated"), std::string::npos);
+
+  // index.html: the paper's numbers beside ours, three charts, an overlay where given, the
+  // verdicts; text from the results escaped.
+  const std::string html = FormatReportHtml(simulated, {"scenes/000000.png", "", ""});
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(html.find("<td>218 (3.6)</td><td>5 (1.7)</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("<td>64 / 27 / 9 %</td><td>40 % / 20 % / 40 %</td>"), std::string::npos)
+      << html;
+  EXPECT_NE(html.find("60 % real (judged by ground truth)"), std::string::npos);
+  EXPECT_NE(html.find("40 % in simulation"), std::string::npos);
+  std::size_t charts = 0;
+  for (std::size_t at = html.find("<svg"); at != std::string::npos; at = html.find("<svg", at + 1))
+    ++charts;
+  EXPECT_EQ(charts, 3u);
+  EXPECT_NE(html.find("<img src='scenes/000000.png'"), std::string::npos);
+  EXPECT_EQ(html.find("<img", html.find("<img") + 1), std::string::npos);  // one overlay
+  EXPECT_NE(html.find("on &quot;nothing&quot;, here"), std::string::npos);
+  EXPECT_EQ(html.find("on \"nothing\""), std::string::npos);
+  EXPECT_NE(html.find("No plan: no goal"), std::string::npos);
   EXPECT_NE(
       FormatResultsCsv(simulated).find(
           ",failure,7 sliding (ECE 12): push,\"no contact within 3.25 s at -0.5 m, 1e-3 N\","),

@@ -65,9 +65,21 @@ TEST(RunEvaluationTest, ProcessesAndShardsGiveTheResultsOfOneRun) {
       MergeShards({shard_dirs[2], shard_dirs[0], shard_dirs[1]});
   EXPECT_EQ(FormatResultsCsv(merged), FormatResultsCsv(reference));
   const std::string out = Dir("merged");
-  WriteReport(merged, out);
+  const std::vector<SceneResult> whole = MergeShards(shard_dirs, out);
+  WriteReport(whole, out);
   WriteReport(reference, single);
   EXPECT_EQ(io::ReadTextFile(out + "/results.csv"), io::ReadTextFile(single + "/results.csv"));
+  // The merged folder is the whole run's: every scene's file and overlay, run.json of shard 1/1,
+  // so that it resumes as the single run, and index.html shows each scene's overlay.
+  RunOptions whole_run = one;
+  EXPECT_EQ(io::ReadTextFile(out + "/run.json"), FormatRunJson(scenes, whole_run));
+  const std::string html = io::ReadTextFile(out + "/index.html");
+  for (int i = 0; i < 5; ++i) {
+    const std::string png = "scenes/00000" + std::to_string(i) + ".png";
+    EXPECT_GT(fs::file_size(out + "/" + png), 1000u) << png;
+    EXPECT_NE(html.find("<img src='" + png + "'"), std::string::npos) << png;
+  }
+  EXPECT_EQ(FormatResultsCsv(RunEvaluation(scenes, whole_run, out)), FormatResultsCsv(reference));
 
   // A shard missing, given twice, or of another run.
   EXPECT_THROW(MergeShards({shard_dirs[0], shard_dirs[1]}), std::runtime_error);

@@ -31,6 +31,8 @@ struct PlanVerdict {
 
 /// A scene rendered, planned and judged.
 struct SceneResult {
+  /// Its place in the run's scene list (-1: not in a run).
+  int index = -1;
   std::string name;
   /// The generator's kind (the name's part before the first '_': desk, shelf, kitchen), or the
   /// whole name.
@@ -59,8 +61,11 @@ struct SimOptions {
 /// ground truth; with `sim`, executes every plan (sim::RunPlanOfFile). @throws
 /// std::invalid_argument on invalid parameters, std::runtime_error as the renderer and the
 /// simulator do.
+/// With `overlay_png`, also writes the plan overlay there (pipeline::WriteOverlay: the paper's
+/// Fig. 6 for this scene).
 SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelineParams& params = {},
-                          const JudgeOptions& judge = {}, const SimOptions* sim = nullptr);
+                          const JudgeOptions& judge = {}, const SimOptions* sim = nullptr,
+                          const std::string& overlay_png = "");
 
 /// Counts over scenes (all of them, or one kind).
 struct Totals {
@@ -98,6 +103,12 @@ SceneResult ParseSceneResultJson(const std::string& text, const std::string& sou
 /// results.csv: one row per plan (scene, kind, plan, grasp_kind, grasp_ece, real, reason), and
 /// a row with plan 0 for a scene without plans.
 std::string FormatResultsCsv(const std::vector<SceneResult>& results);
+/// index.html: the paper's Section V numbers beside ours, charts as inline SVG (final grasp
+/// kinds against the paper's 64/27/9 %, simulated success per kind, time per scene), the totals
+/// per scene kind, and per scene its overlay (`overlays[i]`, a path relative to the page, or
+/// "" for none) and its plans with their verdicts.
+std::string FormatReportHtml(const std::vector<SceneResult>& results,
+                             const std::vector<std::string>& overlays);
 /// report.md: the totals per scene kind and overall (plans per scene, scenes with a plan,
 /// final grasps by kind and the share on a real feature the object can reach), a table per
 /// scene, and the reasons of the grasps judged not real, counted.

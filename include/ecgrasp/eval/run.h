@@ -40,7 +40,8 @@ struct RunOptions {
 std::string FormatRunJson(const SceneSet& scenes, const RunOptions& options);
 
 /// Evaluates this shard's scenes into out_dir: run.json first (an existing one must be this
-/// run's), then out_dir/scenes/NNNNNN.json per scene (written whole, then renamed into place),
+/// run's), then out_dir/scenes/NNNNNN.json per scene (written whole, then renamed into place)
+/// and its overlay NNNNNN.png,
 /// skipping scenes whose file is there unless options.force, in options.jobs processes.
 /// on_scene(done, total, result) is called in this process as scenes finish (done counts the
 /// shard's scenes finished so far, resumed ones first). Returns the shard's results in scene
@@ -52,10 +53,14 @@ std::vector<SceneResult> RunEvaluation(
 
 /// Joins the folders of the shards 1 … N of one run (each's run.json must be the same but for
 /// the shard, and every shard present once) into the results of the whole run, in scene order.
-/// @throws std::runtime_error naming the folder or file otherwise.
-std::vector<SceneResult> MergeShards(const std::vector<std::string>& dirs);
+/// With out_dir, that folder becomes the whole run's (run.json with shard 1/1, every scene's
+/// file and overlay copied), as if one run had written it. @throws std::runtime_error naming
+/// the folder or file otherwise.
+std::vector<SceneResult> MergeShards(const std::vector<std::string>& dirs,
+                                     const std::string& out_dir = "");
 
-/// results.json, results.csv and report.md in out_dir.
+/// results.json, results.csv, report.md and index.html (with the overlays in
+/// out_dir/scenes/NNNNNN.png that are there) in out_dir.
 void WriteReport(const std::vector<SceneResult>& results, const std::string& out_dir);
 
 }  // namespace ecgrasp::eval
