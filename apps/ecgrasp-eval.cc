@@ -51,6 +51,14 @@ void PrintTotals(const std::string& name, const ecgrasp::eval::Totals& t) {
               "", ran(EceKind::kSurfaceGrasp).c_str(), ran(EceKind::kWallGrasp).c_str(),
               ran(EceKind::kEdgeGrasp).c_str(), t.successes, t.simulated,
               100.0 * t.successes / t.simulated, t.sim_time_s);
+  if (t.ranked_scenes > 0) {
+    std::printf(
+        "%-8s top-ranked plan succeeded in %d of %d scenes (%.0f %%), a random plan in "
+        "%.1f (%.0f %%)\n",
+        "", t.top_ranked_successes, t.ranked_scenes,
+        100.0 * t.top_ranked_successes / t.ranked_scenes, t.random_plan_successes,
+        100.0 * t.random_plan_successes / t.ranked_scenes);
+  }
 }
 
 // Prints the totals per scene kind and overall, and writes the report.

@@ -85,6 +85,9 @@ ordered_json TotalsJson(const Totals& t) {
     simulation["outcomes"] = t.outcomes;
     simulation["failure_reasons"] = t.failure_reasons;
     simulation["sim_time_s"] = t.sim_time_s;
+    simulation["ranking"] = {{"scenes", t.ranked_scenes},
+                             {"top_ranked_successes", t.top_ranked_successes},
+                             {"random_plan_successes", t.random_plan_successes}};
     j["simulation"] = std::move(simulation);
   }
   return j;
@@ -162,6 +165,14 @@ void SimulationTables(const std::vector<std::pair<std::string, Totals>>& rows, s
         << outcomes << " | " << Fixed(t.sim_time_s, 1) << " |\n";
   }
   const Totals& all = rows.back().second;
+  out << "\nRanking: the top-ranked plan succeeded in " << all.top_ranked_successes << " of "
+      << all.ranked_scenes << " scenes with a plan ("
+      << Percent(all.top_ranked_successes, all.ranked_scenes) << "); a plan drawn at random, in "
+      << Fixed(all.random_plan_successes, 1) << " expected ("
+      << (all.ranked_scenes > 0
+              ? Fixed(100.0 * all.random_plan_successes / all.ranked_scenes, 0) + " %"
+              : std::string("–"))
+      << ").\n";
   std::vector<std::pair<int, std::string>> counted;
   for (const auto& [reason, count] : all.failure_reasons) counted.emplace_back(-count, reason);
   std::sort(counted.begin(), counted.end());
@@ -282,6 +293,13 @@ Totals Summarize(const std::vector<SceneResult>& results, const std::string& kin
     first = false;
     t.plan_time_s += r.plan_time_s;
     t.sim_time_s += r.sim_time_s;
+    if (r.simulated && plans > 0) {
+      int succeeded = 0;
+      for (const PlanVerdict& v : r.plans) succeeded += v.outcome == "success" ? 1 : 0;
+      ++t.ranked_scenes;
+      t.top_ranked_successes += r.plans.front().outcome == "success" ? 1 : 0;
+      t.random_plan_successes += static_cast<double>(succeeded) / plans;
+    }
     for (const PlanVerdict& v : r.plans) {
       ++t.plans_by_kind[v.grasp_kind];
       if (v.real) {

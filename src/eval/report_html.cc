@@ -125,7 +125,15 @@ std::string FormatReportHtml(const std::vector<SceneResult>& results,
           "them on a real robotic platform\", Fig. 9)</td><td>"
        << (all.simulated > 0 ? Share(all.successes, all.simulated) + " in simulation"
                              : std::string("not simulated (--sim)"))
-       << "</td></tr>\n</table>\n";
+       << "</td></tr>\n";
+  if (all.ranked_scenes > 0) {
+    html << "<tr><td>top-ranked plan succeeding</td><td>plans not ranked</td><td>"
+         << all.top_ranked_successes << " of " << all.ranked_scenes << " scenes ("
+         << Share(all.top_ranked_successes, all.ranked_scenes)
+         << "); a random plan: " << Number(100.0 * all.random_plan_successes / all.ranked_scenes, 0)
+         << " %</td></tr>\n";
+  }
+  html << "</table>\n";
 
   // Charts.
   std::vector<std::string> labels(std::begin(kKindNames), std::end(kKindNames));

@@ -304,6 +304,8 @@ PlanFile ParsePlanFile(const std::string& json_text, const std::string& source_n
         plan.ece_ids.push_back(KnownId(r, ids, list[k], Reader::Index(ids_path, k)));
       }
       plan.grasp_kind = KindFromJson(r, r.Get(p, path, "grasp_kind"), path + ".grasp_kind");
+      if (const json* score = r.Find(p, path, "score"))
+        plan.score = r.Number(*score, path + ".score");
       file.plans.push_back(std::move(plan));
       const json* check = r.Find(p, path, "collision_check");
       if (i > 0 && (check != nullptr) != !file.collision_checks.empty()) {
@@ -374,6 +376,7 @@ std::string FormatPlanFile(const PlanFile& file) {
       ordered_json p;
       p["ece_ids"] = plan.ece_ids;
       p["grasp_kind"] = std::string(ece::ToString(plan.grasp_kind));
+      p["score"] = plan.score;
       if (checked) {
         const PlanCollisionCheck& c = file.collision_checks[i];
         ordered_json check;

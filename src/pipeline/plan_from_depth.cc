@@ -439,7 +439,11 @@ std::string FormatPipelineParams(const PipelineParams& p) {
                  {"max_plans", p.search.max_plans},
                  {"stop_at_first_goal", p.search.stop_at_first_goal},
                  {"max_expansions", p.search.max_expansions},
-                 {"all_paths", p.search.all_paths}};
+                 {"all_paths", p.search.all_paths},
+                 {"rank", p.search.rank},
+                 {"predicted_success_surface", p.search.predicted_success_surface},
+                 {"predicted_success_wall", p.search.predicted_success_wall},
+                 {"predicted_success_edge", p.search.predicted_success_edge}};
   return j.dump(2) + "\n";
 }
 
@@ -504,6 +508,15 @@ PipelineParams ParsePipelineParams(const std::string& json_text, const std::stri
       p.search.stop_at_first_goal = r.Boolean(v, path);
     } else if (key == "all_paths") {
       p.search.all_paths = r.Boolean(v, path);
+    } else if (key == "rank") {
+      p.search.rank = r.Boolean(v, path);
+    } else if (key == "predicted_success_surface" || key == "predicted_success_wall" ||
+               key == "predicted_success_edge") {
+      const double value = r.Number(v, path);
+      if (!(value >= 0.0 && value <= 1.0)) r.Fail(path, "must be in [0, 1]");
+      (key == "predicted_success_surface" ? p.search.predicted_success_surface
+       : key == "predicted_success_wall"  ? p.search.predicted_success_wall
+                                          : p.search.predicted_success_edge) = value;
     } else {
       return false;
     }

@@ -95,6 +95,19 @@ void BestPathPerGoal(const std::vector<std::vector<int>>& successors,
   }
 }
 
+double PredictedSuccess(ece::EceKind kind, const PlanSearchOptions& o) {
+  switch (kind) {
+    case ece::EceKind::kSurfaceGrasp:
+      return o.predicted_success_surface;
+    case ece::EceKind::kWallGrasp:
+      return o.predicted_success_wall;
+    case ece::EceKind::kEdgeGrasp:
+      return o.predicted_success_edge;
+    default:
+      return 0.0;
+  }
+}
+
 }  // namespace
 
 PathSearchResult FindGoalPaths(const std::vector<std::vector<int>>& successors,
@@ -202,7 +215,14 @@ PlanSearchResult FindPlans(const EceGraph& graph, int start_vertex,
     Plan plan;
     for (int v : path) plan.ece_ids.push_back(graph.ece(v).id);
     plan.grasp_kind = graph.ece(path.back()).kind;
+    plan.score = PredictedSuccess(plan.grasp_kind, options);
     result.plans.push_back(std::move(plan));
+  }
+  if (options.rank) {
+    std::stable_sort(result.plans.begin(), result.plans.end(), [](const Plan& a, const Plan& b) {
+      if (a.score != b.score) return a.score > b.score;
+      return a.ece_ids.size() < b.ece_ids.size();
+    });
   }
   if (result.plans.empty()) {
     result.reason = graph.Goals().empty() ? "the graph has no goal (no ECE with grasped in C)"

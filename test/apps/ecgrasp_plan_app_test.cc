@@ -201,6 +201,19 @@ TEST(EcgraspPlanAppTest, OnePlanPerFinalGraspUnlessAllPathsAreAsked) {
   run = Plan(SceneDir() + " --params " + params);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find(params + ": search.all_paths"), std::string::npos) << run.output;
+  // Ranked: each plan's score in plans.json, best first; a predicted success outside [0, 1]
+  // is named.
+  const ecgrasp::io::PlanFile ranked = ecgrasp::io::ReadPlanFile(out + "/best.json");
+  for (std::size_t k = 1; k < ranked.plans.size(); ++k) {
+    EXPECT_GE(ranked.plans[k - 1].score, ranked.plans[k].score);
+  }
+  EXPECT_GT(ranked.plans.front().score, 0.0);
+  std::ofstream(params) << R"({"search": {"predicted_success_wall": 1.5}})";
+  run = Plan(SceneDir() + " --params " + params);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find(params + ": search.predicted_success_wall: must be in [0, 1]"),
+            std::string::npos)
+      << run.output;
 }
 
 TEST(EcgraspPlanAppTest, PrintParamsAndParamsFile) {

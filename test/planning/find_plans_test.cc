@@ -288,5 +288,50 @@ TEST(FindPlansTest, PlansCarryIdsAndTheGraspKind) {
   EXPECT_NE(none.reason.find("no goal"), std::string::npos);
 }
 
+// Ranked: the predicted success of the final grasp's kind first, then fewer ECEs, then the
+// search's order; unranked, the search's (lexicographic) order.
+TEST(FindPlansTest, PlansAreRankedByPredictedSuccessThenLength) {
+  using core::ContactMode;
+  const core::OrientationSet all = core::OrientationSet::All();
+  const Eigen::Vector3d half(0.2, 0.2, 0.2);
+  const core::Wrench up = core::Wrench::Force({0, 0, 5});
+  auto grasp = [&](int id, ece::EceKind kind, double y) {
+    return test::MakeEce(id, kind, {0, y, 0.1}, half, all, core::Wrench::Force({0, -5, 0}),
+                         {ContactMode::kCaged, ContactMode::kGrasped});
+  };
+  // start (sliding, away) -> caging -> edge 2, wall 3, surface 4; caging -> sliding caged 5 ->
+  // edge 6 (one ECE longer than edge 2).
+  const std::vector<ece::Ece> eces = {
+      test::MakeEce(0, ece::EceKind::kSliding, {0, 0, 0.2}, half, all, up, {ContactMode::kAway}),
+      test::MakeEce(1, ece::EceKind::kCaging, {0, 0, 0.1}, half, all, core::Wrench::Zero(),
+                    {ContactMode::kAway, ContactMode::kCaged}),
+      grasp(2, ece::EceKind::kEdgeGrasp, 0.1),
+      grasp(3, ece::EceKind::kWallGrasp, 0.1),
+      grasp(4, ece::EceKind::kSurfaceGrasp, 0.1),
+      test::MakeEce(5, ece::EceKind::kSliding, {0, 0.3, 0.1}, half, all, up, {ContactMode::kCaged}),
+      grasp(6, ece::EceKind::kEdgeGrasp, 0.6),
+  };
+  const EceGraph graph(eces);
+  auto ids = [](const PlanSearchResult& r) {
+    std::vector<std::vector<int>> out;
+    for (const Plan& p : r.plans) out.push_back(p.ece_ids);
+    return out;
+  };
+  const PlanSearchResult ranked = FindPlans(graph, 0);
+  ASSERT_EQ(ranked.plans.size(), 4u);
+  EXPECT_EQ(ids(ranked),
+            (std::vector<std::vector<int>>{{0, 1, 4}, {0, 1, 3}, {0, 1, 2}, {0, 1, 5, 6}}));
+  EXPECT_DOUBLE_EQ(ranked.plans[0].score, PlanSearchOptions().predicted_success_surface);
+  EXPECT_DOUBLE_EQ(ranked.plans[3].score, PlanSearchOptions().predicted_success_edge);
+  PlanSearchOptions options;
+  options.rank = false;
+  EXPECT_EQ(ids(FindPlans(graph, 0, options)),
+            (std::vector<std::vector<int>>{{0, 1, 2}, {0, 1, 3}, {0, 1, 4}, {0, 1, 5, 6}}));
+  options.rank = true;
+  options.predicted_success_edge = 0.9;  // edges first now, the shorter one before
+  EXPECT_EQ(ids(FindPlans(graph, 0, options)),
+            (std::vector<std::vector<int>>{{0, 1, 2}, {0, 1, 5, 6}, {0, 1, 4}, {0, 1, 3}}));
+}
+
 }  // namespace
 }  // namespace ecgrasp::planning

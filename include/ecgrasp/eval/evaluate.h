@@ -86,6 +86,12 @@ struct Totals {
   std::map<std::string, int> outcomes;
   std::map<std::string, int> failure_reasons;
   double sim_time_s = 0.0;
+  /// Ranking (simulated scenes with a plan): scenes whose top-ranked plan (plan 1) succeeded,
+  /// and the number expected of a plan drawn at random per scene (the sum over those scenes of
+  /// the share of their plans that succeeded).
+  int ranked_scenes = 0;
+  int top_ranked_successes = 0;
+  double random_plan_successes = 0.0;
 };
 
 Totals Summarize(const std::vector<SceneResult>& results, const std::string& kind = "");

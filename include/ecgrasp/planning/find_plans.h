@@ -12,6 +12,9 @@ namespace ecgrasp::planning {
 struct Plan {
   std::vector<int> ece_ids;   ///< ECE ids (not vertex indices), start first
   ece::EceKind grasp_kind{};  ///< kind of the last ECE
+  /// Its rank's score: the predicted success of its final grasp's kind
+  /// (PlanSearchOptions::predicted_success_*); plans are listed by it, best first.
+  double score = 0.0;
 };
 
 struct PlanSearchOptions {
@@ -31,6 +34,15 @@ struct PlanSearchOptions {
   /// O(V + E). true: every simple path to a goal, the paper's enumeration (exponentially many
   /// in a densely linked graph).
   bool all_paths = false;
+  /// Plans are ranked (true): by the predicted success of their final grasp's kind, then by
+  /// fewer ECEs, then in the search's order; false: the search's (lexicographic) order. The
+  /// predicted successes are the share of plans that succeeded in simulation, per final grasp
+  /// kind, on 30 generated scenes (ecgrasp-eval --generate 30 --seed 1 --sim: surface 14/28,
+  /// wall 3/18, edge 2/44), each in [0, 1].
+  bool rank = true;
+  double predicted_success_surface = 0.50;
+  double predicted_success_wall = 0.17;
+  double predicted_success_edge = 0.045;
 
   /// The limits' ranges: max_plan_length 1..64, max_plans 1..1 000 000, max_expansions
   /// 1..1e10 (the plans' memory is bounded by max_plans × max_plan_length).
@@ -79,10 +91,10 @@ PathSearchResult FindGoalPaths(const std::vector<std::vector<int>>& successors,
                                const std::vector<char>& is_goal, int start,
                                const PlanSearchOptions& options = PlanSearchOptions());
 
-/// Every simple path from `start_vertex` to a goal vertex (step 4 of the paper's scheme), by
-/// FindGoalPaths; successors are visited in increasing vertex order, so the order of plans is
-/// deterministic. A start that is itself a goal yields the one-ECE plan. @throws
-/// std::invalid_argument on a bad start vertex or non-positive limits.
+/// Every simple path from `start_vertex` to a goal vertex (step 4 of the paper's scheme), or one
+/// per goal, by FindGoalPaths; successors are visited in increasing vertex order, so the order
+/// of plans is deterministic; then ranked (options.rank). A start that is itself a goal yields the
+/// one-ECE plan. @throws std::invalid_argument on a bad start vertex or non-positive limits.
 PlanSearchResult FindPlans(const EceGraph& graph, int start_vertex,
                            const PlanSearchOptions& options = PlanSearchOptions());
 
