@@ -35,12 +35,12 @@ void PrintTotals(const std::string& name, const ecgrasp::eval::Totals& t) {
   };
   std::printf(
       "%-8s %3d scenes, %3d with a plan, %4d plans (%.2f per scene, fewest %d); real: surface "
-      "%s, wall %s, edge %s, all %d/%d (%.0f %%)\n",
+      "%s, wall %s, edge %s, all %d/%d (%.0f %%); on shadow edges %d\n",
       name.c_str(), t.scenes, t.scenes_with_plan, t.plans,
       t.scenes > 0 ? static_cast<double>(t.plans) / t.scenes : 0.0, t.min_plans,
       kind(EceKind::kSurfaceGrasp).c_str(), kind(EceKind::kWallGrasp).c_str(),
       kind(EceKind::kEdgeGrasp).c_str(), t.real, t.plans,
-      t.plans > 0 ? 100.0 * t.real / t.plans : 0.0);
+      t.plans > 0 ? 100.0 * t.real / t.plans : 0.0, t.shadow_edges);
   if (t.simulated == 0) return;
   auto ran = [&](EceKind k) {
     const int run = t.simulated_by_kind.count(k) ? t.simulated_by_kind.at(k) : 0;

@@ -59,6 +59,7 @@ ordered_json TotalsJson(const Totals& t) {
   j["min_plans"] = t.min_plans;
   j["plans_per_scene"] = t.scenes > 0 ? static_cast<double>(t.plans) / t.scenes : 0.0;
   j["real"] = t.real;
+  j["shadow_edges"] = t.shadow_edges;
   ordered_json by_kind = ordered_json::object();
   for (const ece::EceKind kind : kGraspKinds) {
     const auto plans = t.plans_by_kind.find(kind);
@@ -190,11 +191,10 @@ ordered_json SceneJson(const SceneResult& r) {
   s["graph"] = {{"vertices", r.graph_vertices}, {"edges", r.graph_edges}};
   ordered_json plans = ordered_json::array();
   for (const PlanVerdict& v : r.plans) {
-    ordered_json p = {{"plan", v.plan},
-                      {"grasp_kind", std::string(ece::ToString(v.grasp_kind))},
-                      {"grasp_ece", v.grasp_ece},
-                      {"real", v.real},
-                      {"reason", v.reason}};
+    ordered_json p = {
+        {"plan", v.plan},           {"grasp_kind", std::string(ece::ToString(v.grasp_kind))},
+        {"grasp_ece", v.grasp_ece}, {"real", v.real},
+        {"reason", v.reason},       {"shadow_edge", v.shadow_edge}};
     if (!v.outcome.empty()) {
       p["outcome"] = v.outcome;
       p["sim_reason"] = v.sim_reason;
@@ -241,7 +241,7 @@ SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelinePar
                                                               : planned.planner.start_reason)
                               : "";
   const scene::GroundTruth truth = scene::ComputeGroundTruth(scene, frame);
-  const JudgeContext context = PrepareJudge(scene, truth, judge);
+  const JudgeContext context = PrepareJudge(scene, truth, &frame, judge);
   int number = 0;
   for (const planning::Plan& plan : planned.planner.search.plans) {
     const ece::Ece& grasp = graph.ece(*graph.VertexOfId(plan.ece_ids.back()));
@@ -252,6 +252,7 @@ SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelinePar
     v.grasp_ece = grasp.id;
     v.real = j.real;
     v.reason = j.reason;
+    v.shadow_edge = j.shadow_edge;
     result.plans.push_back(std::move(v));
   }
   if (sim != nullptr && !result.plans.empty()) {
@@ -306,6 +307,7 @@ Totals Summarize(const std::vector<SceneResult>& results, const std::string& kin
         ++t.real_by_kind[v.grasp_kind];
         ++t.real;
       }
+      t.shadow_edges += v.shadow_edge ? 1 : 0;
       if (v.outcome.empty()) continue;
       ++t.simulated;
       ++t.simulated_by_kind[v.grasp_kind];
@@ -364,6 +366,7 @@ std::string FormatReportMarkdown(const std::vector<SceneResult>& results) {
   for (const std::string& kind : Kinds(results)) rows.emplace_back(kind, Summarize(results, kind));
   rows.emplace_back("all", Summarize(results));
   TotalsTable(rows, out);
+  out << "\nEdge grasps on shadow edges: " << Summarize(results).shadow_edges << ".\n";
   if (Summarize(results).simulated > 0) SimulationTables(rows, out);
   out << "\n## Scenes\n\n| scene | ECEs | plans | real | not real |\n|---|---|---|---|---|\n";
   std::map<std::string, int> reasons;
@@ -448,6 +451,7 @@ SceneResult ParseSceneResultJson(const std::string& text, const std::string& sou
     v.grasp_ece = r.Integer(r.Get(p, path, "grasp_ece"), Reader::Join(path, "grasp_ece"));
     v.real = r.Boolean(r.Get(p, path, "real"), Reader::Join(path, "real"));
     v.reason = r.String(r.Get(p, path, "reason"), Reader::Join(path, "reason"));
+    v.shadow_edge = r.Boolean(r.Get(p, path, "shadow_edge"), Reader::Join(path, "shadow_edge"));
     if (const json* outcome = r.Find(p, path, "outcome")) {
       v.outcome = r.String(*outcome, Reader::Join(path, "outcome"));
       v.sim_reason = r.String(r.Get(p, path, "sim_reason"), Reader::Join(path, "sim_reason"));

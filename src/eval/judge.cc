@@ -102,6 +102,34 @@ std::string EdgeName(const JudgeContext& context, const scene::GroundTruthEdge& 
   return name(e.face_a) + " / " + name(e.face_b);
 }
 
+// The line a–b runs along the far side of a depth jump (JudgeContext::boundaries).
+bool OnShadow(const JudgeContext& c, const Vector3d& a, const Vector3d& b) {
+  if (c.boundaries.empty()) return false;
+  const int steps = std::clamp(static_cast<int>((b - a).norm() / 0.005), 1, 2000);
+  const int w = c.intrinsics.width, h = c.intrinsics.height;
+  int near = 0;
+  for (int i = 0; i <= steps; ++i) {
+    const std::optional<Eigen::Vector2d> uv =
+        c.intrinsics.Project(c.X_CW * (a + (b - a) * (static_cast<double>(i) / steps)));
+    if (!uv) continue;
+    const int u = static_cast<int>(std::lround((*uv)[0]));
+    const int v = static_cast<int>(std::lround((*uv)[1]));
+    bool found = false;
+    for (int dv = -2; dv <= 2 && !found; ++dv) {
+      for (int du = -2; du <= 2 && !found; ++du) {
+        const int uu = u + du, vv = v + dv;
+        if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
+        const auto b_px = static_cast<scene::PixelBoundary>(
+            c.boundaries[static_cast<std::size_t>(vv) * static_cast<std::size_t>(w) + uu]);
+        found = b_px == scene::PixelBoundary::kOccluded ||
+                b_px == scene::PixelBoundary::kProjectorShadow;
+      }
+    }
+    near += found ? 1 : 0;
+  }
+  return 2 * near >= steps + 1;
+}
+
 constexpr double kDegreesPerRadian = 180.0 / M_PI;
 
 // Judges the grasp's candidate lines against every true edge of its type: real when one lies
@@ -222,7 +250,7 @@ bool InsideSolid(const scene::Scene& scene, const Vector3d& p_W) {
 }
 
 JudgeContext PrepareJudge(const scene::Scene& scene, const scene::GroundTruth& truth,
-                          const JudgeOptions& o) {
+                          const scene::RenderedFrame* frame, const JudgeOptions& o) {
   JudgeContext place;
   place.reachable.assign(truth.faces.size(), 0);
   const core::Obb object = ObjectBox(scene);
@@ -241,6 +269,11 @@ JudgeContext PrepareJudge(const scene::Scene& scene, const scene::GroundTruth& t
     }
   }
   place.free_along = FreeAlongEdges(scene, truth);
+  if (frame != nullptr) {
+    place.boundaries = frame->boundaries;
+    place.intrinsics = frame->intrinsics;
+    place.X_CW = frame->X_WC.inverse();
+  }
   for (const scene::SceneFace& f : scene::SceneFaces(scene)) {
     place.face_names.push_back(f.shape < static_cast<int>(scene.primitives.size())
                                    ? scene.primitives[static_cast<std::size_t>(f.shape)].name
@@ -281,7 +314,12 @@ GraspJudgement JudgeGrasp(const scene::GroundTruth& truth, const JudgeContext& p
     case ece::EceKind::kEdgeGrasp: {
       // The box straddles its edge: the edge runs along x at the bottom of the box.
       const Vector3d mid = box.center() - h.z() * z;
-      return JudgeLines(truth, place, {{mid - h.x() * x, mid + h.x() * x}}, false, o);
+      GraspJudgement j = JudgeLines(truth, place, {{mid - h.x() * x, mid + h.x() * x}}, false, o);
+      if (j.edge < 0 && OnShadow(place, mid - h.x() * x, mid + h.x() * x)) {
+        j.shadow_edge = true;
+        j.reason = "on a shadow edge (the far side of a depth jump), no true convex edge";
+      }
+      return j;
     }
     case ece::EceKind::kWallGrasp: {
       // The box lies on the support beside its edge, which runs along x at one of its two

@@ -121,6 +121,8 @@ std::string FormatReportHtml(const std::vector<SceneResult>& results,
   }
   html << "</td></tr>\n<tr><td>plans feasible</td><td>62 % (judged by inspection)</td><td>"
        << Share(all.real, all.plans) << " real (judged by ground truth)</td></tr>\n";
+  html << "<tr><td>edge grasps on shadow edges</td><td>most of the infeasible plans</td><td>"
+       << all.shadow_edges << "</td></tr>\n";
   html << "<tr><td>plans succeeding in execution</td><td>not measured (\"we executed some of "
           "them on a real robotic platform\", Fig. 9)</td><td>"
        << (all.simulated > 0 ? Share(all.successes, all.simulated) + " in simulation"

@@ -63,18 +63,49 @@ TEST(EcgraspEvalAppTest, ShippedScenesAreJudged) {
   for (const auto& p : j["scenes"][0]["plans"]) EXPECT_TRUE(p["real"].get<bool>()) << p.dump();
 }
 
-// --sim executes every plan: table_open's surface grasp lifts the box.
-TEST(EcgraspEvalAppTest, SimulationRunsEveryPlan) {
+// The smoke evaluation with simulation: three shipped scenes whose plans cost one simulation
+// (table_open's surface grasp lifts the box; the shelf's and table_wall's plans are all
+// rejected by the collision check). The report's totals equal the sums over the per-scene
+// files, and index.html shows every scene with its overlay.
+TEST(EcgraspEvalAppTest, SmokeRunWithSimulation) {
   const std::string out = ecgrasp::test::ScratchDir() + "/eval_sim";
-  const auto run = Eval("--scenes " + kScenes + "table_open --sim --out " + out);
+  const auto run = Eval("--scenes " + kScenes + "table_open " + kScenes + "shelf " + kScenes +
+                        "table_wall --sim --jobs 1 --out " + out);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("table_open: 1 plans, 1 real, 1 succeeded in simulation"),
             std::string::npos)
       << run.output;
-  EXPECT_NE(run.output.find("simulated: surface 1/1"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("simulated: surface 1/3"), std::string::npos) << run.output;
   const nlohmann::json j = nlohmann::json::parse(ecgrasp::io::ReadTextFile(out + "/results.json"));
-  EXPECT_EQ(j["totals"]["simulation"]["successes"], 1);
-  EXPECT_EQ(j["scenes"][0]["plans"][0]["outcome"], "success");
+  int plans = 0, real = 0, simulated = 0, successes = 0, collisions = 0;
+  for (int i = 0; i < 3; ++i) {
+    const nlohmann::json scene = nlohmann::json::parse(
+        ecgrasp::io::ReadTextFile(out + "/scenes/00000" + std::to_string(i) + ".json"));
+    EXPECT_EQ(scene["index"], i);
+    EXPECT_EQ(scene["plans"], j["scenes"][static_cast<size_t>(i)]["plans"]);
+    for (const auto& p : scene["plans"]) {
+      ++plans;
+      real += p["real"].get<bool>() ? 1 : 0;
+      ++simulated;
+      successes += p["outcome"] == "success" ? 1 : 0;
+      collisions += p["outcome"] == "collision" ? 1 : 0;
+    }
+    EXPECT_GT(std::filesystem::file_size(out + "/scenes/00000" + std::to_string(i) + ".png"),
+              1000u);
+  }
+  EXPECT_EQ(j["totals"]["plans"], plans);
+  EXPECT_EQ(j["totals"]["real"], real);
+  EXPECT_EQ(j["totals"]["simulation"]["plans"], simulated);
+  EXPECT_EQ(j["totals"]["simulation"]["successes"], successes);
+  EXPECT_EQ(j["totals"]["simulation"]["outcomes"]["collision"], collisions);
+  EXPECT_EQ(successes, 1);
+  EXPECT_EQ(collisions, plans - 1);
+  const std::string html = ecgrasp::io::ReadTextFile(out + "/index.html");
+  for (const char* name : {"table_open", "shelf", "table_wall"}) {
+    EXPECT_NE(html.find(std::string("<h3 id='") + name + "'>"), std::string::npos) << name;
+  }
+  EXPECT_NE(html.find("<img src='scenes/000002.png'"), std::string::npos);
+  EXPECT_NE(html.find("<td>30</td><td>3</td>"), std::string::npos);  // scenes: paper, ours
 }
 
 // Two shards and their merge give the single run's results; a re-run resumes.

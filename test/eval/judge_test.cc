@@ -25,8 +25,9 @@ struct Judged {
 Judged Prepare(scene::Scene s) {
   Judged j;
   j.scene = std::move(s);
-  j.truth = scene::ComputeGroundTruth(j.scene, scene::Render(j.scene));
-  j.place = PrepareJudge(j.scene, j.truth);
+  const scene::RenderedFrame frame = scene::Render(j.scene);
+  j.truth = scene::ComputeGroundTruth(j.scene, frame);
+  j.place = PrepareJudge(j.scene, j.truth, &frame);
   return j;
 }
 
@@ -166,6 +167,41 @@ TEST(JudgeTest, EdgesTheObjectCannotReachAreNotReal) {
   EXPECT_TRUE(
       JudgeGrasp(j.truth, j.place, EdgeGrasp({0.38, -0.3, kTableTop}, {0.38, 0.3, kTableTop}, kUp))
           .real);
+}
+
+// table_edge with a 12 cm box: the box's far top rim, seen against the table behind it, casts
+// a depth jump whose far side runs along the table where the rim's line of sight meets it
+// (computed here from the camera position and the box). An edge grasp there is on a shadow
+// edge; 30 cm beside it, on no edge at all.
+TEST(JudgeTest, AnEdgeGraspOnAShadowEdgeIsNamed) {
+  scene::Scene s = scene::ReadSceneFile(kScenes + "table_edge/scene.json");
+  scene::Primitive box;
+  box.name = "box";
+  box.label = "clutter";
+  box.X_WP.translation() = Vector3d(0.62, 0.0, kTableTop + 0.06);
+  box.extents_m = Vector3d(0.12, 0.12, 0.12);
+  s.primitives.push_back(box);
+  const Judged j = Prepare(s);
+  const Vector3d camera = s.camera.X_WC.translation();
+  ASSERT_LT(camera.x(), 0.56);  // the camera looks at the box's -x side: its +x rim is far
+  auto on_table = [&](const Vector3d& q) {
+    return Vector3d(camera + (kTableTop - camera.z()) / (q.z() - camera.z()) * (q - camera));
+  };
+  const double top = kTableTop + 0.12;
+  const Vector3d p0 = on_table({0.68, -0.04, top});
+  const Vector3d p1 = on_table({0.68, 0.04, top});
+  const GraspJudgement shadow = JudgeGrasp(j.truth, j.place, EdgeGrasp(p0, p1, kUp));
+  EXPECT_FALSE(shadow.real);
+  EXPECT_TRUE(shadow.shadow_edge) << shadow.reason;
+  EXPECT_EQ(shadow.reason, "on a shadow edge (the far side of a depth jump), no true convex edge");
+  const Vector3d further(0.0, 0.3, 0.0);
+  const GraspJudgement plain =
+      JudgeGrasp(j.truth, j.place, EdgeGrasp(p0 + further, p1 + further, kUp));
+  EXPECT_FALSE(plain.shadow_edge);
+  EXPECT_EQ(plain.reason, "on no true convex edge");
+  // Without the frame the judge cannot tell.
+  const JudgeContext blind = PrepareJudge(j.scene, j.truth);
+  EXPECT_FALSE(JudgeGrasp(j.truth, blind, EdgeGrasp(p0, p1, kUp)).shadow_edge);
 }
 
 // wall_120's wall laid back to a ramp 10 degrees above the table (as in the execution test): the

@@ -19,6 +19,7 @@ struct PlanVerdict {
   int grasp_ece = 0;  ///< the final ECE's id
   bool real = false;
   std::string reason;
+  bool shadow_edge = false;  ///< an edge grasp on a shadow edge (GraspJudgement::shadow_edge)
   /// With simulation: "success", "failure", "unreachable" or "collision" (rejected by the
   /// collision check; not run), why not a success, the mode it happened in, and the simulated
   /// and wall-clock time. Empty outcome: not simulated.
@@ -76,6 +77,7 @@ struct Totals {
   std::map<ece::EceKind, int> plans_by_kind;
   std::map<ece::EceKind, int> real_by_kind;
   int real = 0;
+  int shadow_edges = 0;  ///< edge grasps on shadow edges (the paper's most common infeasible plan)
   double plan_time_s = 0.0;
   /// Simulation (plans of simulated scenes): plans run or rejected, successes, per grasp kind;
   /// outcomes counted; the reasons of the others with numbers replaced by '#', counted.

@@ -6,6 +6,7 @@
 
 #include "ecgrasp/ece/ece.h"
 #include "ecgrasp/scene/ground_truth.h"
+#include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/scene/scene.h"
 
 namespace ecgrasp::eval {
@@ -54,9 +55,18 @@ struct JudgeContext {
   /// Per scene face (scene::SceneFaces, GroundTruthEdge::face_a/_b): its shape's name, also
   /// for faces the camera does not see.
   std::vector<std::string> face_names;
+  /// The frame's boundary image (scene::PixelBoundary per pixel) and camera, when given: an
+  /// edge grasp on no true edge whose line runs along the far side of a depth jump (at least
+  /// half its samples, every 5 mm, within 2 px of an occluded or projector-shadow pixel) is on a
+  /// shadow edge.
+  std::vector<std::uint8_t> boundaries;
+  core::CameraIntrinsics intrinsics;
+  Eigen::Isometry3d X_CW = Eigen::Isometry3d::Identity();
 };
 
+/// `frame` (the one `truth` was computed from) lets the judge tell shadow edges.
 JudgeContext PrepareJudge(const scene::Scene& scene, const scene::GroundTruth& truth,
+                          const scene::RenderedFrame* frame = nullptr,
                           const JudgeOptions& options = JudgeOptions());
 
 /// p lies inside a primitive of the scene (a plane's solid is behind it) or the object.
@@ -79,6 +89,8 @@ struct GraspJudgement {
   std::string reason;
   /// Index into GroundTruth::edges of the edge it lies on (-1 for none or a surface grasp).
   int edge = -1;
+  /// An edge grasp on a shadow edge (see JudgeContext::boundaries): never real.
+  bool shadow_edge = false;
 };
 
 /// Judges a grasp ECE (kind surface_grasp, wall_grasp or edge_grasp, built by ecgrasp's
