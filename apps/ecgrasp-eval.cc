@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -113,6 +114,110 @@ std::string Clock(double seconds) {
   return text;
 }
 
+// The run the arguments describe; an exit code when they are bad (the message printed).
+std::optional<int> ParseRun(const ecgrasp::cli::ArgParser& args, ecgrasp::eval::SceneSet* scenes,
+                            ecgrasp::eval::RunOptions* options, std::string* out_dir) {
+  const bool generate = args.Has("--generate");
+  // --scenes A B C: the option takes A, the rest are positionals; both are scenes.
+  std::vector<std::string> given = args.GetAll("--scenes");
+  if (!given.empty()) {
+    given.insert(given.end(), args.positionals().begin(), args.positionals().end());
+  }
+  if (generate == !given.empty() || (given.empty() && !args.positionals().empty())) {
+    std::cerr << "ecgrasp-eval: give --generate N or --scenes PATH... (see --help)\n";
+    return 2;
+  }
+  if (!generate && args.Has("--seed")) {
+    std::cerr << "ecgrasp-eval: --seed goes with --generate\n";
+    return 2;
+  }
+  *out_dir = args.Get("--out");
+  if (out_dir->empty()) {
+    std::cerr << "ecgrasp-eval: missing --out REPORT_DIR (see --help)\n";
+    return 2;
+  }
+  if (args.Has("--params")) {
+    options->params = ecgrasp::pipeline::ParsePipelineParams(
+        ecgrasp::io::ReadTextFile(args.Get("--params")), args.Get("--params"));
+  }
+  if (args.Has("--all-paths")) options->params.search.all_paths = true;
+  if (!args.Has("--sim") && (args.Has("--urdf") || args.Has("--no-collision-check"))) {
+    std::cerr << "ecgrasp-eval: --urdf and --no-collision-check go with --sim\n";
+    return 2;
+  }
+  if (args.Has("--sim")) {
+    options->sim.emplace();
+    options->sim->urdf_path = args.Get("--urdf", ecgrasp::cli::DefaultUrdf());
+    options->sim->collision_check = !args.Has("--no-collision-check");
+    ecgrasp::robot::RobotModel::FromUrdfFile(options->sim->urdf_path);  // fails before any work
+  }
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  options->jobs = args.GetInt("--jobs", cores, 1, 1024);
+  if (args.Has("--shard")) {
+    std::tie(options->shard, options->shard_count) = ParseShard(args.Get("--shard"));
+  }
+  options->force = args.Has("--force");
+
+  if (generate) {
+    scenes->generate = args.GetInt("--generate", 0, 1, 100000);
+    if (args.Has("--seed")) scenes->seed = ecgrasp::cli::ParseSeed("--seed", args.Get("--seed"));
+  } else {
+    for (const std::string& path : given) {
+      const std::string file =
+          fs::is_directory(path) ? (fs::path(path) / "scene.json").string() : path;
+      ecgrasp::scene::ReadSceneFile(file);  // the first bad file is named before any work
+      scenes->files.push_back(file);
+    }
+  }
+  return std::nullopt;
+}
+
+// Progress as scenes finish: on a terminal a bar with the time left, otherwise one line per
+// scene; nothing with --quiet.
+class Progress {
+ public:
+  explicit Progress(bool quiet)
+      : quiet_(quiet),
+        bar_(!quiet && isatty(STDOUT_FILENO)),
+        start_(std::chrono::steady_clock::now()) {}
+
+  void operator()(int done, int total, const ecgrasp::eval::SceneResult& r) {
+    if (quiet_) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (resumed_ < 0 && elapsed > 0.5) resumed_ = done - 1;  // read back, not evaluated
+    if (bar_) {
+      const int width = 30;
+      const int filled = width * done / total;
+      const int fresh = done - std::max(resumed_, 0);
+      const std::string eta =
+          fresh > 0 && done < total ? ", " + Clock(elapsed / fresh * (total - done)) + " left" : "";
+      std::printf("\r[%s%s] %d/%d scenes, %s%s   ", std::string(filled, '#').c_str(),
+                  std::string(width - filled, ' ').c_str(), done, total, Clock(elapsed).c_str(),
+                  eta.c_str());
+      if (done == total) std::printf("\n");
+    } else {
+      int real = 0, succeeded = 0;
+      for (const auto& v : r.plans) {
+        real += v.real ? 1 : 0;
+        succeeded += v.outcome == "success" ? 1 : 0;
+      }
+      const std::string simulated =
+          r.simulated ? ", " + std::to_string(succeeded) + " succeeded in simulation" : "";
+      std::printf("[%d/%d] %s: %zu plans, %d real%s%s%s (%.0f ms)\n", done, total, r.name.c_str(),
+                  r.plans.size(), real, simulated.c_str(), r.plans.empty() ? " — " : "",
+                  r.no_plan_reason.c_str(), 1e3 * (r.plan_time_s + r.sim_time_s));
+    }
+    std::fflush(stdout);
+  }
+
+ private:
+  bool quiet_;
+  bool bar_;
+  std::chrono::steady_clock::time_point start_;
+  int resumed_ = -1;  // scenes found done before the first one was evaluated
+};
+
 int Run(int argc, const char* const* argv) {
   if (argc >= 2 && std::string(argv[1]) == "merge") return Merge(argc - 1, argv + 1);
   ecgrasp::cli::ArgParser args(
@@ -160,95 +265,12 @@ int Run(int argc, const char* const* argv) {
   args.AddFlag("--force", "evaluate every scene again, also those REPORT_DIR holds");
   args.AddFlag("--quiet", "print only the totals: no progress");
   if (const auto code = args.ParseOrExitCode("ecgrasp-eval", argc, argv)) return *code;
-
-  const bool generate = args.Has("--generate");
-  // --scenes A B C: the option takes A, the rest are positionals; both are scenes.
-  std::vector<std::string> given = args.GetAll("--scenes");
-  if (!given.empty()) {
-    given.insert(given.end(), args.positionals().begin(), args.positionals().end());
-  }
-  if (generate == !given.empty() || (given.empty() && !args.positionals().empty())) {
-    std::cerr << "ecgrasp-eval: give --generate N or --scenes PATH... (see --help)\n";
-    return 2;
-  }
-  if (!generate && args.Has("--seed")) {
-    std::cerr << "ecgrasp-eval: --seed goes with --generate\n";
-    return 2;
-  }
-  const std::string out = args.Get("--out");
-  if (out.empty()) {
-    std::cerr << "ecgrasp-eval: missing --out REPORT_DIR (see --help)\n";
-    return 2;
-  }
-  ecgrasp::eval::RunOptions options;
-  if (args.Has("--params")) {
-    options.params = ecgrasp::pipeline::ParsePipelineParams(
-        ecgrasp::io::ReadTextFile(args.Get("--params")), args.Get("--params"));
-  }
-  if (args.Has("--all-paths")) options.params.search.all_paths = true;
-  if (!args.Has("--sim") && (args.Has("--urdf") || args.Has("--no-collision-check"))) {
-    std::cerr << "ecgrasp-eval: --urdf and --no-collision-check go with --sim\n";
-    return 2;
-  }
-  if (args.Has("--sim")) {
-    options.sim.emplace();
-    options.sim->urdf_path = args.Get("--urdf", ecgrasp::cli::DefaultUrdf());
-    options.sim->collision_check = !args.Has("--no-collision-check");
-    ecgrasp::robot::RobotModel::FromUrdfFile(options.sim->urdf_path);  // fails before any work
-  }
-  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  options.jobs = args.GetInt("--jobs", cores, 1, 1024);
-  if (args.Has("--shard")) {
-    std::tie(options.shard, options.shard_count) = ParseShard(args.Get("--shard"));
-  }
-  options.force = args.Has("--force");
-
   ecgrasp::eval::SceneSet scenes;
-  if (generate) {
-    scenes.generate = args.GetInt("--generate", 0, 1, 100000);
-    if (args.Has("--seed")) scenes.seed = ecgrasp::cli::ParseSeed("--seed", args.Get("--seed"));
-  } else {
-    for (const std::string& path : given) {
-      const std::string file =
-          fs::is_directory(path) ? (fs::path(path) / "scene.json").string() : path;
-      ecgrasp::scene::ReadSceneFile(file);  // the first bad file is named before any work
-      scenes.files.push_back(file);
-    }
-  }
-
-  const bool bar = !args.Has("--quiet") && isatty(STDOUT_FILENO);
-  const auto start = std::chrono::steady_clock::now();
-  int resumed = -1;  // scenes found done before the first one was evaluated
-  auto on_scene = [&](int done, int total, const ecgrasp::eval::SceneResult& r) {
-    if (args.Has("--quiet")) return;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (resumed < 0 && elapsed > 0.5) resumed = done - 1;
-    if (bar) {
-      const int width = 30;
-      const int filled = width * done / total;
-      const int fresh = done - std::max(resumed, 0);
-      const std::string eta =
-          fresh > 0 && done < total ? ", " + Clock(elapsed / fresh * (total - done)) + " left" : "";
-      std::printf("\r[%s%s] %d/%d scenes, %s%s   ", std::string(filled, '#').c_str(),
-                  std::string(width - filled, ' ').c_str(), done, total, Clock(elapsed).c_str(),
-                  eta.c_str());
-      if (done == total) std::printf("\n");
-    } else {
-      int real = 0, succeeded = 0;
-      for (const auto& v : r.plans) {
-        real += v.real ? 1 : 0;
-        succeeded += v.outcome == "success" ? 1 : 0;
-      }
-      const std::string simulated =
-          r.simulated ? ", " + std::to_string(succeeded) + " succeeded in simulation" : "";
-      std::printf("[%d/%d] %s: %zu plans, %d real%s%s%s (%.0f ms)\n", done, total, r.name.c_str(),
-                  r.plans.size(), real, simulated.c_str(), r.plans.empty() ? " — " : "",
-                  r.no_plan_reason.c_str(), 1e3 * (r.plan_time_s + r.sim_time_s));
-    }
-    std::fflush(stdout);
-  };
-  Report(ecgrasp::eval::RunEvaluation(scenes, options, out, on_scene), out);
+  ecgrasp::eval::RunOptions options;
+  std::string out;
+  if (const auto code = ParseRun(args, &scenes, &options, &out)) return *code;
+  Progress progress(args.Has("--quiet"));
+  Report(ecgrasp::eval::RunEvaluation(scenes, options, out, std::ref(progress)), out);
   return 0;
 }
 

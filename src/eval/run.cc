@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -77,6 +78,60 @@ SceneResult ReadScene(const std::string& out_dir, int index) {
                              std::to_string(index));
   }
   return result;
+}
+
+// Evaluates the scenes `todo` in `workers` forked processes (worker w takes todo[w],
+// todo[w + workers], ...), calling finished(i) here as each scene's file appears, until every
+// worker has ended. A scene that fails leaves its .error file and ends its worker.
+// @throws std::runtime_error when a worker ends without the files of its scenes.
+void EvaluateInProcesses(const SceneSet& scenes, const RunOptions& options,
+                         const std::string& out_dir, const std::vector<int>& todo, int workers,
+                         const std::function<void(int)>& finished) {
+  std::fflush(nullptr);  // nothing buffered is written twice
+  std::set<pid_t> running;
+  for (int w = 0; w < workers; ++w) {
+    const pid_t pid = fork();
+    if (pid < 0) {
+      for (const pid_t c : running) waitpid(c, nullptr, 0);
+      throw std::runtime_error("could not start a worker process (fork failed)");
+    }
+    if (pid == 0) {
+      bool ok = true;
+      for (std::size_t k = static_cast<std::size_t>(w); k < todo.size() && ok;
+           k += static_cast<std::size_t>(workers)) {
+        ok = EvaluateInto(scenes, options, out_dir, todo[k]);
+      }
+      std::fflush(nullptr);
+      _exit(ok ? 0 : 2);
+    }
+    running.insert(pid);
+  }
+  std::set<int> waiting(todo.begin(), todo.end());
+  while (true) {
+    for (auto it = running.begin(); it != running.end();) {
+      it = waitpid(*it, nullptr, WNOHANG) == *it ? running.erase(it) : std::next(it);
+    }
+    for (auto it = waiting.begin(); it != waiting.end();) {
+      if (!fs::exists(SceneFile(out_dir, *it))) {
+        ++it;
+        continue;
+      }
+      finished(*it);
+      it = waiting.erase(it);
+    }
+    if (running.empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  for (const int i : waiting) {
+    if (!fs::exists(ErrorFile(out_dir, i)) && !fs::exists(SceneFile(out_dir, i))) {
+      bool failed_before = false;  // a scene after a failed one in its worker is not run
+      for (const int j : todo) failed_before |= j < i && fs::exists(ErrorFile(out_dir, j));
+      if (!failed_before) {
+        throw std::runtime_error("a worker process ended without writing scene " +
+                                 std::to_string(i));
+      }
+    }
+  }
 }
 
 ordered_json WithoutShard(const std::string& run_json, const std::string& source) {
@@ -173,53 +228,11 @@ std::vector<SceneResult> RunEvaluation(
       if (on_scene) on_scene(static_cast<int>(done.size()), total, done.at(i));
     }
   } else {
-    std::fflush(nullptr);  // nothing buffered is written twice
-    std::vector<pid_t> children;
-    for (int w = 0; w < workers; ++w) {
-      const pid_t pid = fork();
-      if (pid < 0) {
-        for (const pid_t c : children) waitpid(c, nullptr, 0);
-        throw std::runtime_error("could not start a worker process (fork failed)");
-      }
-      if (pid == 0) {
-        bool ok = true;
-        for (std::size_t k = static_cast<std::size_t>(w); k < todo.size() && ok;
-             k += static_cast<std::size_t>(workers)) {
-          ok = EvaluateInto(scenes, options, out_dir, todo[k]);
-        }
-        std::fflush(nullptr);
-        _exit(ok ? 0 : 2);
-      }
-      children.push_back(pid);
-    }
-    // Report scenes as their files appear, until every worker has ended.
-    std::set<pid_t> running(children.begin(), children.end());
-    std::set<int> waiting(todo.begin(), todo.end());
-    bool failed = false;
-    while (true) {
-      pid_t ended;
-      int status = 0;
-      while (!running.empty() && (ended = waitpid(-1, &status, WNOHANG)) > 0) {
-        running.erase(ended);
-        failed |= !WIFEXITED(status) || WEXITSTATUS(status) != 0;
-      }
-      for (auto it = waiting.begin(); it != waiting.end();) {
-        if (!fs::exists(SceneFile(out_dir, *it))) {
-          ++it;
-          continue;
-        }
-        done.emplace(*it, ReadScene(out_dir, *it));
-        if (on_scene) on_scene(static_cast<int>(done.size()), total, done.at(*it));
-        it = waiting.erase(it);
-      }
-      if (running.empty()) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
+    EvaluateInProcesses(scenes, options, out_dir, todo, workers, [&](int i) {
+      done.emplace(i, ReadScene(out_dir, i));
+      if (on_scene) on_scene(static_cast<int>(done.size()), total, done.at(i));
+    });
     fail_if_any();
-    if (failed || !waiting.empty()) {
-      throw std::runtime_error("a worker process ended without writing scene " +
-                               std::to_string(waiting.empty() ? -1 : *waiting.begin()));
-    }
   }
   std::vector<SceneResult> results;
   for (auto& [i, result] : done) results.push_back(std::move(result));
