@@ -12,7 +12,6 @@ namespace {
 constexpr ece::EceKind kKinds[] = {ece::EceKind::kEdgeGrasp, ece::EceKind::kSurfaceGrasp,
                                    ece::EceKind::kWallGrasp};
 const char* const kKindNames[] = {"edge", "surface", "wall"};
-const char* const kKindColours[] = {"#1fb5c9", "#f08a24", "#9b4dca"};  // the overlay's colours
 // Eppner & Brock 2015, Sec. V: 30 scenes, 218 plans, final grasps 64 % edge, 27 % surface,
 // 9 % wall, 62 % of the plans judged feasible by inspection.
 constexpr double kPaperShare[] = {0.64, 0.27, 0.09};
