@@ -248,6 +248,14 @@ class Builder {
     return grid.CellRotation(best);
   }
 
+  // The caging fingers reach at least 1 cm past the object's height: in the pre-grasp and while
+  // sliding their tips rest on the support (they drag on it and feel its edge); otherwise the
+  // palm rests on the object's top and the fingers hang above the support (found on generated
+  // scenes: a 10.7 cm box, fingers reaching 10.6 cm, every push timed out waiting for the edge).
+  bool FingersTouchTheSupport() const {
+    return o_.hand.ReachBeyondPalm(cage_preshape_) >= height_ + 0.01;
+  }
+
   // The pre-grasp pose over the object: palm over its centre, fingertips `clearance_m` above
   // the support (the palm face at least that far above the object's top).
   Isometry3d PreGrasp() const {
@@ -566,10 +574,14 @@ class Builder {
       wall_pushes_back.force_threshold_N = o_.wall_contact_force_N;
       conditions.push_back(wall_pushes_back);
     } else if (next != nullptr && next->kind == ece::EceKind::kEdgeGrasp) {
-      // The fingers pass the edge about when the object's front reaches it.
+      // The fingers pass the edge about when the object's front reaches it. Fingers that hang
+      // above the support (an object about as tall as they reach, the palm on its top) feel no
+      // edge: then the palm's arrival where the object's front is at the edge is the switch.
       object_target = ObjectOverEdge(*next, 0.0, &direction);
-      overshoot = o_.push_overshoot_m;
-      conditions.push_back(EdgeSwitch(Minus(next->wrench, e.wrench)));
+      if (FingersTouchTheSupport()) {
+        overshoot = o_.push_overshoot_m;
+        conditions.push_back(EdgeSwitch(Minus(next->wrench, e.wrench)));
+      }
     } else if (next != nullptr) {
       const std::optional<Vector3d> p = NearestInBoth(e.obb, next->obb, object_center_);
       if (p) object_target = *p - (*p - object_center_).dot(n) * n;
@@ -588,7 +600,8 @@ class Builder {
             next != nullptr && next->kind == ece::EceKind::kWallGrasp
                 ? "the object did not meet the wall"
             : next != nullptr && next->kind == ece::EceKind::kEdgeGrasp
-                ? "the fingers did not pass the edge"
+                ? (FingersTouchTheSupport() ? "the fingers did not pass the edge"
+                                            : "the object was not pushed to the edge")
                 : "the hand did not reach the next surface");
     X_hand_.translation() -= overshoot * direction;
     object_center_ = object_target;
@@ -693,18 +706,25 @@ class Builder {
     Vector3d out = Vector3d::Zero();
     if (guarded && HasTorque(e.wrench)) {
       // Caged from free space: push toward the edge until the fingers passing it tilt the
-      // wrench as the ECE predicts.
+      // wrench as the ECE predicts; fingers above the support feel no edge, and the palm's
+      // arrival where the object's front is at the edge is the switch.
       ControlMode mode = NewMode(ModeKind::kEdgeGrasp, &e, "to the edge", Open(cage_preshape_));
       const Vector3d at_edge = ObjectOverEdge(e, 0.0, &out);
-      const Vector3d p =
-          X_hand_.translation() + (at_edge - object_center_) + o_.push_overshoot_m * out;
-      mode.palm = ForceMotion({Waypoint{Pose(X_hand_.linear(), p), false}},
-                              o_.contact_speed_m_per_s, up_, ContactForce(e));
+      const bool feel = FingersTouchTheSupport();
+      const double overshoot = feel ? o_.push_overshoot_m : 0.0;
+      const Vector3d p = X_hand_.translation() + (at_edge - object_center_) + overshoot * out;
+      const Waypoint target{Pose(X_hand_.linear(), p), false};
+      mode.palm = ForceMotion({target}, o_.contact_speed_m_per_s, up_, ContactForce(e));
       core::Wrench predicted;
       predicted.torque_Nm = e.wrench.torque_Nm;
-      AddMode(std::move(mode), {EdgeSwitch(predicted)}, o_.wrench_hold_s, 0.0,
-              "the fingers did not pass the edge");
-      X_hand_.translation() = p - o_.push_overshoot_m * out;
+      if (feel) {
+        AddMode(std::move(mode), {EdgeSwitch(predicted)}, o_.wrench_hold_s, 0.0,
+                "the fingers did not pass the edge");
+      } else {
+        AddMode(std::move(mode), {PoseSwitch(target, up_)}, 0.0, 0.0,
+                "the object was not pushed to the edge");
+      }
+      X_hand_.translation() = p - overshoot * out;
       object_center_ = at_edge;
     }
     // How far to push: edge_protrusion_fraction, or for a wrap the finger pair's width.

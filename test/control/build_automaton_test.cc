@@ -185,6 +185,37 @@ TEST(BuildAutomatonTest, SwitchesAreContactsPosesAndStallsAsThePaperHasThem) {
   }
 }
 
+// Pushes toward an edge wait for the fingers to pass it (a wrench change) when the fingers drag
+// on the support; with the object as tall as the caging fingers reach (12 cm here, they reach
+// about 10.6 cm beyond the palm) the palm rests on its top, the fingers hang above the support
+// and feel nothing: the palm's arrival where the object's front is at the edge is the switch.
+TEST(BuildAutomatonTest, PushesTowardAnEdgeSwitchOnTheFingersOrOnThePose) {
+  const Banana& b = GetBanana();
+  const core::Obb tall(
+      b.object_W.center() + Vector3d(0, 0, 0.04), b.object_W.rotation(),
+      Vector3d(b.object_W.half_extents().x(), b.object_W.half_extents().y(), 0.06));
+  int pushes = 0;
+  for (const planning::Plan& plan : b.plans.planner.search.plans) {
+    if (plan.grasp_kind != ece::EceKind::kEdgeGrasp) continue;
+    for (const bool is_tall : {false, true}) {
+      const HybridAutomaton a = BuildAutomaton(plan, b.plans.eces, is_tall ? tall : b.object_W,
+                                               b.gravity_W, b.plans.X_WH);
+      for (int m = 0; m < static_cast<int>(a.modes.size()); ++m) {
+        const std::string& name = a.modes[static_cast<std::size_t>(m)].name;
+        const bool push =
+            name.find("sliding") != std::string::npos && name.find(": push") != std::string::npos;
+        if (!push && name.find(": to the edge") == std::string::npos) continue;
+        SCOPED_TRACE(name + (is_tall ? " (tall)" : ""));
+        const ControlSwitch& forward = Forward(a, m);
+        EXPECT_EQ(Has<WrenchChange>(forward), !is_tall);
+        EXPECT_EQ(Has<PoseReached>(forward), is_tall);
+        ++pushes;
+      }
+    }
+  }
+  EXPECT_GE(pushes, 4);  // banana's edge plans push, by caged sliding and straight after caging
+}
+
 // Where the builder says a target lies in the intersection of consecutive ECEs, the ECEs'
 // own membership test (box and orientation set) agrees.
 TEST(BuildAutomatonTest, TargetsInTheIntersectionAreInBothEces) {
