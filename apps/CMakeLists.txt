@@ -8,6 +8,7 @@ function(ecgrasp_add_app name)
   add_executable(${name} ${name}.cc)
   ecgrasp_set_warnings(${name})
   target_link_libraries(${name} PRIVATE ecgrasp_cli)
+  add_dependencies(${name} ecgrasp_draw)  # loaded on first use, built with the apps
   set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
   install(TARGETS ${name} RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 endfunction()

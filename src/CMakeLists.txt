@@ -45,6 +45,7 @@ add_library(ecgrasp
   perception/pcl_backend_loader.cc
   perception/pcl_cloud.cc
   perception/perception_params.cc
+  draw/draw_backend_loader.cc
   pipeline/overlay.cc
   pipeline/pcd_plugin.cc
   pipeline/plan_from_depth.cc
@@ -79,16 +80,27 @@ target_include_directories(ecgrasp PUBLIC
 # Public headers use Eigen and Boost.Graph (header-only); the rest stays private.
 target_link_libraries(ecgrasp
   PUBLIC Eigen3::Eigen Boost::headers
-  PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc PNG::PNG ${CMAKE_DL_LIBS})
-# OpenCV's imgcodecs (TIFF and EXR depth images) is not linked: it pulls in ~140 shared
-# libraries whose binding cost every process ~0.15 s at start. It is loaded when first needed
-# (pipeline/plan_from_depth.cc); its headers still come with opencv_core's include path.
+  PRIVATE nlohmann_json::nlohmann_json PNG::PNG ${CMAKE_DL_LIBS})
+# OpenCV is a module of its own, libecgrasp_draw, loaded the first time an overlay or an
+# execution frame is drawn or a TIFF/EXR depth image read (src/draw/draw_backend.h): OpenCV's
+# core pulls in X11, GLX, LAPACK, gfortran and TBB, ~6 ms of binding at every start. The module
+# links libecgrasp (already loaded when it is). OpenCV's imgcodecs is not linked even there: it
+# pulls in ~140 shared libraries (GDAL's tree, ~0.15 s); the module loads it when a TIFF or EXR
+# is read.
 get_target_property(ecgrasp_imgcodecs_soname opencv_imgcodecs IMPORTED_SONAME_RELEASE)
 if(NOT ecgrasp_imgcodecs_soname)
   set(ecgrasp_imgcodecs_soname "libopencv_imgcodecs.so")
 endif()
-set_source_files_properties(pipeline/plan_from_depth.cc PROPERTIES
-  COMPILE_DEFINITIONS "ECGRASP_IMGCODECS_SONAME=\"${ecgrasp_imgcodecs_soname}\"")
+add_library(ecgrasp_draw MODULE draw/draw_module.cc draw/overlay_draw.cc
+                                draw/execution_frame_draw.cc)
+ecgrasp_set_warnings(ecgrasp_draw)
+target_include_directories(ecgrasp_draw PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(ecgrasp_draw PRIVATE ecgrasp opencv_core opencv_imgproc ${CMAKE_DL_LIBS})
+target_compile_definitions(ecgrasp_draw PRIVATE
+  "ECGRASP_IMGCODECS_SONAME=\"${ecgrasp_imgcodecs_soname}\"")
+set_target_properties(ecgrasp_draw PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/ecgrasp")
+install(TARGETS ecgrasp_draw LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/ecgrasp")
 target_include_directories(ecgrasp SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 # PCD files are read by a module of their own, libecgrasp_pcd, loaded when the first is read

@@ -7,6 +7,7 @@ function(ecgrasp_add_test name source)
   add_executable(${name} ${source})
   ecgrasp_set_warnings(${name})
   target_link_libraries(${name} PRIVATE ecgrasp::ecgrasp GTest::gtest GTest::gtest_main ${ARGN})
+  add_dependencies(${name} ecgrasp_draw)
   # Shared test helpers are included as "<module>/<name>.h".
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(${name} PRIVATE

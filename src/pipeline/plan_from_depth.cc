@@ -12,10 +12,8 @@
 #include <sstream>
 #include <variant>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>  // the flags only: the library is loaded lazily
-
 #include "../io/json_reader.h"
+#include "draw/draw_backend.h"
 #include "ecgrasp/control/motion_check.h"
 #include "ecgrasp/ece/extractors.h"
 #include "ecgrasp/io/camera_file.h"
@@ -36,35 +34,6 @@ using io::internal::Reader;
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
-// cv::imread from OpenCV's imgcodecs, loaded the first time a TIFF or EXR is read: linked, it
-// pulls in about 140 shared libraries (GDAL and its tree) whose binding cost every process
-// ~0.15 s at start, though PNGs (the usual depth images) are read with libpng.
-cv::Mat ImreadLazily(const std::string& path, int flags) {
-  using Imread = cv::Mat (*)(const std::string&, int);
-  static std::string load_error;
-  static const Imread imread = []() -> Imread {
-    // OpenCV's own limit on decoded pixels, read when its codecs first run: ours (a TIFF or
-    // EXR header may claim any size).
-    ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS",
-             std::to_string(core::CameraIntrinsics::kMaxPixels).c_str(), 0);
-    void* library = ::dlopen(ECGRASP_IMGCODECS_SONAME, RTLD_NOW | RTLD_LOCAL);
-    if (library == nullptr) {
-      load_error = ::dlerror();
-      return nullptr;
-    }
-    // cv::imread(const std::string&, int), mangled (the C++ ABI of this build's compiler).
-    void* symbol =
-        ::dlsym(library, "_ZN2cv6imreadERKNSt7__cxx1112basic_stringIcSt11char_traitsIcESaIcEEEi");
-    if (symbol == nullptr) load_error = ::dlerror();
-    return reinterpret_cast<Imread>(symbol);
-  }();
-  if (imread == nullptr) {
-    throw std::runtime_error(io::Printable(path, 200) + ": reading TIFF or EXR needs OpenCV's " +
-                             ECGRASP_IMGCODECS_SONAME + ": " + load_error);
-  }
-  return imread(path, flags);
 }
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
@@ -176,7 +145,7 @@ perception::DepthImage ReadDepthImage(const std::string& depth_path, const std::
   // PNG through libpng (a corrupt one gets one line naming it; OpenCV lets libpng print its
   // own), other formats (TIFF, EXR: 32-bit float metres) through OpenCV.
   io::PngSamples png;
-  cv::Mat image;
+  draw::internal::CvImage image;
   int channels = 0;
   bool sixteen_bit = false;
   bool float_metres = false;
@@ -193,20 +162,19 @@ perception::DepthImage ReadDepthImage(const std::string& depth_path, const std::
     cols = png.width;
     rows = png.height;
   } else {
-    try {
-      image = ImreadLazily(depth_path, cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
-    } catch (const cv::Exception& e) {
-      throw std::runtime_error(depth_path + ": cannot read image: " + e.what());
+    image = draw::internal::LoadDrawBackend().read_image(depth_path);
+    if (!image.error.empty()) {
+      throw std::runtime_error(depth_path + ": cannot read image: " + image.error);
     }
-    if (image.empty()) {
+    if (image.empty) {
       throw std::runtime_error(depth_path +
                                ": not an image (a 16-bit PNG, or a 32-bit float TIFF or EXR)");
     }
-    channels = image.channels();
-    sixteen_bit = image.depth() == CV_16U;
-    float_metres = image.depth() == CV_32F;
-    cols = image.cols;
-    rows = image.rows;
+    channels = image.channels;
+    sixteen_bit = image.sixteen_bit;
+    float_metres = image.float_metres;
+    cols = image.width;
+    rows = image.height;
   }
   if (channels != 1) {
     throw std::runtime_error(depth_path + ": a depth image has one channel, this one has " +
@@ -226,8 +194,8 @@ perception::DepthImage ReadDepthImage(const std::string& depth_path, const std::
     for (int u = 0; u < k.width; ++u) {
       const size_t i = static_cast<size_t>(v) * k.width + u;
       float z = from_png      ? static_cast<float>(png.samples[i] * k.depth_scale)
-                : sixteen_bit ? static_cast<float>(image.at<std::uint16_t>(v, u) * k.depth_scale)
-                              : image.at<float>(v, u);
+                : sixteen_bit ? static_cast<float>(image.u16[i] * k.depth_scale)
+                              : image.f32[i];
       if (!(std::isfinite(z) && z > 0.0f)) z = std::numeric_limits<float>::quiet_NaN();
       valid += std::isfinite(z);
       depth.depth_m[i] = z;

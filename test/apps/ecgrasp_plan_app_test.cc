@@ -657,6 +657,27 @@ TEST(EcgraspPlanAppTest, ThePclBackendIsLoadedWhenAsked) {
 }
 
 // FCL and OctoMap are a module too, loaded for the first collision check.
+// OpenCV is a module loaded to draw the overlay (and for TIFF/EXR): planning from a PNG does
+// not need it, and an overlay without it fails with one line naming what was tried.
+TEST(EcgraspPlanAppTest, TheOpenCvModuleIsLoadedForTheOverlayOnly) {
+  const std::string dir = SceneDir();
+  ::setenv("ECGRASP_DRAW_MODULE", "/nonexistent/libecgrasp_draw.so", 1);
+  const auto missing = Plan(dir + " --overlay " + dir + "_no_module.png");
+  const auto plain = Plan(dir);
+  ::unsetenv("ECGRASP_DRAW_MODULE");
+  EXPECT_EQ(missing.exit_code, 2);
+  const std::size_t last = missing.output.rfind('\n', missing.output.size() - 2);
+  const std::string last_line = missing.output.substr(last == std::string::npos ? 0 : last + 1);
+  EXPECT_EQ(last_line.rfind("ecgrasp-plan: drawing overlays and execution frames and reading TIFF "
+                            "or EXR depth images need ecgrasp's OpenCV module",
+                            0),
+            0u)
+      << missing.output;
+  EXPECT_NE(last_line.find("/nonexistent/libecgrasp_draw.so"), std::string::npos) << last_line;
+  EXPECT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_NE(plain.output.find("plans: "), std::string::npos);
+}
+
 TEST(EcgraspPlanAppTest, TheCollisionModuleIsLoadedForTheCheckOnly) {
   const std::string dir = SceneDir();
   ::setenv("ECGRASP_FCL_MODULE", "/nonexistent/libecgrasp_fcl.so", 1);

@@ -1,12 +1,13 @@
 // Uses the installed ecgrasp: two ECEs, one transition, one plan; a PCD read through the
 // installed PCD module (lib/ecgrasp/libecgrasp_pcd.so, found beside the library); the PCL
-// perception backend and the collision checks through theirs.
+// perception backend, the collision checks and an overlay through theirs.
 #include <cstdio>
 #include <exception>
 #include <fstream>
 #include <vector>
 
 #include "ecgrasp/perception/extract_features.h"
+#include "ecgrasp/pipeline/overlay.h"
 #include "ecgrasp/pipeline/plan_from_depth.h"
 #include "ecgrasp/planning/planner.h"
 #include "ecgrasp/robot/collision_check.h"
@@ -75,6 +76,25 @@ bool RunsTheFclModule() {
   }
 }
 
+// An overlay drawn through the installed OpenCV module (lib/ecgrasp/libecgrasp_draw.so): the
+// plane of ReadsAPcd planned and drawn (a PNG written).
+bool DrawsAnOverlay() {
+  try {
+    ecgrasp::pipeline::PlanInputs inputs = ecgrasp::pipeline::LoadPlanInputsFromCloud(
+        "consumer.pcd", std::nullopt, "consumer_object.json", std::nullopt, nullptr);
+    const ecgrasp::pipeline::PlanResult result = ecgrasp::pipeline::PlanFromDepth(inputs);
+    ecgrasp::pipeline::WriteOverlay(inputs, result, "consumer_overlay.png");
+    std::ifstream png("consumer_overlay.png", std::ios::binary);
+    char magic[4] = {};
+    png.read(magic, 4);
+    std::printf("consumer: overlay drawn\n");
+    return magic[1] == 'P' && magic[2] == 'N' && magic[3] == 'G';
+  } catch (const std::exception& e) {
+    std::printf("consumer: %s\n", e.what());
+    return false;
+  }
+}
+
 }  // namespace
 
 int main() {
@@ -97,5 +117,6 @@ int main() {
   const bool pcd = ReadsAPcd();
   const bool pcl = RunsThePclBackend();
   const bool fcl = RunsTheFclModule();
-  return ok && pcd && pcl && fcl ? 0 : 1;
+  const bool overlay = DrawsAnOverlay();
+  return ok && pcd && pcl && fcl && overlay ? 0 : 1;
 }
