@@ -205,16 +205,15 @@ perception::DepthImage ReadDepthImage(const std::string& depth_path, const std::
   return depth;
 }
 
-// The object box and the hand pose into *inputs, whose depth and X_WC are set; `camera_source`
-// names where X_WC came from in messages.
-void LoadObjectAndHandPose(const std::string& object_path, const std::string& camera_source,
-                           const std::optional<std::string>& hand_pose_path, PlanInputs* inputs) {
-  const io::ObjectFile object = io::ParseObjectFile(io::ReadTextFile(object_path), object_path);
+// The object box into *inputs, whose depth and X_WC are set; `camera_source` names where X_WC
+// came from in messages, `object_source` the object.
+void SetObject(const io::ObjectFile& object, const std::string& object_source,
+               const std::string& camera_source, PlanInputs* inputs) {
   inputs->object =
       core::Obb(object.X_FO.translation(), object.X_FO.linear(), 0.5 * object.extents_m);
   inputs->object_in_camera_frame = object.frame == "camera";
   if (!inputs->object_in_camera_frame && !inputs->X_WC) {
-    throw std::runtime_error(object_path + ": frame: \"world\" needs pose_world_camera in " +
+    throw std::runtime_error(object_source + ": frame: \"world\" needs pose_world_camera in " +
                              camera_source + " (or give the box in the camera frame)");
   }
   const Eigen::Vector3d center_C = inputs->object_in_camera_frame
@@ -222,14 +221,42 @@ void LoadObjectAndHandPose(const std::string& object_path, const std::string& ca
                                        : inputs->X_WC->inverse() * object.X_FO.translation();
   const core::CameraIntrinsics& k = inputs->depth.intrinsics;
   const auto uv = k.Project(center_C);
-  if (!uv) throw std::runtime_error(object_path + ": center: the object box is behind the camera");
+  if (!uv)
+    throw std::runtime_error(object_source + ": center: the object box is behind the camera");
   if ((*uv)[0] < 0 || (*uv)[1] < 0 || (*uv)[0] > k.width - 1 || (*uv)[1] > k.height - 1) {
-    throw std::runtime_error(object_path + ": center: the object box projects outside the image");
+    throw std::runtime_error(object_source + ": center: the object box projects outside the image");
   }
+}
+
+void LoadObjectAndHandPose(const std::string& object_path, const std::string& camera_source,
+                           const std::optional<std::string>& hand_pose_path, PlanInputs* inputs) {
+  SetObject(io::ParseObjectFile(io::ReadTextFile(object_path), object_path), object_path,
+            camera_source, inputs);
   if (hand_pose_path) inputs->X_WH = io::ReadPoseFile(*hand_pose_path);
 }
 
 }  // namespace
+
+PlanInputs MakePlanInputs(perception::DepthImage depth, const io::CameraFile& camera,
+                          const io::ObjectFile& object, const std::string& camera_source,
+                          const std::string& object_source) {
+  const core::CameraIntrinsics& k = camera.intrinsics;
+  if (depth.intrinsics.width != k.width || depth.intrinsics.height != k.height) {
+    throw std::runtime_error(camera_source + ": width, height: " + std::to_string(k.width) + "x" +
+                             std::to_string(k.height) + ", but the depth image is " +
+                             std::to_string(depth.intrinsics.width) + "x" +
+                             std::to_string(depth.intrinsics.height));
+  }
+  int valid = 0;
+  for (const float z : depth.depth_m) valid += std::isfinite(z) && z > 0.0f;
+  if (valid == 0) throw std::runtime_error("depth: every pixel is invalid (0 or NaN)");
+  depth.intrinsics = k;
+  PlanInputs inputs;
+  inputs.depth = std::move(depth);
+  inputs.X_WC = camera.X_WC;
+  SetObject(object, object_source, camera_source, &inputs);
+  return inputs;
+}
 
 PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& camera_path,
                           const std::string& object_path, std::optional<double> depth_scale,

@@ -13,6 +13,7 @@
 #include "ecgrasp/ece/ece.h"
 #include "ecgrasp/ece/ece_params.h"
 #include "ecgrasp/ece/environment.h"
+#include "ecgrasp/io/camera_file.h"
 #include "ecgrasp/io/plan_file.h"
 #include "ecgrasp/perception/depth_image.h"
 #include "ecgrasp/perception/perception_params.h"
@@ -40,6 +41,14 @@ struct PlanInputs {
 PlanInputs LoadPlanInputs(const std::string& depth_path, const std::string& camera_path,
                           const std::string& object_path, std::optional<double> depth_scale,
                           const std::optional<std::string>& hand_pose_path);
+
+/// LoadPlanInputs from memory (the Python module's path): `depth` (its size must be the
+/// camera's; its intrinsics are replaced by the camera's), the camera and the object as parsed
+/// from camera.json / object.json; `*_source` name them in messages. @throws std::runtime_error
+/// as LoadPlanInputs, naming the source and the field.
+PlanInputs MakePlanInputs(perception::DepthImage depth, const io::CameraFile& camera,
+                          const io::ObjectFile& object, const std::string& camera_source,
+                          const std::string& object_source);
 
 /// Like LoadPlanInputs, with the depth from an organized PCD file (ascii, binary or
 /// binary_compressed; 32-bit float x, y, z in metres, read with PCL's PCDReader; PCL's io

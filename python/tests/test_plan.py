@@ -1,0 +1,97 @@
+"""ecgrasp.plan from numpy: the CLI's plans.json on the banana frame, errors as ValueError."""
+import json
+import os
+import subprocess
+import tempfile
+
+import numpy as np
+import pytest
+
+import ecgrasp
+
+APPS = os.environ["ECGRASP_APPS_DIR"]
+DATA = os.environ["ECGRASP_DATA_DIR"]
+
+
+@pytest.fixture(scope="module")
+def banana():
+    """The banana scene rendered by ecgrasp-render and planned by ecgrasp-plan."""
+    d = tempfile.mkdtemp(prefix="ecgrasp_py_")
+    subprocess.run([f"{APPS}/ecgrasp-render", "--scene", f"{DATA}/scenes/banana/scene.json",
+                    "--out", d], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([f"{APPS}/ecgrasp-plan", d, "--out", f"{d}/plans.json"], check=True,
+                   stdout=subprocess.DEVNULL)
+    with open(f"{d}/camera.json") as f:
+        camera = json.load(f)
+    with open(f"{d}/object.json") as f:
+        obj = json.load(f)
+    with open(f"{d}/plans.json") as f:
+        cli = json.load(f)
+    return ecgrasp.read_depth_png(f"{d}/depth.png"), camera, obj, cli
+
+
+def without_timings(plans_json):
+    j = dict(plans_json)
+    j.pop("timings_s", None)
+    return j
+
+
+def test_the_cli_plans_come_back(banana):
+    depth, camera, obj, cli = banana
+    assert depth.dtype == np.uint16 and depth.shape == (camera["height"], camera["width"])
+    result = ecgrasp.plan(depth, camera, obj)
+    assert without_timings(json.loads(result.to_json())) == without_timings(cli)
+    assert [p["ece_ids"] for p in result.plans] == [p["ece_ids"] for p in cli["plans"]]
+    kinds = {p["grasp_kind"] for p in result.plans}
+    assert kinds == {"surface_grasp", "wall_grasp", "edge_grasp"}
+    assert len(result.eces) == len(cli["eces"])
+    assert result.eces[0]["center"].shape == (3,)
+    assert result.timings["perception"] > 0.0
+
+
+def test_metres_and_slices_give_the_same_plans(banana):
+    depth, camera, obj, cli = banana
+    metres = np.where(depth > 0, depth * camera["depth_scale"], np.nan).astype(np.float32)
+    assert [p["ece_ids"] for p in ecgrasp.plan(metres, camera, obj).plans] == \
+        [p["ece_ids"] for p in cli["plans"]]
+    # A non-contiguous view (every other column of a twice-as-wide array).
+    wide = np.zeros((depth.shape[0], 2 * depth.shape[1]), dtype=np.uint16)
+    wide[:, ::2] = depth
+    view = wide[:, ::2]
+    assert not view.flags["C_CONTIGUOUS"]
+    assert [p["ece_ids"] for p in ecgrasp.plan(view, camera, obj).plans] == \
+        [p["ece_ids"] for p in cli["plans"]]
+
+
+def test_a_hand_pose_is_the_start(banana):
+    depth, camera, obj, cli = banana
+    pose = {"translation": cli["hand_pose"]["translation"],
+            "rotation_quat_wxyz": cli["hand_pose"]["rotation_quat_wxyz"]}
+    assert [p["ece_ids"] for p in ecgrasp.plan(depth, camera, obj, hand_pose=pose).plans] == \
+        [p["ece_ids"] for p in cli["plans"]]
+    far = {"translation": [9.0, 9.0, 9.0], "rotation_quat_wxyz": [1, 0, 0, 0]}
+    assert ecgrasp.plan(depth, camera, obj, hand_pose=far).plans == []
+
+
+def test_bad_input_raises_value_error_naming_the_problem(banana):
+    depth, camera, obj, _ = banana
+    cases = [
+        (depth[0], camera, obj, "2-D"),
+        (depth.astype(np.int32), camera, obj, "uint16"),
+        (depth[:-1], camera, obj, "but the camera says"),
+        (np.zeros_like(depth), camera, obj, "every pixel is invalid"),
+        (depth, {**camera, "fx": -1}, obj, r"camera: .*fx must be in"),
+        (depth, camera, {**obj, "extents_m": [1, 2]}, "object: extents_m"),
+        (depth, "camera.json", obj, "camera: expected a dict"),
+    ]
+    for d, c, o, message in cases:
+        with pytest.raises(ValueError, match=message):
+            ecgrasp.plan(d, c, o)
+    with pytest.raises(ValueError, match="params: eces.contact_force: unknown parameter"):
+        ecgrasp.plan(depth, camera, obj, params={"eces": {"contact_force": 4.0}})
+    with pytest.raises(ValueError, match="hand_pose: "):
+        ecgrasp.plan(depth, camera, obj, hand_pose={"translation": [0, 0]})
+    with pytest.raises(ValueError, match="depth_scale"):
+        ecgrasp.plan(depth, camera, obj, depth_scale=-1.0)
+    with pytest.raises(ValueError):
+        ecgrasp.read_depth_png("/nonexistent.png")
