@@ -95,3 +95,23 @@ def test_bad_input_raises_value_error_naming_the_problem(banana):
         ecgrasp.plan(depth, camera, obj, depth_scale=-1.0)
     with pytest.raises(ValueError):
         ecgrasp.read_depth_png("/nonexistent.png")
+
+
+REAL = os.path.join(DATA, "..", "..", "shared", "real-scenes", "pcl",
+                    "table_scene_mug_stereo_textured")
+
+
+@pytest.mark.skipif(not os.path.isdir(REAL), reason="../shared/real-scenes is not here")
+def test_a_real_frame_gives_the_cli_plans():
+    out = tempfile.mkdtemp(prefix="ecgrasp_py_real_")
+    subprocess.run([f"{APPS}/ecgrasp-plan", REAL, "--out", f"{out}/plans.json"], check=True,
+                   stdout=subprocess.DEVNULL)
+    with open(f"{out}/plans.json") as f:
+        cli = json.load(f)
+    with open(f"{REAL}/camera.json") as f:
+        camera = json.load(f)
+    with open(f"{REAL}/object.json") as f:
+        obj = json.load(f)
+    result = ecgrasp.plan(ecgrasp.read_depth_png(f"{REAL}/depth.png"), camera, obj)
+    assert without_timings(json.loads(result.to_json())) == without_timings(cli)
+    assert result.plans
