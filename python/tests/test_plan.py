@@ -13,20 +13,25 @@ APPS = os.environ["ECGRASP_APPS_DIR"]
 DATA = os.environ["ECGRASP_DATA_DIR"]
 
 
+def plan_with_the_cli(frame_dir):
+    """ecgrasp-plan's plans.json for a frame folder, and the folder's camera and object dicts."""
+    out = tempfile.mkdtemp(prefix="ecgrasp_py_plans_")
+    subprocess.run([f"{APPS}/ecgrasp-plan", frame_dir, "--out", f"{out}/plans.json"], check=True,
+                   stdout=subprocess.DEVNULL)
+    loaded = []
+    for path in (f"{out}/plans.json", f"{frame_dir}/camera.json", f"{frame_dir}/object.json"):
+        with open(path) as f:
+            loaded.append(json.load(f))
+    return loaded
+
+
 @pytest.fixture(scope="module")
 def banana():
     """The banana scene rendered by ecgrasp-render and planned by ecgrasp-plan."""
     d = tempfile.mkdtemp(prefix="ecgrasp_py_")
     subprocess.run([f"{APPS}/ecgrasp-render", "--scene", f"{DATA}/scenes/banana/scene.json",
                     "--out", d], check=True, stdout=subprocess.DEVNULL)
-    subprocess.run([f"{APPS}/ecgrasp-plan", d, "--out", f"{d}/plans.json"], check=True,
-                   stdout=subprocess.DEVNULL)
-    with open(f"{d}/camera.json") as f:
-        camera = json.load(f)
-    with open(f"{d}/object.json") as f:
-        obj = json.load(f)
-    with open(f"{d}/plans.json") as f:
-        cli = json.load(f)
+    cli, camera, obj = plan_with_the_cli(d)
     return ecgrasp.read_depth_png(f"{d}/depth.png"), camera, obj, cli
 
 
@@ -103,15 +108,7 @@ REAL = os.path.join(DATA, "..", "..", "shared", "real-scenes", "pcl",
 
 @pytest.mark.skipif(not os.path.isdir(REAL), reason="../shared/real-scenes is not here")
 def test_a_real_frame_gives_the_cli_plans():
-    out = tempfile.mkdtemp(prefix="ecgrasp_py_real_")
-    subprocess.run([f"{APPS}/ecgrasp-plan", REAL, "--out", f"{out}/plans.json"], check=True,
-                   stdout=subprocess.DEVNULL)
-    with open(f"{out}/plans.json") as f:
-        cli = json.load(f)
-    with open(f"{REAL}/camera.json") as f:
-        camera = json.load(f)
-    with open(f"{REAL}/object.json") as f:
-        obj = json.load(f)
+    cli, camera, obj = plan_with_the_cli(REAL)
     result = ecgrasp.plan(ecgrasp.read_depth_png(f"{REAL}/depth.png"), camera, obj)
     assert without_timings(json.loads(result.to_json())) == without_timings(cli)
     assert result.plans

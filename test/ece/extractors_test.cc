@@ -11,6 +11,7 @@
 #include "ecgrasp/perception/extract_features.h"
 #include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/scene/scene.h"
+#include "scene/table_edge_clutter.h"
 
 namespace ecgrasp::ece {
 namespace {
@@ -150,23 +151,10 @@ TEST(ExtractorsTest, CagedSlidingOnlyOnSurfacesTheObjectCanReach) {
 // while the table's own rims keep their edge grasps. With the step rule switched off
 // (support_max_step_m = 1 m) both tops get them, so the test exercises the rule.
 TEST(ExtractorsTest, NoGraspOnClutterTopsTheObjectCannotBePushedOnto) {
-  scene::Scene s =
-      scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/table_edge/scene.json");
-  const double table_top = 0.72;
-  auto add_box = [&](const std::string& name, const Eigen::Vector3d& center,
-                     const Eigen::Vector3d& extents) {
-    scene::Primitive box;
-    box.name = name;
-    box.label = "clutter";
-    box.X_WP.translation() = center;
-    box.extents_m = extents;
-    s.primitives.push_back(box);
-    return center.z() + 0.5 * extents.z();
-  };
-  const double box_top =
-      add_box("box", {0.62, 0.0, table_top + 0.06}, Eigen::Vector3d(0.12, 0.12, 0.12));
-  const double keyboard_top =
-      add_box("keyboard", {0.62, 0.3, table_top + 0.015}, Eigen::Vector3d(0.16, 0.42, 0.03));
+  const scene::Scene s = test::TableEdgeWithClutter(/*keyboard=*/true);
+  const double table_top = test::kTableEdgeTop;
+  const double box_top = test::kClutterBoxTop;
+  const double keyboard_top = test::kKeyboardTop;
   const scene::RenderedFrame frame = scene::Render(s);
   const perception::SceneFeatures features =
       perception::ExtractFeatures(perception::DepthImage::FromUnits(frame.intrinsics, frame.depth));

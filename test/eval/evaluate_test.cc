@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ecgrasp/scene/scene_generator.h"
+#include "scene/table_edge_clutter.h"
 
 namespace ecgrasp::eval {
 namespace {
@@ -17,19 +18,8 @@ const std::string kScenes = std::string(ECGRASP_DATA_DIR) + "/scenes/";
 // box's top, which the judge calls not real; with it every final grasp is real, and the
 // table's rim and the wall grasp against the box's side remain.
 TEST(EvaluateTest, TheReachRuleRemovesExactlyTheGraspsJudgedNotReal) {
-  scene::Scene s = scene::ReadSceneFile(kScenes + "table_edge/scene.json");
+  scene::Scene s = test::TableEdgeWithClutter(/*keyboard=*/true);
   s.name = "table_edge_box";
-  for (const auto& [name, center, extents] :
-       {std::tuple{"box", Eigen::Vector3d(0.62, 0.0, 0.78), Eigen::Vector3d(0.12, 0.12, 0.12)},
-        std::tuple{"keyboard", Eigen::Vector3d(0.62, 0.3, 0.735),
-                   Eigen::Vector3d(0.16, 0.42, 0.03)}}) {
-    scene::Primitive box;
-    box.name = name;
-    box.label = "clutter";
-    box.X_WP.translation() = center;
-    box.extents_m = extents;
-    s.primitives.push_back(box);
-  }
   pipeline::PipelineParams no_rule;
   no_rule.eces.support_max_step_m = 1.0;
   const SceneResult before = EvaluateScene(s, no_rule);

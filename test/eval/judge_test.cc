@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "ecgrasp/scene/renderer.h"
+#include "scene/table_edge_clutter.h"
 
 namespace ecgrasp::eval {
 namespace {
@@ -137,15 +138,9 @@ TEST(JudgeTest, RealWallAndEdgeOfTheSupport) {
 // table_edge with a 12 cm box beside the object: the box's top rim is a true convex edge, but
 // not of a face the object can be pushed onto; the object's own top rim is the object's.
 TEST(JudgeTest, EdgesTheObjectCannotReachAreNotReal) {
-  scene::Scene s = scene::ReadSceneFile(kScenes + "table_edge/scene.json");
-  scene::Primitive box;
-  box.name = "box";
-  box.label = "clutter";
-  box.X_WP.translation() = Vector3d(0.62, 0.0, kTableTop + 0.06);
-  box.extents_m = Vector3d(0.12, 0.12, 0.12);
-  s.primitives.push_back(box);
+  const scene::Scene s = test::TableEdgeWithClutter(/*keyboard=*/false);
   const Judged j = Prepare(s);
-  const double box_top = kTableTop + 0.12;
+  const double box_top = test::kClutterBoxTop;
   // The box's near top rim (x = 0.56 m, facing the camera at the table's front).
   const GraspJudgement on_box =
       JudgeGrasp(j.truth, j.place, EdgeGrasp({0.56, -0.05, box_top}, {0.56, 0.05, box_top}, kUp));
@@ -174,20 +169,14 @@ TEST(JudgeTest, EdgesTheObjectCannotReachAreNotReal) {
 // (computed here from the camera position and the box). An edge grasp there is on a shadow
 // edge; 30 cm beside it, on no edge at all.
 TEST(JudgeTest, AnEdgeGraspOnAShadowEdgeIsNamed) {
-  scene::Scene s = scene::ReadSceneFile(kScenes + "table_edge/scene.json");
-  scene::Primitive box;
-  box.name = "box";
-  box.label = "clutter";
-  box.X_WP.translation() = Vector3d(0.62, 0.0, kTableTop + 0.06);
-  box.extents_m = Vector3d(0.12, 0.12, 0.12);
-  s.primitives.push_back(box);
+  const scene::Scene s = test::TableEdgeWithClutter(/*keyboard=*/false);
   const Judged j = Prepare(s);
   const Vector3d camera = s.camera.X_WC.translation();
   ASSERT_LT(camera.x(), 0.56);  // the camera looks at the box's -x side: its +x rim is far
   auto on_table = [&](const Vector3d& q) {
     return Vector3d(camera + (kTableTop - camera.z()) / (q.z() - camera.z()) * (q - camera));
   };
-  const double top = kTableTop + 0.12;
+  const double top = test::kClutterBoxTop;
   const Vector3d p0 = on_table({0.68, -0.04, top});
   const Vector3d p1 = on_table({0.68, 0.04, top});
   const GraspJudgement shadow = JudgeGrasp(j.truth, j.place, EdgeGrasp(p0, p1, kUp));
