@@ -65,11 +65,8 @@ void PrintTotals(const std::string& name, const ecgrasp::eval::Totals& t) {
 // Prints the totals per scene kind and overall, and writes the report.
 void Report(const std::vector<ecgrasp::eval::SceneResult>& results, const std::string& out) {
   ecgrasp::eval::WriteReport(results, out);
-  std::vector<std::string> kinds;
-  for (const auto& r : results) {
-    if (std::find(kinds.begin(), kinds.end(), r.kind) == kinds.end()) kinds.push_back(r.kind);
-  }
-  for (const std::string& kind : kinds) PrintTotals(kind, ecgrasp::eval::Summarize(results, kind));
+  for (const std::string& kind : ecgrasp::eval::SceneKinds(results))
+    PrintTotals(kind, ecgrasp::eval::Summarize(results, kind));
   PrintTotals("all", ecgrasp::eval::Summarize(results));
   std::printf("wrote %s/index.html, results.json, results.csv, report.md\n", out.c_str());
 }

@@ -157,9 +157,9 @@ int Run(int argc, const char* const* argv) {
   for (const auto& p : result.planner.search.plans) ++plan_counts[p.grasp_kind];
   const auto& search = result.planner.search;
   std::printf("plans: %zu (%s)%s%s%s\n", search.plans.size(), CountByKind(plan_counts).c_str(),
-              search.plans.empty() || search.all_paths
-                  ? (search.all_paths ? ", every path" : "")
-                  : ", one per final grasp (--all-paths for every path)",
+              search.all_paths       ? ", every path"
+              : search.plans.empty() ? ""
+                                     : ", one per final grasp (--all-paths for every path)",
               search.reason.empty() ? "" : " — ", search.reason.c_str());
   if (result.planner.search.expansion_limit_hit) {
     std::printf(

@@ -567,9 +567,11 @@ class Builder {
     Vector3d object_target = object_center_;
     double overshoot = 0.0;
     Vector3d direction = Vector3d::Zero();
+    const char* failure = "the hand did not reach the next surface";
     if (next != nullptr && next->kind == ece::EceKind::kWallGrasp) {
       object_target = ObjectAtWall(*next, &direction);
       overshoot = o_.push_overshoot_m;
+      failure = "the object did not meet the wall";
       WrenchChange wall_pushes_back = WrenchSwitch(Minus(next->wrench, e.wrench));
       wall_pushes_back.force_threshold_N = o_.wall_contact_force_N;
       conditions.push_back(wall_pushes_back);
@@ -578,8 +580,10 @@ class Builder {
       // above the support (an object about as tall as they reach, the palm on its top) feel no
       // edge: then the palm's arrival where the object's front is at the edge is the switch.
       object_target = ObjectOverEdge(*next, 0.0, &direction);
+      failure = "the object was not pushed to the edge";
       if (FingersTouchTheSupport()) {
         overshoot = o_.push_overshoot_m;
+        failure = "the fingers did not pass the edge";
         conditions.push_back(EdgeSwitch(Minus(next->wrench, e.wrench)));
       }
     } else if (next != nullptr) {
@@ -596,13 +600,7 @@ class Builder {
     if (next != nullptr)
       mode.target_in_intersection = orientation_ok && InBoth(e.obb, next->obb, p);
     mode.palm = ForceMotion({target}, o_.contact_speed_m_per_s, n, ContactForce(e));
-    AddMode(std::move(mode), conditions, o_.wrench_hold_s, 0.0,
-            next != nullptr && next->kind == ece::EceKind::kWallGrasp
-                ? "the object did not meet the wall"
-            : next != nullptr && next->kind == ece::EceKind::kEdgeGrasp
-                ? (FingersTouchTheSupport() ? "the fingers did not pass the edge"
-                                            : "the object was not pushed to the edge")
-                : "the hand did not reach the next surface");
+    AddMode(std::move(mode), conditions, o_.wrench_hold_s, 0.0, failure);
     X_hand_.translation() -= overshoot * direction;
     object_center_ = object_target;
   }

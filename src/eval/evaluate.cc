@@ -29,15 +29,6 @@ std::string KindOf(const std::string& name) {
   return underscore == std::string::npos ? name : name.substr(0, underscore);
 }
 
-// The kinds present, in first-seen order.
-std::vector<std::string> Kinds(const std::vector<SceneResult>& results) {
-  std::vector<std::string> kinds;
-  for (const SceneResult& r : results) {
-    if (std::find(kinds.begin(), kinds.end(), r.kind) == kinds.end()) kinds.push_back(r.kind);
-  }
-  return kinds;
-}
-
 std::string Percent(int part, int whole) {
   if (whole == 0) return "–";
   char text[16];
@@ -281,6 +272,14 @@ SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelinePar
   return result;
 }
 
+std::vector<std::string> SceneKinds(const std::vector<SceneResult>& results) {
+  std::vector<std::string> kinds;
+  for (const SceneResult& r : results) {
+    if (std::find(kinds.begin(), kinds.end(), r.kind) == kinds.end()) kinds.push_back(r.kind);
+  }
+  return kinds;
+}
+
 Totals Summarize(const std::vector<SceneResult>& results, const std::string& kind) {
   Totals t;
   bool first = true;
@@ -329,7 +328,7 @@ std::string FormatResultsJson(const std::vector<SceneResult>& results) {
   root["version"] = 1;
   root["totals"] = TotalsJson(Summarize(results));
   ordered_json per_kind = ordered_json::object();
-  for (const std::string& kind : Kinds(results))
+  for (const std::string& kind : SceneKinds(results))
     per_kind[kind] = TotalsJson(Summarize(results, kind));
   root["totals_by_scene_kind"] = std::move(per_kind);
   ordered_json scenes = ordered_json::array();
@@ -363,7 +362,8 @@ std::string FormatReportMarkdown(const std::vector<SceneResult>& results) {
   out << "# ecgrasp-eval\n\nFinal grasps judged against the renderer's ground truth: real when "
          "the grasp uses a true feature the object can be pushed to (README, ecgrasp-eval).\n\n";
   std::vector<std::pair<std::string, Totals>> rows;
-  for (const std::string& kind : Kinds(results)) rows.emplace_back(kind, Summarize(results, kind));
+  for (const std::string& kind : SceneKinds(results))
+    rows.emplace_back(kind, Summarize(results, kind));
   rows.emplace_back("all", Summarize(results));
   TotalsTable(rows, out);
   out << "\nEdge grasps on shadow edges: " << Summarize(results).shadow_edges << ".\n";

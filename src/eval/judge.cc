@@ -194,8 +194,8 @@ bool OnFace(const scene::SceneFace& f, const Vector3d& q) {
 
 // JudgeContext::free_along of every true edge.
 std::vector<std::vector<char>> FreeAlongEdges(const scene::Scene& scene,
+                                              const std::vector<scene::SceneFace>& faces,
                                               const scene::GroundTruth& truth) {
-  const std::vector<scene::SceneFace> faces = scene::SceneFaces(scene);
   std::vector<std::vector<char>> free_along(truth.edges.size());
   for (std::size_t i = 0; i < truth.edges.size(); ++i) {
     const scene::GroundTruthEdge& e = truth.edges[i];
@@ -268,13 +268,14 @@ JudgeContext PrepareJudge(const scene::Scene& scene, const scene::GroundTruth& t
       place.support = static_cast<int>(i);
     }
   }
-  place.free_along = FreeAlongEdges(scene, truth);
+  const std::vector<scene::SceneFace> faces = scene::SceneFaces(scene);
+  place.free_along = FreeAlongEdges(scene, faces, truth);
   if (frame != nullptr) {
     place.boundaries = frame->boundaries;
     place.intrinsics = frame->intrinsics;
     place.X_CW = frame->X_WC.inverse();
   }
-  for (const scene::SceneFace& f : scene::SceneFaces(scene)) {
+  for (const scene::SceneFace& f : faces) {
     place.face_names.push_back(f.shape < static_cast<int>(scene.primitives.size())
                                    ? scene.primitives[static_cast<std::size_t>(f.shape)].name
                                    : std::string("object"));

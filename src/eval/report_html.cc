@@ -181,11 +181,8 @@ std::string FormatReportHtml(const std::vector<SceneResult>& results,
   html << BarChart("Time per scene (wall clock)", names, times, longest);
 
   // Totals per kind of scene.
-  std::vector<std::string> kinds;
-  for (const SceneResult& r : results) {
-    if (std::find(kinds.begin(), kinds.end(), r.kind) == kinds.end()) kinds.push_back(r.kind);
-  }
-  kinds.push_back("");
+  std::vector<std::string> kinds = SceneKinds(results);
+  kinds.push_back("");  // all
   html << "<h2>Totals</h2>\n<table><tr><th>scenes</th><th>with a plan</th><th>plans</th>";
   for (const char* k : kKindNames) html << "<th>" << k << ": real</th>";
   html << "<th>all real</th>";

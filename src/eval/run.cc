@@ -134,18 +134,6 @@ void EvaluateInProcesses(const SceneSet& scenes, const RunOptions& options,
   }
 }
 
-ordered_json WithoutShard(const std::string& run_json, const std::string& source) {
-  ordered_json j;
-  try {
-    j = ordered_json::parse(run_json);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(source + ": not valid JSON");
-  }
-  if (!j.is_object() || !j.contains("shard")) throw std::runtime_error(source + ": no shard");
-  j.erase("shard");
-  return j;
-}
-
 void CheckOptions(const SceneSet& scenes, const RunOptions& o) {
   if (scenes.count() < 1) throw std::invalid_argument("the run has no scenes");
   if (o.jobs < 1 || o.jobs > 1024) throw std::invalid_argument("jobs must be in [1, 1024]");
@@ -201,12 +189,17 @@ std::vector<SceneResult> RunEvaluation(
   for (int i = options.shard - 1; i < scenes.count(); i += options.shard_count) mine.push_back(i);
   const int total = static_cast<int>(mine.size());
   std::map<int, SceneResult> done;
+  // A scene's result is read back from its file however it got there (resumed, evaluated here
+  // or by a worker), so every way of running gives the same numbers.
+  auto finished = [&](int i) {
+    done.emplace(i, ReadScene(out_dir, i));
+    if (on_scene) on_scene(static_cast<int>(done.size()), total, done.at(i));
+  };
   std::vector<int> todo;
   for (const int i : mine) {
     fs::remove(ErrorFile(out_dir, i));
     if (!options.force && fs::exists(SceneFile(out_dir, i))) {
-      done.emplace(i, ReadScene(out_dir, i));
-      if (on_scene) on_scene(static_cast<int>(done.size()), total, done.at(i));
+      finished(i);
     } else {
       fs::remove(SceneFile(out_dir, i));
       fs::remove(OverlayFile(out_dir, i));
@@ -224,14 +217,10 @@ std::vector<SceneResult> RunEvaluation(
   if (workers <= 1) {
     for (const int i : todo) {
       if (!EvaluateInto(scenes, options, out_dir, i)) fail_if_any();
-      done.emplace(i, ReadScene(out_dir, i));
-      if (on_scene) on_scene(static_cast<int>(done.size()), total, done.at(i));
+      finished(i);
     }
   } else {
-    EvaluateInProcesses(scenes, options, out_dir, todo, workers, [&](int i) {
-      done.emplace(i, ReadScene(out_dir, i));
-      if (on_scene) on_scene(static_cast<int>(done.size()), total, done.at(i));
-    });
+    EvaluateInProcesses(scenes, options, out_dir, todo, workers, finished);
     fail_if_any();
   }
   std::vector<SceneResult> results;
@@ -258,7 +247,8 @@ std::vector<SceneResult> MergeShards(const std::vector<std::string>& dirs,
     }
     const int shard = j["shard"][0].get<int>();
     const int count = j["shard"][1].get<int>();
-    const ordered_json same = WithoutShard(text, run_path);
+    ordered_json same = j;  // the run, whichever shard
+    same.erase("shard");
     if (!run) {
       run = same;
       first = run_path;

@@ -98,6 +98,9 @@ struct Totals {
 
 Totals Summarize(const std::vector<SceneResult>& results, const std::string& kind = "");
 
+/// The scene kinds of `results`, in the order they first appear.
+std::vector<std::string> SceneKinds(const std::vector<SceneResult>& results);
+
 /// results.json (format "ecgrasp.eval"): every scene with its counts and verdicts, and the totals
 /// overall and per kind.
 std::string FormatResultsJson(const std::vector<SceneResult>& results);
