@@ -2,7 +2,6 @@ add_library(ecgrasp_cli STATIC cli.cc)
 ecgrasp_set_warnings(ecgrasp_cli)
 target_include_directories(ecgrasp_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(ecgrasp_cli PUBLIC ecgrasp::ecgrasp)
-target_compile_definitions(ecgrasp_cli PRIVATE ECGRASP_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 function(ecgrasp_add_app name)
   add_executable(${name} ${name}.cc)

@@ -1,11 +1,8 @@
 #include "cli.h"
 
-#include <unistd.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <new>
 #include <sstream>
@@ -146,19 +143,6 @@ std::optional<int> ArgParser::ParseOrExitCode(const std::string& name, int argc,
     return 0;
   }
   return std::nullopt;
-}
-
-std::string DefaultUrdf() {
-  char buffer[4096];
-  const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
-  if (n > 0) {
-    buffer[n] = '\0';
-    const std::string exe(buffer);
-    const std::string installed =
-        exe.substr(0, exe.find_last_of('/')) + "/../share/ecgrasp/urdf/wam7_bh262.urdf";
-    if (std::ifstream(installed)) return installed;
-  }
-  return ECGRASP_SOURCE_DATA_DIR "/urdf/wam7_bh262.urdf";
 }
 
 std::uint64_t ParseSeed(const std::string& option, const std::string& text) {

@@ -59,10 +59,6 @@ class ArgParser {
   bool help_requested_ = false;
 };
 
-/// The robot's URDF: the installed one (<prefix>/share/ecgrasp/urdf/wam7_bh262.urdf, beside
-/// this executable's <prefix>/bin), else the source tree's.
-std::string DefaultUrdf();
-
 /// A random seed given as `option`'s value: a decimal integer in [0, 2^64).
 /// @throws std::invalid_argument naming the option otherwise.
 std::uint64_t ParseSeed(const std::string& option, const std::string& text);

@@ -144,7 +144,7 @@ std::optional<int> ParseRun(const ecgrasp::cli::ArgParser& args, ecgrasp::eval::
   }
   if (args.Has("--sim")) {
     options->sim.emplace();
-    options->sim->urdf_path = args.Get("--urdf", ecgrasp::cli::DefaultUrdf());
+    options->sim->urdf_path = args.Get("--urdf", ecgrasp::robot::DefaultUrdfPath());
     options->sim->collision_check = !args.Has("--no-collision-check");
     ecgrasp::robot::RobotModel::FromUrdfFile(options->sim->urdf_path);  // fails before any work
   }

@@ -212,7 +212,7 @@ int Run(int argc, const char* const* argv) {
   const Eigen::VectorXd q_hold =
       args.Has("--arm-q") ? ParseJoints(args.Get("--arm-q"))
                           : (Eigen::VectorXd(7) << 0.0, -1.5, 0.0, 2.9, 0.0, 0.0, 0.0).finished();
-  const std::string urdf = args.Get("--urdf", ecgrasp::cli::DefaultUrdf());
+  const std::string urdf = args.Get("--urdf", ecgrasp::robot::DefaultUrdfPath());
 
   const ecgrasp::scene::Scene scene = ecgrasp::scene::ReadSceneFile(args.Get("--scene"));
   if (args.Has("--plans")) {

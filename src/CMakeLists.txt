@@ -118,6 +118,8 @@ set_target_properties(ecgrasp_pcd PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/ecgrasp")
 install(TARGETS ecgrasp_pcd LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/ecgrasp")
 add_dependencies(ecgrasp ecgrasp_pcd)
+set_source_files_properties(robot/robot_model.cc PROPERTIES
+  COMPILE_DEFINITIONS "ECGRASP_SOURCE_DATA_DIR=\"${PROJECT_SOURCE_DIR}/data\"")
 set_source_files_properties(core/module_loader.cc PROPERTIES
   COMPILE_DEFINITIONS "ECGRASP_INSTALL_LIBDIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\"")
 

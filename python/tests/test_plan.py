@@ -112,3 +112,32 @@ def test_a_real_frame_gives_the_cli_plans():
     result = ecgrasp.plan(ecgrasp.read_depth_png(f"{REAL}/depth.png"), camera, obj)
     assert without_timings(json.loads(result.to_json())) == without_timings(cli)
     assert result.plans
+
+
+def test_tuples_and_a_separate_camera_pose_give_the_same_plans(banana):
+    depth, camera, obj, cli = banana
+    pose = camera["pose_world_camera"]
+    intrinsics = (camera["fx"], camera["fy"], camera["cx"], camera["cy"])
+    box = (np.array(obj["center"]), obj["rotation_quat_wxyz"], obj["extents_m"])
+    result = ecgrasp.plan(depth, intrinsics, box, depth_scale=camera["depth_scale"],
+                          camera_pose=pose)
+    assert [p["ece_ids"] for p in result.plans] == [p["ece_ids"] for p in cli["plans"]]
+    # camera_pose overrides the dict's pose: a camera 1 m higher sees the table 1 m lower.
+    lifted = {"translation": [pose["translation"][0], pose["translation"][1],
+                              pose["translation"][2] + 1.0],
+              "rotation_quat_wxyz": pose["rotation_quat_wxyz"]}
+    moved = ecgrasp.plan(depth, camera, {**obj, "frame": "world",
+                                         "center": [obj["center"][0], obj["center"][1],
+                                                    obj["center"][2] + 1.0]},
+                         camera_pose=lifted)
+    assert [p["ece_ids"] for p in moved.plans] == [p["ece_ids"] for p in cli["plans"]]
+    assert moved.eces[0]["center"] == pytest.approx(result.eces[0]["center"] + [0, 0, 1.0],
+                                                    abs=1e-6)
+    for bad, message in [((1.0, 2.0, 3.0), "camera: expected a dict like camera.json or"),
+                         ("k.json", "camera: expected a dict")]:
+        with pytest.raises(ValueError, match=message):
+            ecgrasp.plan(depth, bad, obj)
+    with pytest.raises(ValueError, match="object: expected a dict like object.json or"):
+        ecgrasp.plan(depth, camera, (obj["center"], obj["rotation_quat_wxyz"]))
+    with pytest.raises(ValueError, match="camera_pose: "):
+        ecgrasp.plan(depth, camera, obj, camera_pose={"translation": [0, 0, 0]})

@@ -8,17 +8,23 @@
 
 namespace ecgrasp::core::internal {
 
+std::string LibraryDirectory() {
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&LibraryDirectory), &info) == 0 ||
+      info.dli_fname == nullptr) {
+    return "";
+  }
+  return std::filesystem::path(info.dli_fname).parent_path().string();
+}
+
 void* LoadModuleSymbol(const char* file_name, const char* symbol, const char* env_var,
                        std::string* error) {
   std::vector<std::string> candidates;
   if (const char* path = std::getenv(env_var); path != nullptr && *path != '\0') {
     candidates.emplace_back(path);
   } else {
-    Dl_info info{};
-    if (::dladdr(reinterpret_cast<void*>(&LoadModuleSymbol), &info) != 0 &&
-        info.dli_fname != nullptr) {
-      candidates.push_back(
-          (std::filesystem::path(info.dli_fname).parent_path() / "ecgrasp" / file_name).string());
+    if (const std::string dir = LibraryDirectory(); !dir.empty()) {
+      candidates.push_back((std::filesystem::path(dir) / "ecgrasp" / file_name).string());
     }
     candidates.push_back(std::string(ECGRASP_INSTALL_LIBDIR "/ecgrasp/") + file_name);
   }

@@ -10,6 +10,9 @@
 
 namespace ecgrasp::core::internal {
 
+/// The folder libecgrasp was loaded from (dladdr), or "" if the loader does not say.
+std::string LibraryDirectory();
+
 /// The address of `symbol` in the module `file_name` ("libecgrasp_pcd.so"), loaded from the
 /// path in the environment variable `env_var` if it is set, else from ecgrasp/ beside
 /// libecgrasp (build tree and install), else from the install prefix's library directory;

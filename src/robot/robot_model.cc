@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <random>
@@ -10,6 +11,7 @@
 
 #include <urdf_model/model.h>
 
+#include "core/module_loader.h"
 #include "ecgrasp/core/check.h"
 #include "robot/urdf_parse.h"
 
@@ -48,6 +50,18 @@ double RestartLower(double lower) { return std::isfinite(lower) ? lower : -M_PI;
 double RestartUpper(double upper) { return std::isfinite(upper) ? upper : M_PI; }
 
 }  // namespace
+
+std::string DefaultUrdfPath() {
+  const std::filesystem::path lib = core::internal::LibraryDirectory();
+  if (!lib.empty()) {
+    for (const char* up : {"..", "../.."}) {
+      const std::filesystem::path p = lib / up / "share/ecgrasp/urdf/wam7_bh262.urdf";
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(p, ec)) return p.lexically_normal().string();
+    }
+  }
+  return ECGRASP_SOURCE_DATA_DIR "/urdf/wam7_bh262.urdf";
+}
 
 RobotModel RobotModel::FromUrdfFile(const std::string& urdf_path, const std::string& base_link,
                                     const std::string& end_link) {

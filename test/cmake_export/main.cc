@@ -1,9 +1,10 @@
 // Uses the installed ecgrasp: two ECEs, one transition, one plan; a PCD read through the
 // installed PCD module (lib/ecgrasp/libecgrasp_pcd.so, found beside the library); the PCL
-// perception backend, the collision checks and an overlay through theirs.
+// perception backend, the collision checks and an overlay through theirs; the installed URDF.
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <string>
 #include <vector>
 
 #include "ecgrasp/perception/extract_features.h"
@@ -11,6 +12,7 @@
 #include "ecgrasp/pipeline/plan_from_depth.h"
 #include "ecgrasp/planning/planner.h"
 #include "ecgrasp/robot/collision_check.h"
+#include "ecgrasp/robot/robot_model.h"
 
 namespace {
 
@@ -95,9 +97,26 @@ bool DrawsAnOverlay() {
   }
 }
 
+// The installed URDF (<prefix>/share/ecgrasp/urdf, found from the library's folder), loaded.
+bool FindsTheInstalledUrdf(const std::string& prefix) {
+  try {
+    const std::string urdf = ecgrasp::robot::DefaultUrdfPath();
+    const int joints = ecgrasp::robot::RobotModel::FromUrdfFile(urdf).num_joints();
+    std::printf("consumer: URDF %s, %d joints\n", urdf.c_str(), joints);
+    return urdf.rfind(prefix, 0) == 0 && joints == 7;
+  } catch (const std::exception& e) {
+    std::printf("consumer: %s\n", e.what());
+    return false;
+  }
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::printf("usage: consumer INSTALL_PREFIX\n");
+    return 2;
+  }
   using ecgrasp::core::ContactMode;
   ecgrasp::ece::Ece free_space;
   free_space.id = 0;
@@ -118,5 +137,6 @@ int main() {
   const bool pcl = RunsThePclBackend();
   const bool fcl = RunsTheFclModule();
   const bool overlay = DrawsAnOverlay();
-  return ok && pcd && pcl && fcl && overlay ? 0 : 1;
+  const bool urdf = FindsTheInstalledUrdf(argv[1]);
+  return ok && pcd && pcl && fcl && overlay && urdf ? 0 : 1;
 }

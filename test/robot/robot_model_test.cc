@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <random>
@@ -68,6 +69,14 @@ std::string WriteTempFile(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;
   std::ofstream(path) << text;
   return path;
+}
+
+// In the build tree, the source tree's URDF (the installed layouts are checked by the installed
+// consumer and the Python wheel tests).
+TEST(RobotModelTest, DefaultUrdfIsTheBundledOne) {
+  EXPECT_EQ(std::filesystem::weakly_canonical(DefaultUrdfPath()),
+            std::filesystem::weakly_canonical(kUrdfDir + "wam7_bh262.urdf"));
+  EXPECT_EQ(RobotModel::FromUrdfFile(DefaultUrdfPath()).num_joints(), 7);
 }
 
 TEST(RobotModelTest, LoadsTheArmChain) {

@@ -69,6 +69,12 @@ struct IkResult {
 /// output to collect urdfdom's messages for the exception (the library does not print); do
 /// not load concurrently with other console_bridge users. After loading, all methods are
 /// const and thread-safe.
+/// The bundled Barrett WAM 7-DOF + BH-262 URDF (data/urdf/wam7_bh262.urdf): installed, the
+/// share/ecgrasp folder beside libecgrasp's library folder (<prefix>/lib or
+/// <prefix>/lib/<arch>, and the Python wheel's copy of that layout); in the build tree, the
+/// source tree's data folder.
+std::string DefaultUrdfPath();
+
 class RobotModel {
  public:
   /// Loads the chain base_link -> end_link from a URDF file.
