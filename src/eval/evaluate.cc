@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../io/json_reader.h"
+#include "ecgrasp/io/camera_file.h"
 #include "ecgrasp/pipeline/overlay.h"
 #include "ecgrasp/scene/ground_truth.h"
 #include "ecgrasp/scene/renderer.h"
@@ -212,12 +213,16 @@ SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelinePar
   result.name = scene.name;
   result.kind = KindOf(scene.name);
   const scene::RenderedFrame frame = scene::Render(scene);
-  pipeline::PlanInputs inputs;
-  inputs.depth = perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
-  inputs.X_WC = scene.camera.X_WC;
-  inputs.object = core::Obb(scene.object.X_WO.translation(), scene.object.X_WO.linear(),
-                            0.5 * scene.object.extents_m);
-  inputs.object_in_camera_frame = false;
+  // The camera.json and object.json ecgrasp-render writes, read back as ecgrasp-plan reads
+  // them: the evaluation plans (and with --sim, executes) what the CLI does on the same scene.
+  const io::CameraFile camera = io::ParseCameraFile(
+      io::FormatCameraFile({frame.intrinsics, scene.camera.X_WC}), scene.name + " camera");
+  const io::ObjectFile object = io::ParseObjectFile(
+      io::FormatObjectFile({"world", scene.object.X_WO, scene.object.extents_m}),
+      scene.name + " object");
+  const pipeline::PlanInputs inputs =
+      pipeline::MakePlanInputs(perception::DepthImage::FromUnits(camera.intrinsics, frame.depth),
+                               camera, object, scene.name + " camera", scene.name + " object");
   const auto start = std::chrono::steady_clock::now();
   const pipeline::PlanResult planned = pipeline::PlanFromDepth(inputs, params);
   result.plan_time_s =
@@ -249,7 +254,10 @@ SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelinePar
   if (sim != nullptr && !result.plans.empty()) {
     const auto sim_start = std::chrono::steady_clock::now();
     result.simulated = true;
-    const io::PlanFile file = pipeline::ToPlanFile(planned, params.eces.so3_level);
+    // The plans.json ecgrasp-plan would write, read back: the runs are ecgrasp-sim's on that
+    // file, digit for digit (it rounds poses, and contacts are sensitive to the last digits).
+    const io::PlanFile file = io::ParsePlanFile(
+        io::FormatPlanFile(pipeline::ToPlanFile(planned, params.eces.so3_level)), scene.name);
     const robot::RobotModel model = robot::RobotModel::FromUrdfFile(sim->urdf_path);
     std::optional<robot::MotionCollisionChecker> checker;
     if (sim->collision_check) {

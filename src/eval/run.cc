@@ -146,7 +146,12 @@ void CheckOptions(const SceneSet& scenes, const RunOptions& o) {
 
 scene::Scene SceneSet::At(int i) const {
   if (i < 0 || i >= count()) throw std::invalid_argument("scene index out of range");
-  if (generate > 0) return scene::GenerateClutterSceneAt(i, seed);
+  if (generate > 0) {
+    // As ecgrasp-gen-scenes writes it and --scenes reads it back: --generate N --seed S and
+    // --scenes over ecgrasp-gen-scenes' files evaluate the same digits.
+    const scene::Scene generated = scene::GenerateClutterSceneAt(i, seed);
+    return scene::ParseScene(scene::FormatScene(generated), generated.name);
+  }
   return scene::ReadSceneFile(files[static_cast<std::size_t>(i)]);
 }
 

@@ -17,10 +17,12 @@ DepthImage DepthImage::FromUnits(const core::CameraIntrinsics& intrinsics,
   DepthImage image;
   image.intrinsics = intrinsics;
   image.depth_m.resize(units.size());
-  const float scale = static_cast<float>(intrinsics.depth_scale);
+  // In double, then rounded once: the metres a depth PNG read from a file gives, to the bit
+  // (the pipeline's results, and a simulation's contacts, depend on the last bits).
+  const double scale = intrinsics.depth_scale;
   for (size_t i = 0; i < units.size(); ++i) {
     image.depth_m[i] = units[i] == 0 ? std::numeric_limits<float>::quiet_NaN()
-                                     : static_cast<float>(units[i]) * scale;
+                                     : static_cast<float>(units[i] * scale);
   }
   return image;
 }

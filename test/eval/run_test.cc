@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "ecgrasp/io/text_file.h"
+#include "ecgrasp/robot/robot_model.h"
+#include "ecgrasp/scene/scene.h"
+#include "ecgrasp/scene/scene_generator.h"
 #include "scratch_dir.h"
 
 namespace ecgrasp::eval {
@@ -98,6 +101,30 @@ TEST(RunEvaluationTest, ProcessesAndShardsGiveTheResultsOfOneRun) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("000004.json: missing"), std::string::npos) << e.what();
   }
+}
+
+// --generate evaluates the digits ecgrasp-gen-scenes writes: the same scenes given as those
+// files (--scenes) give the same results, simulated too (contacts depend on the last digits).
+TEST(RunEvaluationTest, GeneratedScenesAreEvaluatedAsTheirFiles) {
+  const SceneSet generated = Generated(2);
+  SceneSet files;
+  const std::string dir = Dir("files");
+  for (int i = 0; i < generated.count(); ++i) {
+    const scene::Scene s = scene::GenerateClutterSceneAt(i, generated.seed);
+    fs::create_directories(dir + "/" + s.name);
+    files.files.push_back(dir + "/" + s.name + "/scene.json");
+    scene::WriteSceneFile(s, files.files.back());
+  }
+  RunOptions options;
+  options.sim.emplace();
+  options.sim->urdf_path = robot::DefaultUrdfPath();
+  const std::vector<SceneResult> a = RunEvaluation(generated, options, Dir("generated"));
+  const std::vector<SceneResult> b = RunEvaluation(files, options, Dir("from_files"));
+  ASSERT_EQ(a.size(), 2u);
+  int simulated = 0;
+  for (const SceneResult& r : a) simulated += static_cast<int>(r.plans.size());
+  EXPECT_GT(simulated, 0);
+  EXPECT_EQ(FormatResultsCsv(a), FormatResultsCsv(b));
 }
 
 // A re-run skips the scenes done (their files are read, not evaluated: a file changed by hand

@@ -1,14 +1,19 @@
 #include "ecgrasp/pipeline/plan_from_depth.h"
 
+#include <cmath>
+#include <cstring>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "ecgrasp/scene/render_outputs.h"
 #include "ecgrasp/scene/scene.h"
 #include "pipeline/rendered_inputs.h"
+#include "scratch_dir.h"
 
 namespace ecgrasp::pipeline {
 namespace {
@@ -49,6 +54,32 @@ void ExpectWellFormed(const PlanResult& r) {
 // banana (the paper's Fig. 7): plans end in all three grasp kinds, from a start in free space;
 // an edge-grasp plan's obb straddles the table's true front edge (from the scene file) and a
 // wall-grasp plan's lies along the amplifier's side.
+// The depth image of a rendered frame in memory (DepthImage::FromUnits, as ecgrasp-eval and the
+// library's callers make it) is the one ecgrasp-plan reads from the depth.png ecgrasp-render
+// writes, to the bit: a float rounding apart changed 7 of 90 simulated outcomes.
+TEST(PlanFromDepthTest, InMemoryDepthIsTheDepthPngsToTheBit) {
+  const scene::Scene s =
+      scene::ReadSceneFile(std::string(ECGRASP_DATA_DIR) + "/scenes/banana/scene.json");
+  const std::string dir = test::ScratchDir() + "/depth_bits";
+  scene::RenderToDirectory(s, dir);
+  const PlanInputs from_files = LoadPlanInputs(dir + "/depth.png", dir + "/camera.json",
+                                               dir + "/object.json", std::nullopt, std::nullopt);
+  const scene::RenderedFrame frame = scene::Render(s);
+  const perception::DepthImage in_memory =
+      perception::DepthImage::FromUnits(frame.intrinsics, frame.depth);
+  ASSERT_EQ(in_memory.depth_m.size(), from_files.depth.depth_m.size());
+  int valid = 0;
+  for (std::size_t i = 0; i < in_memory.depth_m.size(); ++i) {
+    const float a = in_memory.depth_m[i];
+    const float b = from_files.depth.depth_m[i];
+    ASSERT_EQ(std::isnan(a), std::isnan(b)) << i;
+    if (std::isnan(a)) continue;
+    ASSERT_EQ(std::memcmp(&a, &b, sizeof(float)), 0) << i << ": " << a << " vs " << b;
+    ++valid;
+  }
+  EXPECT_GT(valid, 60000);
+}
+
 TEST(PlanFromDepthTest, BananaGivesSurfaceEdgeAndWallGrasps) {
   const scene::Scene s = scene::ReadSceneFile(kScenes + "banana/scene.json");
   const PlanResult r = PlanFromDepth(InputsOf(s));

@@ -16,7 +16,8 @@ struct DepthImage {
   int height() const { return intrinsics.height; }
   float at(int u, int v) const { return depth_m[static_cast<size_t>(v) * intrinsics.width + u]; }
 
-  /// From 16-bit units (value × intrinsics.depth_scale metres, 0 = invalid).
+  /// From 16-bit units (value × intrinsics.depth_scale metres in double, rounded to float once,
+  /// as a depth PNG is read; 0 = invalid).
   /// @throws std::invalid_argument if units.size() != width · height or the intrinsics are
   /// invalid.
   static DepthImage FromUnits(const core::CameraIntrinsics& intrinsics,
