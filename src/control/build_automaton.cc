@@ -369,6 +369,16 @@ class Builder {
     }
   }
 
+  // A second way out of the mode AddMode added last, to the same next mode: `conditions`.
+  void AddAlternativeSwitch(std::vector<JumpCondition> conditions, const std::string& what) {
+    ControlSwitch alternative;
+    alternative.source = static_cast<int>(a_.modes.size()) - 1;
+    alternative.name = a_.modes.back().name + " " + what;
+    alternative.target = alternative.source + 1;
+    alternative.conditions = std::move(conditions);
+    a_.switches.push_back(std::move(alternative));
+  }
+
   PoseReached PoseSwitch(const Waypoint& goal, const Vector3d& unmeasured = Vector3d::Zero(),
                          double tolerance_m = 0.0) const {
     PoseReached c;
@@ -600,7 +610,12 @@ class Builder {
     if (next != nullptr)
       mode.target_in_intersection = orientation_ok && InBoth(e.obb, next->obb, p);
     mode.palm = ForceMotion({target}, o_.contact_speed_m_per_s, n, ContactForce(e));
+    const bool toward_edge =
+        next != nullptr && next->kind == ece::EceKind::kEdgeGrasp && overshoot > 0.0;
     AddMode(std::move(mode), conditions, o_.wrench_hold_s, 0.0, failure);
+    // Fingers that pass the edge unloaded (the trailing ones carried the normal force all along)
+    // tilt no wrench: the palm at the target, the fingers past the edge as perceived, goes on.
+    if (toward_edge) AddAlternativeSwitch({PoseSwitch(target, n)}, "past the edge");
     X_hand_.translation() -= overshoot * direction;
     object_center_ = object_target;
   }
@@ -718,6 +733,7 @@ class Builder {
       if (feel) {
         AddMode(std::move(mode), {EdgeSwitch(predicted)}, o_.wrench_hold_s, 0.0,
                 "the fingers did not pass the edge");
+        AddAlternativeSwitch({PoseSwitch(target, up_)}, "past the edge");
       } else {
         AddMode(std::move(mode), {PoseSwitch(target, up_)}, 0.0, 0.0,
                 "the object was not pushed to the edge");

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sstream>
 
 namespace ecgrasp::control {
 namespace {
@@ -138,11 +140,50 @@ double Measure(const JumpCondition& condition, const SensorReading& now, const M
 SwitchMonitor::SwitchMonitor(const HybridAutomaton& automaton, int mode, const ModeEntry& entry)
     : automaton_(automaton), switches_(automaton.SwitchesFrom(mode)), entry_(entry) {
   held_s_.assign(switches_.size(), -1.0);
+  best_.resize(switches_.size());
+  for (std::size_t k = 0; k < switches_.size(); ++k) {
+    const ControlSwitch& sw = automaton_.switches[static_cast<std::size_t>(switches_[k])];
+    best_[k].assign(sw.conditions.size(), std::numeric_limits<double>::quiet_NaN());
+  }
+}
+
+std::string SwitchMonitor::Closest() const {
+  std::ostringstream out;
+  out.precision(3);
+  for (std::size_t k = 0; k < switches_.size(); ++k) {
+    const ControlSwitch& sw = automaton_.switches[static_cast<std::size_t>(switches_[k])];
+    if (sw.target == kFailed) continue;
+    for (std::size_t i = 0; i < sw.conditions.size(); ++i) {
+      const double best = best_[k][i];
+      if (std::isnan(best)) continue;
+      if (out.tellp() > 0) out << ", ";
+      if (const auto* pose = std::get_if<PoseReached>(&sw.conditions[i])) {
+        out << "pose error came to " << best << " m of " << pose->position_tolerance_m << " m";
+      } else {
+        const auto& w = std::get<WrenchChange>(sw.conditions[i]);
+        if (w.predicted_change_W.force_N.norm() > 0.0) {
+          out << "force change peaked at " << best << " N of " << w.force_threshold_N << " N";
+        } else {
+          out << "torque change peaked at " << best << " N m of " << w.torque_threshold_Nm
+              << " N m";
+        }
+      }
+    }
+  }
+  return out.str();
 }
 
 int SwitchMonitor::Update(const SensorReading& now, double dt_s) {
   for (std::size_t k = 0; k < switches_.size(); ++k) {
     const ControlSwitch& sw = automaton_.switches[static_cast<std::size_t>(switches_[k])];
+    for (std::size_t i = 0; i < sw.conditions.size() && sw.target != kFailed; ++i) {
+      const JumpCondition& c = sw.conditions[i];
+      const bool is_pose = std::holds_alternative<PoseReached>(c);
+      if (!is_pose && !std::holds_alternative<WrenchChange>(c)) continue;
+      const double value = Measure(c, now, entry_);
+      double& best = best_[k][i];
+      if (std::isnan(best) || (is_pose ? value < best : value > best)) best = value;
+    }
     const bool met = std::all_of(sw.conditions.begin(), sw.conditions.end(),
                                  [&](const JumpCondition& c) { return IsMet(c, now, entry_); });
     // held_s_ < 0: not met at the last reading; the first reading that meets it counts 0 s.

@@ -302,6 +302,10 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
     record.condition = what;
     if (sw.target == control::kFailed) {
       result.reason = sw.failure_reason;
+      if (const std::string closest = monitor->Closest();
+          !closest.empty() && std::holds_alternative<control::Clock>(sw.conditions.front())) {
+        result.reason += " (" + closest + ")";
+      }
       result.failed_mode = cm.name;
       end_target = control::kFailed;
       break;

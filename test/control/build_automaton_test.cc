@@ -189,6 +189,8 @@ TEST(BuildAutomatonTest, SwitchesAreContactsPosesAndStallsAsThePaperHasThem) {
 // on the support; with the object as tall as the caging fingers reach (12 cm here, they reach
 // about 10.6 cm beyond the palm) the palm rests on its top, the fingers hang above the support
 // and feel nothing: the palm's arrival where the object's front is at the edge is the switch.
+// Fingers that drag may pass the edge unloaded (desk_018 of the generated set: the torque changed
+// by 0.03 N m of 0.1): the palm at the push's target goes on too.
 TEST(BuildAutomatonTest, PushesTowardAnEdgeSwitchOnTheFingersOrOnThePose) {
   const Banana& b = GetBanana();
   const core::Obb tall(
@@ -209,6 +211,20 @@ TEST(BuildAutomatonTest, PushesTowardAnEdgeSwitchOnTheFingersOrOnThePose) {
         const ControlSwitch& forward = Forward(a, m);
         EXPECT_EQ(Has<WrenchChange>(forward), !is_tall);
         EXPECT_EQ(Has<PoseReached>(forward), is_tall);
+        // Fingers that feel the edge may pass it unloaded: the palm at the push's target (past
+        // the edge by the overshoot) is a second way on, to the same mode.
+        int past_the_edge = 0;
+        for (const ControlSwitch& sw : a.switches) {
+          if (sw.source != m || sw.name.find("past the edge") == std::string::npos) continue;
+          ++past_the_edge;
+          EXPECT_EQ(sw.target, forward.target);
+          ASSERT_EQ(sw.conditions.size(), 1u);
+          const auto* pose = std::get_if<PoseReached>(&sw.conditions[0]);
+          ASSERT_NE(pose, nullptr);
+          const Waypoint& goal = a.modes[static_cast<std::size_t>(m)].palm.waypoints.back();
+          EXPECT_TRUE(pose->goal.X_WH.isApprox(goal.X_WH));
+        }
+        EXPECT_EQ(past_the_edge, is_tall ? 0 : 1);
         ++pushes;
       }
     }

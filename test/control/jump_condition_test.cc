@@ -1,5 +1,8 @@
 #include "ecgrasp/control/jump_condition.h"
 
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 namespace ecgrasp::control {
@@ -250,6 +253,27 @@ TEST(SwitchMonitorTest, TimeoutFiresWithoutContactAndOnlySwitchesOfTheModeCount)
   now.wrench_W.force_N = Vector3d(0.0, 0.0, 5.0);
   both.Update(now, 0.01);
   EXPECT_EQ(both.Update(now, 0.01), 0);
+}
+
+// A timeout's reason says how near the mode's other switches came: the largest force change in
+// the predicted direction and the smallest pose error seen, not the last; the failure switches'
+// own conditions (the clock) are not listed.
+TEST(SwitchMonitorTest, ClosestReportsTheBestReadingOfTheSwitchesThatGoOn) {
+  HybridAutomaton a = PressAutomaton();
+  PoseReached there = GoalAt(Vector3d(1.0, 0.0, 0.0));
+  a.switches[0].conditions.push_back(there);
+  SwitchMonitor monitor(a, 0, ModeEntry{});
+  EXPECT_EQ(monitor.Closest(), "");  // nothing read yet
+  SensorReading now;
+  for (const auto& [force_z, x] :
+       std::vector<std::pair<double, double>>{{0.4, 0.5}, {1.25, 0.9}, {-3.0, 0.8}, {0.2, 0.2}}) {
+    now.wrench_W.force_N = Vector3d(7.0, 0.0, force_z);  // x: not the predicted direction
+    now.X_WH = At(Vector3d(x, 0.0, 0.0));
+    now.mode_time_s += 0.5;
+    EXPECT_EQ(monitor.Update(now, 0.5), -1);
+  }
+  EXPECT_EQ(monitor.Closest(),
+            "force change peaked at 1.25 N of 2 N, pose error came to 0.1 m of 0.01 m");
 }
 
 }  // namespace

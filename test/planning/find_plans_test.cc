@@ -317,13 +317,17 @@ TEST(FindPlansTest, PlansAreRankedByPredictedSuccessThenLength) {
     for (const Plan& p : r.plans) out.push_back(p.ece_ids);
     return out;
   };
-  const PlanSearchResult ranked = FindPlans(graph, 0);
+  PlanSearchOptions surface_wall_edge;
+  surface_wall_edge.predicted_success_surface = 0.5;
+  surface_wall_edge.predicted_success_wall = 0.3;
+  surface_wall_edge.predicted_success_edge = 0.1;
+  const PlanSearchResult ranked = FindPlans(graph, 0, surface_wall_edge);
   ASSERT_EQ(ranked.plans.size(), 4u);
   EXPECT_EQ(ids(ranked),
             (std::vector<std::vector<int>>{{0, 1, 4}, {0, 1, 3}, {0, 1, 2}, {0, 1, 5, 6}}));
-  EXPECT_DOUBLE_EQ(ranked.plans[0].score, PlanSearchOptions().predicted_success_surface);
-  EXPECT_DOUBLE_EQ(ranked.plans[3].score, PlanSearchOptions().predicted_success_edge);
-  PlanSearchOptions options;
+  EXPECT_DOUBLE_EQ(ranked.plans[0].score, 0.5);
+  EXPECT_DOUBLE_EQ(ranked.plans[3].score, 0.1);
+  PlanSearchOptions options = surface_wall_edge;
   options.rank = false;
   EXPECT_EQ(ids(FindPlans(graph, 0, options)),
             (std::vector<std::vector<int>>{{0, 1, 2}, {0, 1, 3}, {0, 1, 4}, {0, 1, 5, 6}}));

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -69,10 +70,19 @@ class SwitchMonitor {
 
   const ModeEntry& entry() const { return entry_; }
 
+  /// How near the switches that do not fail the run came to firing, for a timeout's reason:
+  /// the best reading so far of each of their wrench-change conditions (the largest projected
+  /// change) and pose conditions (the smallest position error), e.g. "torque change peaked at
+  /// 0.0412 N m of 0.1 N m, pose error came to 0.0031 m of 0.01 m"; "" before any reading or
+  /// when they have none.
+  std::string Closest() const;
+
  private:
   const HybridAutomaton& automaton_;
   std::vector<int> switches_;
   std::vector<double> held_s_;
+  /// Per switch and condition: the best Measure so far (NaN: not tracked or not read yet).
+  std::vector<std::vector<double>> best_;
   ModeEntry entry_;
 };
 

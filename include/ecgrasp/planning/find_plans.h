@@ -37,12 +37,12 @@ struct PlanSearchOptions {
   /// Plans are ranked (true): by the predicted success of their final grasp's kind, then by
   /// fewer ECEs, then in the search's order; false: the search's (lexicographic) order. The
   /// predicted successes are the share of plans that succeeded in simulation, per final grasp
-  /// kind, on 30 generated scenes (ecgrasp-eval --generate 30 --seed 1 --sim: surface 14/28,
-  /// wall 3/18, edge 6/44), each in [0, 1].
+  /// kind, on 30 generated scenes (ecgrasp-eval --generate 30 --seed 1 --sim: surface 15/28,
+  /// wall 3/18, edge 11/44), each in [0, 1].
   bool rank = true;
-  double predicted_success_surface = 0.50;
+  double predicted_success_surface = 0.54;
   double predicted_success_wall = 0.17;
-  double predicted_success_edge = 0.14;
+  double predicted_success_edge = 0.25;
 
   /// The limits' ranges: max_plan_length 1..64, max_plans 1..1 000 000, max_expansions
   /// 1..1e10 (the plans' memory is bounded by max_plans × max_plan_length).
