@@ -159,6 +159,11 @@ std::string SwitchMonitor::Closest() const {
       if (out.tellp() > 0) out << ", ";
       if (const auto* pose = std::get_if<PoseReached>(&sw.conditions[i])) {
         out << "pose error came to " << best << " m of " << pose->position_tolerance_m << " m";
+      } else if (std::holds_alternative<FingersStalled>(sw.conditions[i])) {
+        out << (best < 0.0 ? "the fingers never all stopped"
+                : best < 1.0
+                    ? "the fingers closed on nothing"
+                    : std::to_string(static_cast<int>(best)) + " finger(s) stopped on something");
       } else {
         const auto& w = std::get<WrenchChange>(sw.conditions[i]);
         if (w.predicted_change_W.force_N.norm() > 0.0) {
@@ -179,7 +184,10 @@ int SwitchMonitor::Update(const SensorReading& now, double dt_s) {
     for (std::size_t i = 0; i < sw.conditions.size() && sw.target != kFailed; ++i) {
       const JumpCondition& c = sw.conditions[i];
       const bool is_pose = std::holds_alternative<PoseReached>(c);
-      if (!is_pose && !std::holds_alternative<WrenchChange>(c)) continue;
+      if (!is_pose && !std::holds_alternative<WrenchChange>(c) &&
+          !std::holds_alternative<FingersStalled>(c)) {
+        continue;
+      }
       const double value = Measure(c, now, entry_);
       double& best = best_[k][i];
       if (std::isnan(best) || (is_pose ? value < best : value > best)) best = value;

@@ -274,6 +274,30 @@ TEST(SwitchMonitorTest, ClosestReportsTheBestReadingOfTheSwitchesThatGoOn) {
   }
   EXPECT_EQ(monitor.Closest(),
             "force change peaked at 1.25 N of 2 N, pose error came to 0.1 m of 0.01 m");
+
+  // Closing: fingers still moving, then all three at their closed limit (on nothing), then one
+  // stopped short of it (on something).
+  HybridAutomaton closing = PressAutomaton();
+  closing.switches[0].conditions = {FingersStalled{}};
+  SwitchMonitor fingers(closing, 0, ModeEntry{});
+  SensorReading hand;
+  hand.proximal_upper_rad = 2.4;
+  for (int f = 0; f < 3; ++f) {
+    hand.proximal_rad[f] = 1.0;
+    hand.proximal_velocity[f] = 1.0;
+  }
+  fingers.Update(hand, 0.01);
+  EXPECT_EQ(fingers.Closest(), "the fingers never all stopped");
+  for (int f = 0; f < 3; ++f) {
+    hand.proximal_rad[f] = 2.4;
+    hand.proximal_velocity[f] = 0.0;
+  }
+  fingers.Update(hand, 0.01);
+  EXPECT_EQ(fingers.Closest(), "the fingers closed on nothing");
+  hand.proximal_rad[1] = 1.2;
+  EXPECT_EQ(fingers.Update(hand, 0.01), -1);  // met, held 0 of the switch's 0.01 s
+  EXPECT_EQ(fingers.Update(hand, 0.01), 0);
+  EXPECT_EQ(fingers.Closest(), "1 finger(s) stopped on something");
 }
 
 }  // namespace

@@ -72,9 +72,10 @@ class SwitchMonitor {
 
   /// How near the switches that do not fail the run came to firing, for a timeout's reason:
   /// the best reading so far of each of their wrench-change conditions (the largest projected
-  /// change) and pose conditions (the smallest position error), e.g. "torque change peaked at
-  /// 0.0412 N m of 0.1 N m, pose error came to 0.0031 m of 0.01 m"; "" before any reading or
-  /// when they have none.
+  /// change), pose conditions (the smallest position error) and stalled-finger conditions (the
+  /// most fingers stopped short of their limit: "the fingers closed on nothing", "the fingers
+  /// never all stopped"), e.g. "torque change peaked at 0.0412 N m of 0.1 N m, pose error came
+  /// to 0.0031 m of 0.01 m"; "" before any reading or when they have none.
   std::string Closest() const;
 
  private:
