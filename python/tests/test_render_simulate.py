@@ -92,3 +92,16 @@ def test_simulate_refuses_bad_input():
     none = ecgrasp.plan(depth, camera, ecgrasp.scene_object(BANANA), hand_pose=far)
     with pytest.raises(ValueError, match=r"plan: 0 is not a plan index \(the result has 0 plans\)"):
         ecgrasp.simulate(BANANA, none)
+
+
+def test_the_readme_quick_start_runs(tmp_path, monkeypatch):
+    """The README's Python block (under "## From Python") runs as it is written."""
+    with open(os.path.join(DATA, "..", "README.md")) as f:
+        readme = f.read()
+    section = readme[readme.index("## From Python"):]
+    code = section[section.index("```python\n") + len("```python\n"):]
+    code = code[:code.index("```")]
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, "README.md (From Python)", "exec"), {})
+    written = json.loads((tmp_path / "plans.json").read_text())
+    assert written["plans"], "the quick start writes the plans it printed"
