@@ -120,8 +120,15 @@ install(TARGETS ecgrasp_pcd LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/ecgrasp
 add_dependencies(ecgrasp ecgrasp_pcd)
 set_source_files_properties(robot/robot_model.cc PROPERTIES
   COMPILE_DEFINITIONS "ECGRASP_SOURCE_DATA_DIR=\"${PROJECT_SOURCE_DIR}/data\"")
+# The install prefix's library folder is the modules' last fallback; a wheel's prefix is a
+# scratch folder of the build (it moves into site-packages), so it has none.
+if(SKBUILD)
+  set(ecgrasp_install_libdir "")
+else()
+  set(ecgrasp_install_libdir "${CMAKE_INSTALL_FULL_LIBDIR}")
+endif()
 set_source_files_properties(core/module_loader.cc PROPERTIES
-  COMPILE_DEFINITIONS "ECGRASP_INSTALL_LIBDIR=\"${CMAKE_INSTALL_FULL_LIBDIR}\"")
+  COMPILE_DEFINITIONS "ECGRASP_INSTALL_LIBDIR=\"${ecgrasp_install_libdir}\"")
 
 # The PCL perception backend likewise (perception/pcl_backend.h): PCL's features,
 # segmentation and search libraries, bound at start, cost every process ~0.1 s.

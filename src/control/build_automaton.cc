@@ -614,8 +614,12 @@ class Builder {
         next != nullptr && next->kind == ece::EceKind::kEdgeGrasp && overshoot > 0.0;
     AddMode(std::move(mode), conditions, o_.wrench_hold_s, 0.0, failure);
     // Fingers that pass the edge unloaded (the trailing ones carried the normal force all along)
-    // tilt no wrench: the palm at the target, the fingers past the edge as perceived, goes on.
-    if (toward_edge) AddAlternativeSwitch({PoseSwitch(target, n)}, "past the edge");
+    // tilt no wrench: the palm where they pass it as perceived goes on too (where the hand is
+    // modelled to be next, as after the wrench switch).
+    if (toward_edge) {
+      AddAlternativeSwitch({PoseSwitch(Waypoint{Pose(R, p - overshoot * direction), false}, n)},
+                           "past the edge");
+    }
     X_hand_.translation() -= overshoot * direction;
     object_center_ = object_target;
   }
@@ -733,7 +737,9 @@ class Builder {
       if (feel) {
         AddMode(std::move(mode), {EdgeSwitch(predicted)}, o_.wrench_hold_s, 0.0,
                 "the fingers did not pass the edge");
-        AddAlternativeSwitch({PoseSwitch(target, up_)}, "past the edge");
+        AddAlternativeSwitch(
+            {PoseSwitch(Waypoint{Pose(X_hand_.linear(), p - overshoot * out), false}, up_)},
+            "past the edge");
       } else {
         AddMode(std::move(mode), {PoseSwitch(target, up_)}, 0.0, 0.0,
                 "the object was not pushed to the edge");

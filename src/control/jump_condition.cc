@@ -166,8 +166,10 @@ std::string SwitchMonitor::Closest() const {
                     : std::to_string(static_cast<int>(best)) + " finger(s) stopped on something");
       } else {
         const auto& w = std::get<WrenchChange>(sw.conditions[i]);
+        // Measure reads the force where both are predicted (IsMet needs both).
         if (w.predicted_change_W.force_N.norm() > 0.0) {
           out << "force change peaked at " << best << " N of " << w.force_threshold_N << " N";
+          if (w.predicted_change_W.torque_Nm.norm() > 0.0) out << " (and a torque change)";
         } else {
           out << "torque change peaked at " << best << " N m of " << w.torque_threshold_Nm
               << " N m";

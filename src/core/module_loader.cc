@@ -14,7 +14,16 @@ std::string LibraryDirectory() {
       info.dli_fname == nullptr) {
     return "";
   }
-  return std::filesystem::path(info.dli_fname).parent_path().string();
+  std::filesystem::path path(info.dli_fname);
+  if (path.is_relative()) {
+    // A static build names the program as it was run ("ecgrasp-plan" from the PATH): the
+    // kernel knows where it is.
+    std::error_code error;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+    if (error) return "";
+    path = exe;
+  }
+  return path.parent_path().string();
 }
 
 void* LoadModuleSymbol(const char* file_name, const char* symbol, const char* env_var,
@@ -26,7 +35,9 @@ void* LoadModuleSymbol(const char* file_name, const char* symbol, const char* en
     if (const std::string dir = LibraryDirectory(); !dir.empty()) {
       candidates.push_back((std::filesystem::path(dir) / "ecgrasp" / file_name).string());
     }
-    candidates.push_back(std::string(ECGRASP_INSTALL_LIBDIR "/ecgrasp/") + file_name);
+    if (const std::string libdir = ECGRASP_INSTALL_LIBDIR; !libdir.empty()) {
+      candidates.push_back(libdir + "/ecgrasp/" + file_name);
+    }
   }
   std::string tried;
   for (const std::string& candidate : candidates) {

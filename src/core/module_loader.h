@@ -10,7 +10,8 @@
 
 namespace ecgrasp::core::internal {
 
-/// The folder libecgrasp was loaded from (dladdr), or "" if the loader does not say.
+/// The folder libecgrasp was loaded from (dladdr; in a static build, the program's folder), or
+/// "" if the loader does not say.
 std::string LibraryDirectory();
 
 /// The address of `symbol` in the module `file_name` ("libecgrasp_pcd.so"), loaded from the

@@ -1,6 +1,7 @@
 #include "robot/urdf_parse.h"
 
 #include <cmath>
+#include <mutex>
 
 #include <fstream>
 #include <map>
@@ -105,6 +106,10 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::
   urdf::ModelInterfaceSharedPtr model;
   CapturingOutputHandler handler;
   {
+    // console_bridge's output handler is one global: parses from several threads (the Python
+    // module releases the GIL) take turns, else one restores another's handler gone out of scope.
+    static std::mutex console_bridge_handler;
+    const std::lock_guard<std::mutex> lock(console_bridge_handler);
     const ScopedOutputHandler scoped(&handler);
     model = urdf::parseURDF(urdf_xml);
   }

@@ -211,8 +211,8 @@ TEST(BuildAutomatonTest, PushesTowardAnEdgeSwitchOnTheFingersOrOnThePose) {
         const ControlSwitch& forward = Forward(a, m);
         EXPECT_EQ(Has<WrenchChange>(forward), !is_tall);
         EXPECT_EQ(Has<PoseReached>(forward), is_tall);
-        // Fingers that feel the edge may pass it unloaded: the palm at the push's target (past
-        // the edge by the overshoot) is a second way on, to the same mode.
+        // Fingers that feel the edge may pass it unloaded: the palm where they pass it as
+        // perceived (the push's target less its overshoot) is a second way on, to the same mode.
         int past_the_edge = 0;
         for (const ControlSwitch& sw : a.switches) {
           if (sw.source != m || sw.name.find("past the edge") == std::string::npos) continue;
@@ -222,7 +222,10 @@ TEST(BuildAutomatonTest, PushesTowardAnEdgeSwitchOnTheFingersOrOnThePose) {
           const auto* pose = std::get_if<PoseReached>(&sw.conditions[0]);
           ASSERT_NE(pose, nullptr);
           const Waypoint& goal = a.modes[static_cast<std::size_t>(m)].palm.waypoints.back();
-          EXPECT_TRUE(pose->goal.X_WH.isApprox(goal.X_WH));
+          const Vector3d short_of_target = goal.X_WH.translation() - pose->goal.X_WH.translation();
+          EXPECT_NEAR(short_of_target.norm(), AutomatonOptions().push_overshoot_m, 1e-9);
+          EXPECT_NEAR(short_of_target.dot(Vector3d::UnitZ()), 0.0, 1e-9);  // along the support
+          EXPECT_TRUE(pose->goal.X_WH.linear().isApprox(goal.X_WH.linear()));
         }
         EXPECT_EQ(past_the_edge, is_tall ? 0 : 1);
         ++pushes;

@@ -51,9 +51,6 @@ void ExpectWellFormed(const PlanResult& r) {
   }
 }
 
-// banana (the paper's Fig. 7): plans end in all three grasp kinds, from a start in free space;
-// an edge-grasp plan's obb straddles the table's true front edge (from the scene file) and a
-// wall-grasp plan's lies along the amplifier's side.
 // The depth image of a rendered frame in memory (DepthImage::FromUnits, as ecgrasp-eval and the
 // library's callers make it) is the one ecgrasp-plan reads from the depth.png ecgrasp-render
 // writes, to the bit: a float rounding apart changed 7 of 90 simulated outcomes.
@@ -80,6 +77,9 @@ TEST(PlanFromDepthTest, InMemoryDepthIsTheDepthPngsToTheBit) {
   EXPECT_GT(valid, 60000);
 }
 
+// banana (the paper's Fig. 7): plans end in all three grasp kinds, from a start in free space;
+// an edge-grasp plan's obb straddles the table's true front edge (from the scene file) and a
+// wall-grasp plan's lies along the amplifier's side.
 TEST(PlanFromDepthTest, BananaGivesSurfaceEdgeAndWallGrasps) {
   const scene::Scene s = scene::ReadSceneFile(kScenes + "banana/scene.json");
   const PlanResult r = PlanFromDepth(InputsOf(s));

@@ -53,6 +53,12 @@ struct IkResult {
   int iterations = 0;             ///< summed over all attempts
 };
 
+/// The bundled Barrett WAM 7-DOF + BH-262 URDF (data/urdf/wam7_bh262.urdf): installed, the
+/// share/ecgrasp folder beside libecgrasp's library folder (<prefix>/lib or
+/// <prefix>/lib/<arch>, and the Python wheel's copy of that layout); in the build tree, the
+/// source tree's data folder.
+std::string DefaultUrdfPath();
+
 /// An immutable kinematic and mass model of one serial chain of a URDF robot, from a base link
 /// B to an end link E (by default wam_base -> bh_palm). W is the frame of the base link B: all
 /// poses are X_WL, all vectors are expressed in W. Joints of the chain are fixed, revolute,
@@ -66,15 +72,10 @@ struct IkResult {
 /// The base link's mass does not enter GravityTorques.
 ///
 /// The URDF is parsed with urdfdom. Loading briefly redirects console_bridge's global log
-/// output to collect urdfdom's messages for the exception (the library does not print); do
-/// not load concurrently with other console_bridge users. After loading, all methods are
+/// output to collect urdfdom's messages for the exception (the library does not print); loads
+/// from several threads take turns, but do not load concurrently with other console_bridge
+/// users. After loading, all methods are
 /// const and thread-safe.
-/// The bundled Barrett WAM 7-DOF + BH-262 URDF (data/urdf/wam7_bh262.urdf): installed, the
-/// share/ecgrasp folder beside libecgrasp's library folder (<prefix>/lib or
-/// <prefix>/lib/<arch>, and the Python wheel's copy of that layout); in the build tree, the
-/// source tree's data folder.
-std::string DefaultUrdfPath();
-
 class RobotModel {
  public:
   /// Loads the chain base_link -> end_link from a URDF file.
