@@ -15,6 +15,7 @@
 #include "ecgrasp/pipeline/plan_from_depth.h"
 #include "ecgrasp/robot/robot_model.h"
 #include "ecgrasp/scene/ground_truth.h"
+#include "ecgrasp/scene/render_outputs.h"
 #include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/scene/scene.h"
 #include "ecgrasp/sim/run_plans.h"
@@ -159,14 +160,18 @@ PlanResult Plan(const py::array& depth, const py::object& camera, const py::obje
   return {ecgrasp::pipeline::PlanFromDepth(inputs, p), p.eces.so3_level};
 }
 
+// A str or os.PathLike as a path.
+std::string PathOf(const py::handle& path) {
+  return py::module_::import("os").attr("fspath")(path).cast<std::string>();
+}
+
 // A scene: a dict like scene.json, or the path of one (str or os.PathLike).
 ecgrasp::scene::Scene SceneOf(const py::handle& scene) {
   if (py::isinstance<py::dict>(scene)) {
     return ecgrasp::scene::ParseScene(AsJson(scene, "scene"), "scene");
   }
   if (py::isinstance<py::str>(scene) || py::hasattr(scene, "__fspath__")) {
-    return ecgrasp::scene::ReadSceneFile(
-        py::module_::import("os").attr("fspath")(scene).cast<std::string>());
+    return ecgrasp::scene::ReadSceneFile(PathOf(scene));
   }
   throw py::value_error("scene: expected a dict like scene.json or the path of one");
 }
@@ -196,10 +201,9 @@ py::dict SimulateOne(const py::object& scene_arg, const PlanResult& planned, int
                      bool collision_check, const py::object& urdf_arg,
                      const py::object& physics_arg) {
   const ecgrasp::scene::Scene scene = SceneOf(scene_arg);
-  // The plans.json to_json() gives, read back: the run is ecgrasp-sim's on that file, digit
-  // for digit (the file rounds poses; contacts in the simulation are sensitive to that).
-  const ecgrasp::io::PlanFile file =
-      ecgrasp::io::ParsePlanFile(ecgrasp::io::FormatPlanFile(planned.File()), "plan_result");
+  // The plans.json to_json() gives, read back: the run is ecgrasp-sim's on that file, to the
+  // bit.
+  const ecgrasp::io::PlanFile file = ecgrasp::io::ReadBack(planned.File());
   const int count = static_cast<int>(file.plans.size());
   if (plan < 0 || plan >= count) {
     throw py::value_error("plan: " + std::to_string(plan) +
@@ -207,8 +211,7 @@ py::dict SimulateOne(const py::object& scene_arg, const PlanResult& planned, int
                           (count == 1 ? " plan)" : " plans)"));
   }
   const std::string urdf =
-      urdf_arg.is_none() ? ecgrasp::robot::DefaultUrdfPath()
-                         : py::module_::import("os").attr("fspath")(urdf_arg).cast<std::string>();
+      urdf_arg.is_none() ? ecgrasp::robot::DefaultUrdfPath() : PathOf(urdf_arg);
   ecgrasp::sim::PhysicsParams physics;
   if (!physics_arg.is_none())
     physics = ecgrasp::sim::ParsePhysicsParams(AsJson(physics_arg, "physics"), "physics");
@@ -309,15 +312,14 @@ PYBIND11_MODULE(_ecgrasp, m) {
       "scene_camera",
       [](const py::object& scene) {
         const ecgrasp::scene::Scene s = SceneOf(scene);
-        return FromJson(ecgrasp::io::FormatCameraFile({s.camera.intrinsics, s.camera.X_WC}));
+        return FromJson(ecgrasp::io::FormatCameraFile(ecgrasp::scene::CameraFileOf(s)));
       },
       py::arg("scene"), "The scene's camera as a camera.json dict (with pose_world_camera).");
   m.def(
       "scene_object",
       [](const py::object& scene) {
         const ecgrasp::scene::Scene s = SceneOf(scene);
-        return FromJson(
-            ecgrasp::io::FormatObjectFile({"world", s.object.X_WO, s.object.extents_m}));
+        return FromJson(ecgrasp::io::FormatObjectFile(ecgrasp::scene::ObjectFileOf(s)));
       },
       py::arg("scene"), "The scene's target object box as an object.json dict (world frame).");
   m.def("simulate", &SimulateOne, py::arg("scene"), py::arg("plan_result"), py::arg("plan") = 0,

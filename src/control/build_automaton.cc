@@ -369,14 +369,18 @@ class Builder {
     }
   }
 
-  // A second way out of the mode AddMode added last, to the same next mode: `conditions`.
-  void AddAlternativeSwitch(std::vector<JumpCondition> conditions, const std::string& what) {
-    ControlSwitch alternative;
-    alternative.source = static_cast<int>(a_.modes.size()) - 1;
-    alternative.name = a_.modes.back().name + " " + what;
-    alternative.target = alternative.source + 1;
-    alternative.conditions = std::move(conditions);
-    a_.switches.push_back(std::move(alternative));
+  // A second way on from the push toward an edge that AddMode added last, to the same next
+  // mode: the palm at X_at_edge, where the fingers pass the edge as perceived (and where the
+  // hand is modelled to be next, as after the wrench switch), `normal` force-controlled and not
+  // measured. Fingers that pass the edge unloaded (the trailing ones carried the normal force
+  // all along) tilt no wrench.
+  void AddPastTheEdgeSwitch(const Isometry3d& X_at_edge, const Vector3d& normal) {
+    ControlSwitch past;
+    past.source = static_cast<int>(a_.modes.size()) - 1;
+    past.name = a_.modes.back().name + " past the edge";
+    past.target = past.source + 1;
+    past.conditions = {PoseSwitch(Waypoint{X_at_edge, false}, normal)};
+    a_.switches.push_back(std::move(past));
   }
 
   PoseReached PoseSwitch(const Waypoint& goal, const Vector3d& unmeasured = Vector3d::Zero(),
@@ -578,6 +582,7 @@ class Builder {
     double overshoot = 0.0;
     Vector3d direction = Vector3d::Zero();
     const char* failure = "the hand did not reach the next surface";
+    bool feels_the_edge = false;
     if (next != nullptr && next->kind == ece::EceKind::kWallGrasp) {
       object_target = ObjectAtWall(*next, &direction);
       overshoot = o_.push_overshoot_m;
@@ -592,6 +597,7 @@ class Builder {
       object_target = ObjectOverEdge(*next, 0.0, &direction);
       failure = "the object was not pushed to the edge";
       if (FingersTouchTheSupport()) {
+        feels_the_edge = true;
         overshoot = o_.push_overshoot_m;
         failure = "the fingers did not pass the edge";
         conditions.push_back(EdgeSwitch(Minus(next->wrench, e.wrench)));
@@ -610,16 +616,8 @@ class Builder {
     if (next != nullptr)
       mode.target_in_intersection = orientation_ok && InBoth(e.obb, next->obb, p);
     mode.palm = ForceMotion({target}, o_.contact_speed_m_per_s, n, ContactForce(e));
-    const bool toward_edge =
-        next != nullptr && next->kind == ece::EceKind::kEdgeGrasp && overshoot > 0.0;
     AddMode(std::move(mode), conditions, o_.wrench_hold_s, 0.0, failure);
-    // Fingers that pass the edge unloaded (the trailing ones carried the normal force all along)
-    // tilt no wrench: the palm where they pass it as perceived goes on too (where the hand is
-    // modelled to be next, as after the wrench switch).
-    if (toward_edge) {
-      AddAlternativeSwitch({PoseSwitch(Waypoint{Pose(R, p - overshoot * direction), false}, n)},
-                           "past the edge");
-    }
+    if (feels_the_edge) AddPastTheEdgeSwitch(Pose(R, p - overshoot * direction), n);
     X_hand_.translation() -= overshoot * direction;
     object_center_ = object_target;
   }
@@ -737,9 +735,7 @@ class Builder {
       if (feel) {
         AddMode(std::move(mode), {EdgeSwitch(predicted)}, o_.wrench_hold_s, 0.0,
                 "the fingers did not pass the edge");
-        AddAlternativeSwitch(
-            {PoseSwitch(Waypoint{Pose(X_hand_.linear(), p - overshoot * out), false}, up_)},
-            "past the edge");
+        AddPastTheEdgeSwitch(Pose(X_hand_.linear(), p - overshoot * out), up_);
       } else {
         AddMode(std::move(mode), {PoseSwitch(target, up_)}, 0.0, 0.0,
                 "the object was not pushed to the edge");

@@ -183,7 +183,8 @@ std::string SwitchMonitor::Closest() const {
 int SwitchMonitor::Update(const SensorReading& now, double dt_s) {
   for (std::size_t k = 0; k < switches_.size(); ++k) {
     const ControlSwitch& sw = automaton_.switches[static_cast<std::size_t>(switches_[k])];
-    for (std::size_t i = 0; i < sw.conditions.size() && sw.target != kFailed; ++i) {
+    // How near the switches that go on came (for Closest); the failure switches' clocks aside.
+    for (std::size_t i = 0; sw.target != kFailed && i < sw.conditions.size(); ++i) {
       const JumpCondition& c = sw.conditions[i];
       const bool is_pose = std::holds_alternative<PoseReached>(c);
       if (!is_pose && !std::holds_alternative<WrenchChange>(c) &&

@@ -14,6 +14,7 @@
 #include "ecgrasp/io/camera_file.h"
 #include "ecgrasp/pipeline/overlay.h"
 #include "ecgrasp/scene/ground_truth.h"
+#include "ecgrasp/scene/render_outputs.h"
 #include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/sim/run_plans.h"
 
@@ -215,11 +216,8 @@ SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelinePar
   const scene::RenderedFrame frame = scene::Render(scene);
   // The camera.json and object.json ecgrasp-render writes, read back as ecgrasp-plan reads
   // them: the evaluation plans (and with --sim, executes) what the CLI does on the same scene.
-  const io::CameraFile camera = io::ParseCameraFile(
-      io::FormatCameraFile({frame.intrinsics, scene.camera.X_WC}), scene.name + " camera");
-  const io::ObjectFile object = io::ParseObjectFile(
-      io::FormatObjectFile({"world", scene.object.X_WO, scene.object.extents_m}),
-      scene.name + " object");
+  const io::CameraFile camera = io::ReadBack(scene::CameraFileOf(scene));
+  const io::ObjectFile object = io::ReadBack(scene::ObjectFileOf(scene));
   const pipeline::PlanInputs inputs =
       pipeline::MakePlanInputs(perception::DepthImage::FromUnits(camera.intrinsics, frame.depth),
                                camera, object, scene.name + " camera", scene.name + " object");
@@ -255,9 +253,8 @@ SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelinePar
     const auto sim_start = std::chrono::steady_clock::now();
     result.simulated = true;
     // The plans.json ecgrasp-plan would write, read back: the runs are ecgrasp-sim's on that
-    // file, digit for digit (it rounds poses, and contacts are sensitive to the last digits).
-    const io::PlanFile file = io::ParsePlanFile(
-        io::FormatPlanFile(pipeline::ToPlanFile(planned, params.eces.so3_level)), scene.name);
+    // file, to the bit.
+    const io::PlanFile file = io::ReadBack(pipeline::ToPlanFile(planned, params.eces.so3_level));
     const robot::RobotModel model = robot::RobotModel::FromUrdfFile(sim->urdf_path);
     std::optional<robot::MotionCollisionChecker> checker;
     if (sim->collision_check) {

@@ -31,6 +31,14 @@ CameraFile ParseCameraFile(const std::string& json_text, const std::string& sour
   return camera;
 }
 
+CameraFile ReadBack(const CameraFile& camera) {
+  return ParseCameraFile(FormatCameraFile(camera), "camera.json (read back)");
+}
+
+ObjectFile ReadBack(const ObjectFile& object) {
+  return ParseObjectFile(FormatObjectFile(object), "object.json (read back)");
+}
+
 std::string FormatObjectFile(const ObjectFile& object) {
   ordered_json j;
   j["frame"] = object.frame;

@@ -349,6 +349,10 @@ PlanFile ParsePlanFile(const std::string& json_text, const std::string& source_n
   return file;
 }
 
+PlanFile ReadBack(const PlanFile& file) {
+  return ParsePlanFile(FormatPlanFile(file), "plans.json (read back)");
+}
+
 std::string FormatPlanFile(const PlanFile& file) {
   ordered_json root;
   root["format"] = kFormat;

@@ -1,10 +1,9 @@
 #include "robot/urdf_parse.h"
 
 #include <cmath>
-#include <mutex>
-
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <utility>

@@ -8,6 +8,14 @@
 
 namespace ecgrasp::scene {
 
+io::CameraFile CameraFileOf(const Scene& scene) {
+  return {scene.camera.intrinsics, scene.camera.X_WC};
+}
+
+io::ObjectFile ObjectFileOf(const Scene& scene) {
+  return {"world", scene.object.X_WO, scene.object.extents_m};
+}
+
 RenderSummary RenderToDirectory(const Scene& scene, const std::string& out_dir) {
   std::error_code error;
   std::filesystem::create_directories(out_dir, error);
@@ -26,10 +34,8 @@ RenderSummary RenderToDirectory(const Scene& scene, const std::string& out_dir) 
   io::WritePng16(dir + "depth.png", {frame.width(), frame.height(), frame.depth});
   io::WritePng16(dir + "labels.png", {frame.width(), frame.height(), frame.labels});
   io::WritePng8(dir + "boundaries.png", {frame.width(), frame.height(), frame.boundaries});
-  io::WriteTextFile(dir + "camera.json",
-                    io::FormatCameraFile({frame.intrinsics, scene.camera.X_WC}));
-  io::WriteTextFile(dir + "object.json",
-                    io::FormatObjectFile({"world", scene.object.X_WO, scene.object.extents_m}));
+  io::WriteTextFile(dir + "camera.json", io::FormatCameraFile(CameraFileOf(scene)));
+  io::WriteTextFile(dir + "object.json", io::FormatObjectFile(ObjectFileOf(scene)));
   io::WriteTextFile(dir + "ground_truth.json", FormatGroundTruth(scene, truth));
 
   const auto object_label = static_cast<std::uint16_t>(scene.primitives.size() + 1);

@@ -21,6 +21,10 @@ std::string FormatCameraFile(const CameraFile& camera);
 /// @throws std::runtime_error naming the source and the field.
 CameraFile ParseCameraFile(const std::string& json_text, const std::string& source);
 
+/// `camera` as a program reading its camera.json gets it (FormatCameraFile, then
+/// ParseCameraFile: the pose passes through a quaternion).
+CameraFile ReadBack(const CameraFile& camera);
+
 /// A ROS sensor_msgs/CameraInfo YAML (camera_calibration's format or a rostopic echo): width,
 /// height and the 3×3 K as "K: [...]", "k: [...]" or "camera_matrix: ... data: [...]"; no
 /// pose, depth_scale 0.001. Only these keys are read (no YAML library).
@@ -38,5 +42,7 @@ struct ObjectFile {
 std::string FormatObjectFile(const ObjectFile& object);
 /// @throws std::runtime_error naming the source and the field.
 ObjectFile ParseObjectFile(const std::string& json_text, const std::string& source);
+/// `object` as a program reading its object.json gets it (the same round trip).
+ObjectFile ReadBack(const ObjectFile& object);
 
 }  // namespace ecgrasp::io

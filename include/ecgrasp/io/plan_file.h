@@ -74,6 +74,11 @@ PlanFile ReadPlanFile(const std::string& path);
 /// The file's JSON text (2-space indent, keys in a fixed order, numbers round-trip exactly).
 std::string FormatPlanFile(const PlanFile& file);
 
+/// `file` as a program reading its plans.json gets it: FormatPlanFile, then ParsePlanFile. The
+/// numbers round-trip, but rotations pass through quaternions, so matrices differ in their last
+/// bits, and simulated contacts are sensitive to those.
+PlanFile ReadBack(const PlanFile& file);
+
 /// Writes FormatPlanFile(file). @throws std::runtime_error if the file cannot be written.
 void WritePlanFile(const PlanFile& file, const std::string& path);
 

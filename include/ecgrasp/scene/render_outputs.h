@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "ecgrasp/io/camera_file.h"
 #include "ecgrasp/scene/ground_truth.h"
 #include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/scene/scene.h"
@@ -17,6 +18,11 @@ struct RenderSummary {
   double render_time_s = 0.0;
   double ground_truth_time_s = 0.0;
 };
+
+/// What RenderToDirectory's camera.json holds: the scene's camera with its pose in the world.
+io::CameraFile CameraFileOf(const Scene& scene);
+/// What its object.json holds: the target object box in the world frame.
+io::ObjectFile ObjectFileOf(const Scene& scene);
 
 /// Renders the scene and writes into `out_dir` (created if needed): depth.png (uint16, units of
 /// depth_scale, 0 = invalid), labels.png (uint16 shape ids, see ground_truth.json "labels"),
