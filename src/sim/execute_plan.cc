@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -134,6 +135,64 @@ void CommandHand(const control::HandCommand& command, HandController& hand) {
   }
 }
 
+// What a failed mode ran into, seen step by step while it ran, for its failure's reason: an
+// arm joint at its limit (the palm controller cannot pass it; the inverse kinematics' branch
+// differs) and, in free space, what the robot touched (a link on something the camera did not
+// see, or the hand on the object). A timeout or an unexpected contact says why with it.
+class ModeWitness {
+ public:
+  void Reset(bool free_space) {
+    free_space_ = free_space;
+    touched_.clear();
+    hand_on_object_ = false;
+    joint_ = -1;
+  }
+
+  void Observe(const World& world) {
+    if (joint_ < 0) {
+      const Eigen::VectorXd q = world.ArmPositions();
+      const Eigen::VectorXd lower = world.ArmLowerLimits();
+      const Eigen::VectorXd upper = world.ArmUpperLimits();
+      for (int j = 0; j < q.size() && joint_ < 0; ++j) {
+        if (q[j] <= lower[j] + kAtLimit_rad || q[j] >= upper[j] - kAtLimit_rad) {
+          joint_ = j;
+          at_upper_ = q[j] >= upper[j] - kAtLimit_rad;
+          limit_rad_ = at_upper_ ? upper[j] : lower[j];
+        }
+      }
+    }
+    if (!free_space_) return;
+    if (touched_.empty() && world.RobotEnvironmentContacts() > 0) {
+      touched_ = world.RobotEnvironmentContactPair();
+    }
+    hand_on_object_ = hand_on_object_ || world.HandObjectContacts() > 0;
+  }
+
+  std::string Describe() const {
+    std::vector<std::string> seen;
+    if (!touched_.empty()) seen.push_back(touched_);
+    if (hand_on_object_) seen.push_back("the hand touched the object");
+    if (joint_ >= 0) {
+      std::ostringstream out;
+      out << "joint " << joint_ + 1 << " reached its " << (at_upper_ ? "upper" : "lower")
+          << " limit " << std::setprecision(3) << limit_rad_ << " rad";
+      seen.push_back(out.str());
+    }
+    std::string text;
+    for (const std::string& s : seen) text += (text.empty() ? "" : ", ") + s;
+    return text;
+  }
+
+ private:
+  static constexpr double kAtLimit_rad = 0.01;
+  bool free_space_ = false;
+  std::string touched_;
+  bool hand_on_object_ = false;
+  int joint_ = -1;
+  bool at_upper_ = false;
+  double limit_rad_ = 0.0;
+};
+
 }  // namespace
 
 bool ExecutionOptions::IsValid(std::string* error) const {
@@ -221,6 +280,7 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
   std::optional<Trajectory> trajectory;
   std::optional<control::SwitchMonitor> monitor;
   std::optional<Isometry3d> X_PalmO_hold_start;
+  ModeWitness witness;
   auto enter = [&](int m) {
     mode = m;
     mode_start = world.time_s();
@@ -234,6 +294,9 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
     entry.distal_rad = now.distal_rad;
     trajectory.emplace(now.X_WH, cm.palm);
     monitor.emplace(automaton, m, entry);
+    witness.Reset(cm.kind == control::ModeKind::kApproach ||
+                  cm.kind == control::ModeKind::kPositioning ||
+                  (cm.kind == control::ModeKind::kCaging && !cm.palm.force_axes[2]));
     HybridCommand command = CommandFor(cm, arm_plan.q_targets[static_cast<std::size_t>(m)]);
     command.X_WPalm_desired = now.X_WH * X_HPalm;
     arm.SetHybrid(command);
@@ -271,6 +334,7 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
     filtered.torque_Nm += alpha * (raw.torque_Nm - filtered.torque_Nm);
     hand_velocity += alpha_hand * (world.HandVelocities() - hand_velocity);
     frame(false);
+    witness.Observe(world);
     if (!result.arm_touched_environment && world.ArmEnvironmentContacts() > 0) {
       result.arm_touched_environment = true;
       result.arm_contact = world.ArmEnvironmentContactPair();
@@ -305,6 +369,9 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
       if (const std::string closest = monitor->Closest();
           !closest.empty() && std::holds_alternative<control::Clock>(sw.conditions.front())) {
         result.reason += " (" + closest + ")";
+      }
+      if (const std::string seen = witness.Describe(); !seen.empty()) {
+        result.reason += "; in the mode: " + seen;
       }
       result.failed_mode = cm.name;
       end_target = control::kFailed;

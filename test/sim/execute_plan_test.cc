@@ -2,6 +2,7 @@
 // into a hybrid automaton and executed on the simulated WAM + BH-262.
 #include "ecgrasp/sim/execute_plan.h"
 
+#include <algorithm>
 #include <iostream>
 #include <map>
 
@@ -284,6 +285,33 @@ TEST(ExecutePlanTest, TargetOutOfReachIsUnreachableNamingTheMode) {
   EXPECT_FALSE(r.failed_mode.empty());
   EXPECT_NE(r.reason.find("no inverse kinematics"), std::string::npos) << r.reason;
   EXPECT_NE(r.reason.find(r.failed_mode), std::string::npos) << r.reason;
+}
+
+// A free-space move driven down into the object fails on the unexpected contact, and its reason
+// says what was touched (read from the world's contacts while the mode ran), not only that the
+// F/T changed.
+TEST(ExecutePlanTest, AFailedFreeSpaceMoveSaysWhatItRanInto) {
+  const Planned& p = TableEdge();
+  control::HybridAutomaton automaton = SurfaceGraspAutomaton();
+  const auto positioning =
+      std::find_if(automaton.modes.begin(), automaton.modes.end(),
+                   [](const auto& m) { return m.kind == control::ModeKind::kPositioning; });
+  ASSERT_NE(positioning, automaton.modes.end());
+  ASSERT_EQ(positioning->palm.waypoints.size(), 1u);
+  positioning->palm.waypoints[0].X_WH.translation() = p.object_W.center();
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(kUrdf);
+  {
+    const auto world = World::Create(p.scene, kUrdf, PhysicsParams());
+    const ExecutionResult r = ExecutePlan(*world, model, automaton);
+    EXPECT_EQ(r.outcome, "failure");
+    EXPECT_EQ(r.failed_mode, positioning->name);
+    EXPECT_NE(r.reason.find("unexpected contact"), std::string::npos) << r.reason;
+    EXPECT_NE(r.reason.find("in the mode: "), std::string::npos) << r.reason;
+    // The fingers reach below the palm: they meet the table beside the object first.
+    EXPECT_TRUE(r.reason.find("the hand touched the object") != std::string::npos ||
+                r.reason.find(" touches 'table'") != std::string::npos)
+        << r.reason;
+  }
 }
 
 TEST(ExecutePlanTest, BadInputThrows) {
