@@ -221,12 +221,9 @@ int KnownId(const Reader& r, const std::set<int>& ids, const json& j, const std:
   return id;
 }
 
-}  // namespace
-
-PlanFile ParsePlanFile(const std::string& json_text, const std::string& source_name) {
-  const Reader r(source_name);
-  const json root = internal::ParseObject(r, json_text, source_name);
-  PlanFile file;
+// The top-level fields before "eces": the format and version this reader accepts, the frame,
+// the grid the ECEs' orientation sets are on, the poses, and where gravity came from.
+void ReadHeader(const Reader& r, const json& root, PlanFile* file) {
   if (const json* format = r.Find(root, "", "format")) {
     if (r.String(*format, "format") != kFormat) {
       r.Fail("format", std::string("expected \"") + kFormat + "\", got " + Describe(*format));
@@ -238,108 +235,142 @@ PlanFile ParsePlanFile(const std::string& json_text, const std::string& source_n
     }
   }
   if (const json* frame = r.Find(root, "", "frame")) {
-    file.frame = r.String(*frame, "frame");
-    if (file.frame != "world" && file.frame != "camera") {
-      r.Fail("frame", "expected \"world\" or \"camera\", got \"" + file.frame + "\"");
+    file->frame = r.String(*frame, "frame");
+    if (file->frame != "world" && file->frame != "camera") {
+      r.Fail("frame", "expected \"world\" or \"camera\", got \"" + file->frame + "\"");
     }
   }
   if (const json* cells = r.Find(root, "", "so3_cells")) {
     try {
-      file.so3_level = core::So3Grid::LevelForCellCount(r.Integer(*cells, "so3_cells"));
+      file->so3_level = core::So3Grid::LevelForCellCount(r.Integer(*cells, "so3_cells"));
     } catch (const std::invalid_argument& e) {
       r.Fail("so3_cells", e.what());
     }
   }
   if (const json* pose = r.Find(root, "", "hand_pose")) {
-    file.hand_pose = PoseFromJson(r, *pose, "hand_pose");
+    file->hand_pose = PoseFromJson(r, *pose, "hand_pose");
   }
   if (const json* pose = r.Find(root, "", "pose_world_camera")) {
-    file.pose_world_camera = PoseFromJson(r, *pose, "pose_world_camera");
+    file->pose_world_camera = PoseFromJson(r, *pose, "pose_world_camera");
   }
   if (const json* source = r.Find(root, "", "gravity_source")) {
-    file.gravity_source = r.String(*source, "gravity_source");
+    file->gravity_source = r.String(*source, "gravity_source");
   }
+}
 
+// The ECEs (their orientation sets on the grid of file->so3_level, so after ReadHeader), and
+// their ids: what the graph and the plans may refer to. An id may be given once only.
+std::set<int> ReadEces(const Reader& r, const json& root, PlanFile* file) {
   const json& eces = r.Array(r.Get(root, "", "eces"), "eces");
   std::set<int> ids;
   for (size_t i = 0; i < eces.size(); ++i) {
     const std::string path = Reader::Index("eces", i);
-    file.eces.push_back(EceFromJson(r, eces[i], path, file.so3_level));
-    if (!ids.insert(file.eces.back().id).second) {
-      r.Fail(path + ".id", "duplicate ECE id " + std::to_string(file.eces.back().id));
+    file->eces.push_back(EceFromJson(r, eces[i], path, file->so3_level));
+    if (!ids.insert(file->eces.back().id).second) {
+      r.Fail(path + ".id", "duplicate ECE id " + std::to_string(file->eces.back().id));
     }
   }
+  return ids;
+}
 
-  if (const json* graph = r.Find(root, "", "graph")) {
-    file.has_graph = true;
-    const json& edges = r.Array(r.Get(*graph, "graph", "edges"), "graph.edges");
-    for (size_t i = 0; i < edges.size(); ++i) {
-      const std::string path = Reader::Index("graph.edges", i);
-      if (!edges[i].is_array() || edges[i].size() != 2) {
-        r.Fail(path, "expected a [from_id, to_id] pair, got " + Describe(edges[i]));
-      }
-      const int from = KnownId(r, ids, edges[i][0], Reader::Index(path, 0));
-      const int to = KnownId(r, ids, edges[i][1], Reader::Index(path, 1));
-      file.edges.emplace_back(from, to);
+// The "graph" object: its edges, start and goals, each naming ECEs by an id in `ids`.
+void ReadGraph(const Reader& r, const std::set<int>& ids, const json& graph, PlanFile* file) {
+  file->has_graph = true;
+  const json& edges = r.Array(r.Get(graph, "graph", "edges"), "graph.edges");
+  for (size_t i = 0; i < edges.size(); ++i) {
+    const std::string path = Reader::Index("graph.edges", i);
+    if (!edges[i].is_array() || edges[i].size() != 2) {
+      r.Fail(path, "expected a [from_id, to_id] pair, got " + Describe(edges[i]));
     }
-    const json& start = r.Get(*graph, "graph", "start");
-    if (!start.is_null()) file.start_id = KnownId(r, ids, start, "graph.start");
-    const json& goals = r.Array(r.Get(*graph, "graph", "goals"), "graph.goals");
-    for (size_t i = 0; i < goals.size(); ++i) {
-      file.goal_ids.push_back(KnownId(r, ids, goals[i], Reader::Index("graph.goals", i)));
-    }
+    const int from = KnownId(r, ids, edges[i][0], Reader::Index(path, 0));
+    const int to = KnownId(r, ids, edges[i][1], Reader::Index(path, 1));
+    file->edges.emplace_back(from, to);
   }
+  const json& start = r.Get(graph, "graph", "start");
+  if (!start.is_null()) file->start_id = KnownId(r, ids, start, "graph.start");
+  const json& goals = r.Array(r.Get(graph, "graph", "goals"), "graph.goals");
+  for (size_t i = 0; i < goals.size(); ++i) {
+    file->goal_ids.push_back(KnownId(r, ids, goals[i], Reader::Index("graph.goals", i)));
+  }
+}
 
-  if (const json* plans = r.Find(root, "", "plans")) {
-    file.has_plans = true;
-    r.Array(*plans, "plans");
-    for (size_t i = 0; i < plans->size(); ++i) {
-      const std::string path = Reader::Index("plans", i);
-      const json& p = (*plans)[i];
-      planning::Plan plan;
-      const std::string ids_path = path + ".ece_ids";
-      const json& list = r.Array(r.Get(p, path, "ece_ids"), ids_path);
-      if (list.empty()) r.Fail(ids_path, "a plan needs at least one ECE");
-      for (size_t k = 0; k < list.size(); ++k) {
-        plan.ece_ids.push_back(KnownId(r, ids, list[k], Reader::Index(ids_path, k)));
-      }
-      plan.grasp_kind = KindFromJson(r, r.Get(p, path, "grasp_kind"), path + ".grasp_kind");
-      if (const json* score = r.Find(p, path, "score"))
-        plan.score = r.Number(*score, path + ".score");
-      file.plans.push_back(std::move(plan));
-      const json* check = r.Find(p, path, "collision_check");
-      if (i > 0 && (check != nullptr) != !file.collision_checks.empty()) {
-        r.Fail(path, "collision_check: every plan has one or none does");
-      }
-      if (check != nullptr) {
-        const std::string cp = path + ".collision_check";
-        PlanCollisionCheck c;
-        c.free = r.Boolean(r.Get(*check, cp, "free"), cp + ".free");
-        c.grasp_orientation =
-            r.Integer(r.Get(*check, cp, "grasp_orientation"), cp + ".grasp_orientation");
-        if (c.grasp_orientation < 0) r.Fail(cp + ".grasp_orientation", "expected >= 0");
-        c.hit = r.String(r.Get(*check, cp, "hit"), cp + ".hit");
-        file.collision_checks.push_back(std::move(c));
-      }
+// One plan at `path`: a non-empty sequence of known ECE ids, its grasp kind and its score.
+planning::Plan PlanFromJson(const Reader& r, const std::set<int>& ids, const json& p,
+                            const std::string& path) {
+  planning::Plan plan;
+  const std::string ids_path = path + ".ece_ids";
+  const json& list = r.Array(r.Get(p, path, "ece_ids"), ids_path);
+  if (list.empty()) r.Fail(ids_path, "a plan needs at least one ECE");
+  for (size_t k = 0; k < list.size(); ++k) {
+    plan.ece_ids.push_back(KnownId(r, ids, list[k], Reader::Index(ids_path, k)));
+  }
+  plan.grasp_kind = KindFromJson(r, r.Get(p, path, "grasp_kind"), path + ".grasp_kind");
+  if (const json* score = r.Find(p, path, "score")) plan.score = r.Number(*score, path + ".score");
+  return plan;
+}
+
+// A plan's "collision_check" object at path cp: whether the grasp is collision free, in which
+// grasp orientation, and what the hand hit otherwise.
+PlanCollisionCheck CollisionCheckFromJson(const Reader& r, const json& check,
+                                          const std::string& cp) {
+  PlanCollisionCheck c;
+  c.free = r.Boolean(r.Get(check, cp, "free"), cp + ".free");
+  c.grasp_orientation = r.Integer(r.Get(check, cp, "grasp_orientation"), cp + ".grasp_orientation");
+  if (c.grasp_orientation < 0) r.Fail(cp + ".grasp_orientation", "expected >= 0");
+  c.hit = r.String(r.Get(check, cp, "hit"), cp + ".hit");
+  return c;
+}
+
+// The "plans" array, with their collision checks: every plan has one or none does, so that
+// collision_checks[i] is plans[i]'s.
+void ReadPlans(const Reader& r, const std::set<int>& ids, const json& plans, PlanFile* file) {
+  file->has_plans = true;
+  r.Array(plans, "plans");
+  for (size_t i = 0; i < plans.size(); ++i) {
+    const std::string path = Reader::Index("plans", i);
+    const json& p = plans[i];
+    file->plans.push_back(PlanFromJson(r, ids, p, path));
+    const json* check = r.Find(p, path, "collision_check");
+    if (i > 0 && (check != nullptr) != !file->collision_checks.empty()) {
+      r.Fail(path, "collision_check: every plan has one or none does");
+    }
+    if (check != nullptr) {
+      file->collision_checks.push_back(
+          CollisionCheckFromJson(r, *check, path + ".collision_check"));
     }
   }
-  if (const json* search = r.Find(root, "", "search")) {
-    if (const json* v = r.Find(*search, "search", "length_limit_hit")) {
-      file.length_limit_hit = r.Boolean(*v, "search.length_limit_hit");
-    }
-    if (const json* v = r.Find(*search, "search", "count_limit_hit")) {
-      file.count_limit_hit = r.Boolean(*v, "search.count_limit_hit");
-    }
-    if (const json* v = r.Find(*search, "search", "expansion_limit_hit")) {
-      file.expansion_limit_hit = r.Boolean(*v, "search.expansion_limit_hit");
-    }
-    if (const json* v = r.Find(*search, "search", "all_paths")) {
-      file.all_paths = r.Boolean(*v, "search.all_paths");
-    }
-    if (const json* v = r.Find(*search, "search", "no_plan_reason")) {
-      file.no_plan_reason = r.String(*v, "search.no_plan_reason");
-    }
+}
+
+// The "search" object: which limits the plan search hit, and why it found no plan if so.
+void ReadSearch(const Reader& r, const json& search, PlanFile* file) {
+  if (const json* v = r.Find(search, "search", "length_limit_hit")) {
+    file->length_limit_hit = r.Boolean(*v, "search.length_limit_hit");
   }
+  if (const json* v = r.Find(search, "search", "count_limit_hit")) {
+    file->count_limit_hit = r.Boolean(*v, "search.count_limit_hit");
+  }
+  if (const json* v = r.Find(search, "search", "expansion_limit_hit")) {
+    file->expansion_limit_hit = r.Boolean(*v, "search.expansion_limit_hit");
+  }
+  if (const json* v = r.Find(search, "search", "all_paths")) {
+    file->all_paths = r.Boolean(*v, "search.all_paths");
+  }
+  if (const json* v = r.Find(search, "search", "no_plan_reason")) {
+    file->no_plan_reason = r.String(*v, "search.no_plan_reason");
+  }
+}
+
+}  // namespace
+
+PlanFile ParsePlanFile(const std::string& json_text, const std::string& source_name) {
+  const Reader r(source_name);
+  const json root = internal::ParseObject(r, json_text, source_name);
+  PlanFile file;
+  ReadHeader(r, root, &file);
+  const std::set<int> ids = ReadEces(r, root, &file);
+  if (const json* graph = r.Find(root, "", "graph")) ReadGraph(r, ids, *graph, &file);
+  if (const json* plans = r.Find(root, "", "plans")) ReadPlans(r, ids, *plans, &file);
+  if (const json* search = r.Find(root, "", "search")) ReadSearch(r, *search, &file);
   if (const json* timings = r.Find(root, "", "timings_s")) {
     r.ExpectObject(*timings, "timings_s");
     for (const auto& [stage, seconds] : timings->items()) {
