@@ -279,6 +279,144 @@ class ProjectorTiles {
   std::vector<int> all_;
 };
 
+// Per pixel, whether the surface point it sees is in the projector's shadow (1) or not (0):
+// facing away from the projector, or with a shape between it and the projector. Pure geometry,
+// whatever the sensor settings: the boundary image marks these pixels either way.
+std::vector<char> ProjectorShadows(const Scene& scene, const std::vector<Shape>& shapes,
+                                   const std::vector<double>& t_best,
+                                   const std::vector<Eigen::Vector3f>& normal_W) {
+  const core::CameraIntrinsics& k = scene.camera.intrinsics;
+  const Eigen::Matrix3d R_WC = scene.camera.X_WC.linear();
+  const Eigen::Vector3d p_WC = scene.camera.X_WC.translation();
+  const size_t n = t_best.size();
+  const Eigen::Vector3d p_WProjector = p_WC + scene.sensor.baseline_m * R_WC.col(0);
+  const ProjectorTiles tiles(shapes, k, R_WC, p_WProjector);
+  std::vector<Eigen::Vector3d> projector_S(shapes.size());
+  for (size_t s = 0; s < shapes.size(); ++s) {
+    projector_S[s] = shapes[s].R_WS.transpose() * (p_WProjector - shapes[s].p_WS);
+  }
+  std::vector<char> shadow(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(t_best[i])) continue;
+    const int u = static_cast<int>(i % k.width);
+    const int v = static_cast<int>(i / k.width);
+    const Eigen::Vector3d p_W = p_WC + t_best[i] * (R_WC * k.Ray(u, v));
+    const Eigen::Vector3d to_projector = p_WProjector - p_W;
+    if (normal_W[i].cast<double>().dot(to_projector) <= 0.0) {  // faces away from it
+      shadow[i] = 1;
+      continue;
+    }
+    const Eigen::Vector3d p_P = R_WC.transpose() * (p_W - p_WProjector);
+    const std::vector<int>& candidates =
+        tiles.At(k.fx * p_P.x() / p_P.z() + k.cx, k.fy * p_P.y() / p_P.z() + k.cy);
+    const double length = to_projector.norm();
+    const double t_max = 1.0 - 1e-4 / std::max(length, 1e-6);  // stop 0.1 mm short of p
+    for (int s : candidates) {
+      Hit hit;
+      if (IntersectLocal(shapes[s], projector_S[s], shapes[s].R_WS.transpose() * -to_projector,
+                         1e-9, t_max, &hit)) {
+        shadow[i] = 1;
+        break;
+      }
+    }
+  }
+  return shadow;
+}
+
+// Standard deviation of the axial depth noise [m] at depth z [m] on a surface seen at
+// incidence angle acos(cos_incidence) (Nguyen et al. 2012): quadratic in the distance from
+// noise_c_m, growing without bound towards grazing incidence.
+double AxialNoiseSigma(const SensorModel& sensor, double z, double cos_incidence) {
+  const double theta = std::acos(cos_incidence);
+  const double angular = theta < 1.5 ? theta * theta / ((M_PI_2 - theta) * (M_PI_2 - theta)) : 1e3;
+  return sensor.noise_a_m + sensor.noise_b_per_m * (z - sensor.noise_c_m) * (z - sensor.noise_c_m) +
+         sensor.noise_d_m / std::sqrt(z) * angular;
+}
+
+// The sensor model, pixel by pixel (Nguyen et al. 2012 noise, Kinect disparity steps): fills
+// frame->true_depth_m from the exact depth t_best, and frame->depth with what the sensor
+// measures (0 where it measures nothing: in a projector shadow, out of range, at grazing
+// incidence, dropped out, or beyond depth.png's range).
+void ApplySensor(const Scene& scene, const std::vector<double>& t_best,
+                 const std::vector<Eigen::Vector3f>& normal_W, const std::vector<char>& shadow,
+                 RenderedFrame* frame) {
+  const core::CameraIntrinsics& k = scene.camera.intrinsics;
+  const SensorModel& sensor = scene.sensor;
+  const Eigen::Matrix3d R_WC = scene.camera.X_WC.linear();
+  const size_t n = t_best.size();
+  const bool ideal = sensor.ideal;
+  const double cos_max_incidence = std::cos(sensor.max_incidence_deg * M_PI / 180.0);
+  const double disparity_scale = sensor.native_focal_px * std::abs(sensor.baseline_m);
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(t_best[i])) continue;
+    const double z_true = t_best[i];
+    frame->true_depth_m[i] = static_cast<float>(z_true);
+    double z = z_true;
+    if (!ideal) {
+      const int u = static_cast<int>(i % k.width);
+      const int v = static_cast<int>(i / k.width);
+      const Eigen::Vector3d ray_C = k.Ray(u, v);
+      const Eigen::Vector3d normal_C = R_WC.transpose() * normal_W[i].cast<double>();
+      const double cos_incidence = std::min(1.0, std::abs(normal_C.dot(ray_C)) / ray_C.norm());
+      if (sensor.projector_shadows && shadow[i]) continue;
+      if (sensor.range_limits && (z < sensor.min_range_m || z > sensor.max_range_m)) continue;
+      if (sensor.grazing_invalid && cos_incidence < cos_max_incidence) continue;
+      if (sensor.dropout_probability > 0.0 &&
+          Uniform01(scene.seed, i, 2) < sensor.dropout_probability) {
+        continue;
+      }
+      if (sensor.axial_noise) {
+        const double sigma = AxialNoiseSigma(sensor, z, cos_incidence);
+        z += sigma * StandardNormal(scene.seed, i);
+      }
+      if (sensor.disparity_quantization && disparity_scale > 0.0 && z > 0.0) {
+        const double steps = sensor.subpixel_steps;
+        const double disparity = std::round(disparity_scale / z * steps) / steps;
+        if (disparity <= 0.0) continue;
+        z = disparity_scale / disparity;
+      }
+    }
+    const double units = std::round(z / k.depth_scale);
+    if (units >= 1.0 && units <= 65535.0) frame->depth[i] = static_cast<std::uint16_t>(units);
+  }
+}
+
+// Occlusion boundaries from the exact depth t_best: |Δz| > 2 % of z between 4-neighbours
+// (PCL's OrganizedEdgeBase default), or a neighbour that sees nothing; and the projector
+// shadows. A projector shadow wins over an occlusion class; otherwise a pixel keeps the first
+// class it is given.
+void MarkBoundaries(const core::CameraIntrinsics& k, const std::vector<double>& t_best,
+                    const std::vector<char>& shadow, std::vector<std::uint8_t>* boundaries) {
+  auto mark = [&](size_t i, PixelBoundary b) {
+    if ((*boundaries)[i] == static_cast<std::uint8_t>(PixelBoundary::kNone)) {
+      (*boundaries)[i] = static_cast<std::uint8_t>(b);
+    }
+  };
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const size_t i = static_cast<size_t>(v) * k.width + u;
+      if (!std::isfinite(t_best[i])) continue;
+      if (shadow[i]) {
+        (*boundaries)[i] = static_cast<std::uint8_t>(PixelBoundary::kProjectorShadow);
+      }
+      const int du[4] = {1, -1, 0, 0};
+      const int dv[4] = {0, 0, 1, -1};
+      for (int q = 0; q < 4; ++q) {
+        const int un = u + du[q];
+        const int vn = v + dv[q];
+        if (un < 0 || vn < 0 || un >= k.width || vn >= k.height) continue;
+        const size_t j = static_cast<size_t>(vn) * k.width + un;
+        if (!std::isfinite(t_best[j])) {
+          mark(i, PixelBoundary::kOccluding);
+        } else if (t_best[j] - t_best[i] > 0.02 * t_best[i]) {
+          mark(i, PixelBoundary::kOccluding);
+          mark(j, PixelBoundary::kOccluded);
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<SceneFace> SceneFaces(const Scene& scene) {
@@ -332,9 +470,6 @@ std::vector<SceneFace> SceneFaces(const Scene& scene) {
 
 RenderedFrame Render(const Scene& scene) {
   const core::CameraIntrinsics& k = scene.camera.intrinsics;
-  const SensorModel& sensor = scene.sensor;
-  const Eigen::Matrix3d R_WC = scene.camera.X_WC.linear();
-  const Eigen::Vector3d p_WC = scene.camera.X_WC.translation();
   const std::vector<Shape> shapes = MakeShapes(scene);
   const size_t n = static_cast<size_t>(k.width) * static_cast<size_t>(k.height);
 
@@ -350,113 +485,9 @@ RenderedFrame Render(const Scene& scene) {
   std::vector<double> t_best;
   std::vector<Eigen::Vector3f> normal_W;
   CastPrimaryRays(scene, shapes, &t_best, &frame.labels, &frame.faces, &normal_W);
-
-  // Projector shadows: geometry, marked in the boundary image whatever the sensor settings.
-  const Eigen::Vector3d p_WProjector = p_WC + sensor.baseline_m * R_WC.col(0);
-  const ProjectorTiles tiles(shapes, k, R_WC, p_WProjector);
-  std::vector<Eigen::Vector3d> projector_S(shapes.size());
-  for (size_t s = 0; s < shapes.size(); ++s) {
-    projector_S[s] = shapes[s].R_WS.transpose() * (p_WProjector - shapes[s].p_WS);
-  }
-  std::vector<char> shadow(n, 0);
-  for (size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(t_best[i])) continue;
-    const int u = static_cast<int>(i % k.width);
-    const int v = static_cast<int>(i / k.width);
-    const Eigen::Vector3d p_W = p_WC + t_best[i] * (R_WC * k.Ray(u, v));
-    const Eigen::Vector3d to_projector = p_WProjector - p_W;
-    if (normal_W[i].cast<double>().dot(to_projector) <= 0.0) {  // faces away from it
-      shadow[i] = 1;
-      continue;
-    }
-    const Eigen::Vector3d p_P = R_WC.transpose() * (p_W - p_WProjector);
-    const std::vector<int>& candidates =
-        tiles.At(k.fx * p_P.x() / p_P.z() + k.cx, k.fy * p_P.y() / p_P.z() + k.cy);
-    const double length = to_projector.norm();
-    const double t_max = 1.0 - 1e-4 / std::max(length, 1e-6);  // stop 0.1 mm short of p
-    for (int s : candidates) {
-      Hit hit;
-      if (IntersectLocal(shapes[s], projector_S[s], shapes[s].R_WS.transpose() * -to_projector,
-                         1e-9, t_max, &hit)) {
-        shadow[i] = 1;
-        break;
-      }
-    }
-  }
-
-  // The sensor model, pixel by pixel (Nguyen et al. 2012 noise, Kinect disparity steps).
-  const bool ideal = sensor.ideal;
-  const double cos_max_incidence = std::cos(sensor.max_incidence_deg * M_PI / 180.0);
-  const double disparity_scale = sensor.native_focal_px * std::abs(sensor.baseline_m);
-  for (size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(t_best[i])) continue;
-    const double z_true = t_best[i];
-    frame.true_depth_m[i] = static_cast<float>(z_true);
-    double z = z_true;
-    if (!ideal) {
-      const int u = static_cast<int>(i % k.width);
-      const int v = static_cast<int>(i / k.width);
-      const Eigen::Vector3d ray_C = k.Ray(u, v);
-      const Eigen::Vector3d normal_C = R_WC.transpose() * normal_W[i].cast<double>();
-      const double cos_incidence = std::min(1.0, std::abs(normal_C.dot(ray_C)) / ray_C.norm());
-      if (sensor.projector_shadows && shadow[i]) continue;
-      if (sensor.range_limits && (z < sensor.min_range_m || z > sensor.max_range_m)) continue;
-      if (sensor.grazing_invalid && cos_incidence < cos_max_incidence) continue;
-      if (sensor.dropout_probability > 0.0 &&
-          Uniform01(scene.seed, i, 2) < sensor.dropout_probability) {
-        continue;
-      }
-      if (sensor.axial_noise) {
-        const double theta = std::acos(cos_incidence);
-        const double angular =
-            theta < 1.5 ? theta * theta / ((M_PI_2 - theta) * (M_PI_2 - theta)) : 1e3;
-        const double sigma =
-            sensor.noise_a_m +
-            sensor.noise_b_per_m * (z - sensor.noise_c_m) * (z - sensor.noise_c_m) +
-            sensor.noise_d_m / std::sqrt(z) * angular;
-        z += sigma * StandardNormal(scene.seed, i);
-      }
-      if (sensor.disparity_quantization && disparity_scale > 0.0 && z > 0.0) {
-        const double steps = sensor.subpixel_steps;
-        const double disparity = std::round(disparity_scale / z * steps) / steps;
-        if (disparity <= 0.0) continue;
-        z = disparity_scale / disparity;
-      }
-    }
-    const double units = std::round(z / k.depth_scale);
-    if (units >= 1.0 && units <= 65535.0) frame.depth[i] = static_cast<std::uint16_t>(units);
-  }
-
-  // Occlusion boundaries from the exact depth: |Δz| > 2 % of z between 4-neighbours (PCL's
-  // OrganizedEdgeBase default), or a neighbour that sees nothing.
-  auto mark = [&](size_t i, PixelBoundary b) {
-    if (frame.boundaries[i] == static_cast<std::uint8_t>(PixelBoundary::kNone)) {
-      frame.boundaries[i] = static_cast<std::uint8_t>(b);
-    }
-  };
-  for (int v = 0; v < k.height; ++v) {
-    for (int u = 0; u < k.width; ++u) {
-      const size_t i = static_cast<size_t>(v) * k.width + u;
-      if (!std::isfinite(t_best[i])) continue;
-      if (shadow[i]) {
-        frame.boundaries[i] = static_cast<std::uint8_t>(PixelBoundary::kProjectorShadow);
-      }
-      const int du[4] = {1, -1, 0, 0};
-      const int dv[4] = {0, 0, 1, -1};
-      for (int q = 0; q < 4; ++q) {
-        const int un = u + du[q];
-        const int vn = v + dv[q];
-        if (un < 0 || vn < 0 || un >= k.width || vn >= k.height) continue;
-        const size_t j = static_cast<size_t>(vn) * k.width + un;
-        if (!std::isfinite(t_best[j])) {
-          mark(i, PixelBoundary::kOccluding);
-        } else if (t_best[j] - t_best[i] > 0.02 * t_best[i]) {
-          mark(i, PixelBoundary::kOccluding);
-          mark(j, PixelBoundary::kOccluded);
-        }
-      }
-    }
-  }
+  const std::vector<char> shadow = ProjectorShadows(scene, shapes, t_best, normal_W);
+  ApplySensor(scene, t_best, normal_W, shadow, &frame);
+  MarkBoundaries(k, t_best, shadow, &frame.boundaries);
   return frame;
 }
 
