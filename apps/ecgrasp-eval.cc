@@ -60,6 +60,20 @@ void PrintTotals(const std::string& name, const ecgrasp::eval::Totals& t) {
         100.0 * t.top_ranked_successes / t.ranked_scenes, t.random_plan_successes,
         100.0 * t.random_plan_successes / t.ranked_scenes);
   }
+  if (t.perturbed_runs > 0) {
+    auto perturbed = [&](EceKind k) {
+      const auto runs = t.perturbed_runs_by_kind.find(k);
+      const auto ok = t.perturbed_successes_by_kind.find(k);
+      return std::to_string(ok == t.perturbed_successes_by_kind.end() ? 0 : ok->second) + "/" +
+             std::to_string(runs == t.perturbed_runs_by_kind.end() ? 0 : runs->second);
+    };
+    std::printf(
+        "%-8s perturbed: surface %s, wall %s, edge %s, all %d/%d runs (%.0f %%); %d of %d plans "
+        "succeeded in every run\n",
+        "", perturbed(EceKind::kSurfaceGrasp).c_str(), perturbed(EceKind::kWallGrasp).c_str(),
+        perturbed(EceKind::kEdgeGrasp).c_str(), t.perturbed_successes, t.perturbed_runs,
+        100.0 * t.perturbed_successes / t.perturbed_runs, t.robust_plans, t.perturbed_plans);
+  }
 }
 
 // Prints the totals per scene kind and overall, and writes the report.
@@ -138,14 +152,21 @@ std::optional<int> ParseRun(const ecgrasp::cli::ArgParser& args, ecgrasp::eval::
         ecgrasp::io::ReadTextFile(args.Get("--params")), args.Get("--params"));
   }
   if (args.Has("--all-paths")) options->params.search.all_paths = true;
-  if (!args.Has("--sim") && (args.Has("--urdf") || args.Has("--no-collision-check"))) {
-    std::cerr << "ecgrasp-eval: --urdf and --no-collision-check go with --sim\n";
+  if (!args.Has("--sim") &&
+      (args.Has("--urdf") || args.Has("--no-collision-check") || args.Has("--perturb") ||
+       args.Has("--perturb-m") || args.Has("--perturb-rad"))) {
+    std::cerr << "ecgrasp-eval: --urdf, --no-collision-check and --perturb* go with --sim\n";
     return 2;
   }
   if (args.Has("--sim")) {
     options->sim.emplace();
     options->sim->urdf_path = args.Get("--urdf", ecgrasp::robot::DefaultUrdfPath());
     options->sim->collision_check = !args.Has("--no-collision-check");
+    options->sim->perturbed_runs = args.GetInt("--perturb", 0, 0, 100);
+    options->sim->perturb_position_m =
+        args.GetDouble("--perturb-m", options->sim->perturb_position_m, 0.0, 0.1);
+    options->sim->perturb_yaw_rad =
+        args.GetDouble("--perturb-rad", options->sim->perturb_yaw_rad, 0.0, 3.15);
     ecgrasp::robot::RobotModel::FromUrdfFile(options->sim->urdf_path);  // fails before any work
   }
   const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -257,6 +278,16 @@ int Run(int argc, const char* const* argv) {
                  "with --sim: robot URDF (default: the installed/bundled wam7_bh262.urdf)");
   args.AddFlag("--no-collision-check",
                "with --sim: run plans whose free-space motions hit the measured points too");
+  args.AddOption("--perturb", "K",
+                 "with --sim: run each plan K more times (0..100, default 0) with the object's "
+                 "true pose a little off from what the camera saw (the plan unchanged), and "
+                 "report the success of those runs and the plans that succeed in all of them");
+  args.AddOption("--perturb-m", "M",
+                 "with --perturb: shift the object by up to M metres along each axis of its "
+                 "support plane, 0..0.1 (default 0.005)");
+  args.AddOption("--perturb-rad", "R",
+                 "with --perturb: turn the object about gravity by up to R rad, 0..3.15 (default "
+                 "0.05)");
   args.AddOption("--jobs", "N", "scenes evaluated at once, in N processes (default: all cores)");
   args.AddOption("--shard", "I/N", "evaluate scenes I-1, I-1+N, I-1+2N, ... only (1 <= I <= N)");
   args.AddFlag("--force", "evaluate every scene again, also those REPORT_DIR holds");

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <optional>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -42,6 +45,28 @@ std::string Fixed(double value, int digits) {
   char text[32];
   std::snprintf(text, sizeof text, "%.*f", digits, value);
   return text;
+}
+
+// FNV-1a of the text: a seed that is the same on every machine (std::hash is not).
+std::uint64_t Fnv1a(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+// A uniform draw in [-1, 1) from the generator's top 53 bits (std::uniform_real_distribution
+// differs between standard libraries).
+double Symmetric(std::mt19937_64& rng) {
+  return 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
+}
+
+template <typename Map>
+int CountOf(const Map& map, ece::EceKind kind) {
+  const auto it = map.find(kind);
+  return it == map.end() ? 0 : it->second;
 }
 
 ordered_json TotalsJson(const Totals& t) {
@@ -82,6 +107,21 @@ ordered_json TotalsJson(const Totals& t) {
     simulation["ranking"] = {{"scenes", t.ranked_scenes},
                              {"top_ranked_successes", t.top_ranked_successes},
                              {"random_plan_successes", t.random_plan_successes}};
+    if (t.perturbed_runs > 0) {
+      ordered_json perturbed;
+      perturbed["runs"] = t.perturbed_runs;
+      perturbed["successes"] = t.perturbed_successes;
+      ordered_json perturbed_kinds = ordered_json::object();
+      for (const ece::EceKind kind : kGraspKinds) {
+        perturbed_kinds[std::string(ece::ToString(kind))] = {
+            {"runs", CountOf(t.perturbed_runs_by_kind, kind)},
+            {"successes", CountOf(t.perturbed_successes_by_kind, kind)}};
+      }
+      perturbed["by_grasp_kind"] = std::move(perturbed_kinds);
+      perturbed["plans"] = t.perturbed_plans;
+      perturbed["robust_plans"] = t.robust_plans;
+      simulation["perturbed"] = std::move(perturbed);
+    }
     j["simulation"] = std::move(simulation);
   }
   return j;
@@ -167,6 +207,20 @@ void SimulationTables(const std::vector<std::pair<std::string, Totals>>& rows, s
               ? Fixed(100.0 * all.random_plan_successes / all.ranked_scenes, 0) + " %"
               : std::string("–"))
       << ").\n";
+  if (all.perturbed_runs > 0) {
+    auto kind = [&](ece::EceKind k) {
+      const int runs = CountOf(all.perturbed_runs_by_kind, k);
+      const int ok = CountOf(all.perturbed_successes_by_kind, k);
+      return std::string(ece::ToString(k)) + " " + std::to_string(ok) + "/" + std::to_string(runs) +
+             " (" + Percent(ok, runs) + ")";
+    };
+    out << "\nWith the object's pose perturbed: " << all.perturbed_successes << " of "
+        << all.perturbed_runs << " runs succeeded ("
+        << Percent(all.perturbed_successes, all.perturbed_runs) << "; "
+        << kind(ece::EceKind::kSurfaceGrasp) << ", " << kind(ece::EceKind::kWallGrasp) << ", "
+        << kind(ece::EceKind::kEdgeGrasp) << "); " << all.robust_plans << " of "
+        << all.perturbed_plans << " plans succeeded in every run.\n";
+  }
   std::vector<std::pair<int, std::string>> counted;
   for (const auto& [reason, count] : all.failure_reasons) counted.emplace_back(-count, reason);
   std::sort(counted.begin(), counted.end());
@@ -194,6 +248,10 @@ ordered_json SceneJson(const SceneResult& r) {
       p["failed_mode"] = v.failed_mode;
       p["simulated_s"] = v.simulated_s;
       p["sim_wall_s"] = v.sim_wall_s;
+      if (v.perturbed_runs > 0) {
+        p["perturbed_runs"] = v.perturbed_runs;
+        p["perturbed_successes"] = v.perturbed_successes;
+      }
     }
     plans.push_back(std::move(p));
   }
@@ -207,9 +265,43 @@ ordered_json SceneJson(const SceneResult& r) {
 
 }  // namespace
 
+bool SimOptions::IsValid(std::string* error) const {
+  std::string message;
+  if (perturbed_runs < 0 || perturbed_runs > 100) {
+    message = "perturbed_runs must be in 0..100, got " + std::to_string(perturbed_runs);
+  } else if (!(std::isfinite(perturb_position_m) && perturb_position_m >= 0.0)) {
+    message = "perturb_position_m must be a finite number >= 0";
+  } else if (!(std::isfinite(perturb_yaw_rad) && perturb_yaw_rad >= 0.0)) {
+    message = "perturb_yaw_rad must be a finite number >= 0";
+  }
+  if (error != nullptr) *error = message;
+  return message.empty();
+}
+
+scene::Scene PerturbedScene(const scene::Scene& scene, const SimOptions& sim, int plan, int run) {
+  std::mt19937_64 rng(Fnv1a(scene.name) ^ (static_cast<std::uint64_t>(plan) << 32) ^
+                      static_cast<std::uint64_t>(run));
+  Eigen::Vector3d up = -sim.physics.gravity_W;
+  up = up.norm() > 0.0 ? Eigen::Vector3d(up.normalized()) : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d a = up.unitOrthogonal();
+  const Eigen::Vector3d b = up.cross(a);
+  const double da = sim.perturb_position_m * Symmetric(rng);
+  const double db = sim.perturb_position_m * Symmetric(rng);
+  const double yaw = sim.perturb_yaw_rad * Symmetric(rng);
+  scene::Scene moved = scene;
+  Eigen::Isometry3d& X = moved.object.X_WO;
+  X.linear() = Eigen::AngleAxisd(yaw, up).toRotationMatrix() * X.linear();
+  X.translation() += da * a + db * b;
+  return moved;
+}
+
 SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelineParams& params,
                           const JudgeOptions& judge, const SimOptions* sim,
                           const std::string& overlay_png) {
+  std::string error;
+  if (sim != nullptr && !sim->IsValid(&error)) {
+    throw std::invalid_argument("eval::EvaluateScene: SimOptions." + error);
+  }
   SceneResult result;
   result.name = scene.name;
   result.kind = KindOf(scene.name);
@@ -270,6 +362,14 @@ SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelinePar
       v.failed_mode = run.result.failed_mode;
       v.simulated_s = run.result.simulated_s;
       v.sim_wall_s = run.result.wall_s;
+      // The same plan on the object as it truly is, a little off from what the camera saw.
+      for (int i = 0; i < sim->perturbed_runs; ++i) {
+        const sim::PlanExecution again =
+            sim::RunPlanOfFile(PerturbedScene(scene, *sim, v.plan, i), sim->urdf_path, sim->physics,
+                               model, file, static_cast<int>(k), {}, checker ? &*checker : nullptr);
+        ++v.perturbed_runs;
+        v.perturbed_successes += again.result.success ? 1 : 0;
+      }
     }
     result.sim_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_start).count();
@@ -321,6 +421,15 @@ Totals Summarize(const std::vector<SceneResult>& results, const std::string& kin
         ++t.success_by_kind[v.grasp_kind];
       } else {
         ++t.failure_reasons[v.outcome + " | " + FailureKind(v)];
+      }
+      if (v.perturbed_runs > 0) {
+        t.perturbed_runs += v.perturbed_runs;
+        t.perturbed_successes += v.perturbed_successes;
+        t.perturbed_runs_by_kind[v.grasp_kind] += v.perturbed_runs;
+        t.perturbed_successes_by_kind[v.grasp_kind] += v.perturbed_successes;
+        ++t.perturbed_plans;
+        t.robust_plans +=
+            v.outcome == "success" && v.perturbed_successes == v.perturbed_runs ? 1 : 0;
       }
     }
   }
@@ -463,6 +572,16 @@ SceneResult ParseSceneResultJson(const std::string& text, const std::string& sou
       v.failed_mode = r.String(r.Get(p, path, "failed_mode"), Reader::Join(path, "failed_mode"));
       v.simulated_s = r.Number(r.Get(p, path, "simulated_s"), Reader::Join(path, "simulated_s"));
       v.sim_wall_s = r.Number(r.Get(p, path, "sim_wall_s"), Reader::Join(path, "sim_wall_s"));
+      if (const json* runs = r.Find(p, path, "perturbed_runs")) {
+        v.perturbed_runs = r.Integer(*runs, Reader::Join(path, "perturbed_runs"));
+        v.perturbed_successes = r.Integer(r.Get(p, path, "perturbed_successes"),
+                                          Reader::Join(path, "perturbed_successes"));
+        if (v.perturbed_runs < 0 || v.perturbed_successes < 0 ||
+            v.perturbed_successes > v.perturbed_runs) {
+          r.Fail(Reader::Join(path, "perturbed_successes"),
+                 "must be in 0..perturbed_runs, and perturbed_runs >= 0");
+        }
+      }
     }
     result.plans.push_back(std::move(v));
   }

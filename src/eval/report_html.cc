@@ -134,6 +134,13 @@ std::string FormatReportHtml(const std::vector<SceneResult>& results,
          << "); a random plan: " << Number(100.0 * all.random_plan_successes / all.ranked_scenes, 0)
          << " %</td></tr>\n";
   }
+  if (all.perturbed_runs > 0) {
+    html << "<tr><td>runs succeeding with the object's pose perturbed</td><td>not "
+            "measured</td><td>"
+         << all.perturbed_successes << " of " << all.perturbed_runs << " ("
+         << Share(all.perturbed_successes, all.perturbed_runs) << "); " << all.robust_plans
+         << " of " << all.perturbed_plans << " plans succeeded in every run</td></tr>\n";
+  }
   html << "</table>\n";
 
   // Charts.

@@ -137,6 +137,9 @@ void EvaluateInProcesses(const SceneSet& scenes, const RunOptions& options,
 void CheckOptions(const SceneSet& scenes, const RunOptions& o) {
   if (scenes.count() < 1) throw std::invalid_argument("the run has no scenes");
   if (o.jobs < 1 || o.jobs > 1024) throw std::invalid_argument("jobs must be in [1, 1024]");
+  if (std::string error; o.sim && !o.sim->IsValid(&error)) {
+    throw std::invalid_argument("sim." + error);
+  }
   if (o.shard_count < 1 || o.shard < 1 || o.shard > o.shard_count) {
     throw std::invalid_argument("shard must be I/N with 1 <= I <= N");
   }
@@ -169,6 +172,11 @@ std::string FormatRunJson(const SceneSet& scenes, const RunOptions& options) {
     j["sim"] = {{"urdf", options.sim->urdf_path},
                 {"collision_check", options.sim->collision_check},
                 {"physics", ordered_json::parse(sim::FormatPhysicsParams(options.sim->physics))}};
+    if (options.sim->perturbed_runs > 0) {
+      j["sim"]["perturbed"] = {{"runs", options.sim->perturbed_runs},
+                               {"position_m", options.sim->perturb_position_m},
+                               {"yaw_rad", options.sim->perturb_yaw_rad}};
+    }
   } else {
     j["sim"] = nullptr;
   }

@@ -70,7 +70,7 @@ TEST(EcgraspEvalAppTest, ShippedScenesAreJudged) {
 TEST(EcgraspEvalAppTest, SmokeRunWithSimulation) {
   const std::string out = ecgrasp::test::ScratchDir() + "/eval_sim";
   const auto run = Eval("--scenes " + kScenes + "table_open " + kScenes + "shelf " + kScenes +
-                        "table_wall --sim --jobs 1 --out " + out);
+                        "table_wall --sim --perturb 1 --jobs 1 --out " + out);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("table_open: 1 plans, 1 real, 1 succeeded in simulation"),
             std::string::npos)
@@ -78,6 +78,7 @@ TEST(EcgraspEvalAppTest, SmokeRunWithSimulation) {
   EXPECT_NE(run.output.find("simulated: surface 1/3"), std::string::npos) << run.output;
   const nlohmann::json j = nlohmann::json::parse(ecgrasp::io::ReadTextFile(out + "/results.json"));
   int plans = 0, real = 0, simulated = 0, successes = 0, collisions = 0;
+  int perturbed_runs = 0, perturbed_successes = 0;
   for (int i = 0; i < 3; ++i) {
     const nlohmann::json scene = nlohmann::json::parse(
         ecgrasp::io::ReadTextFile(out + "/scenes/00000" + std::to_string(i) + ".json"));
@@ -89,6 +90,8 @@ TEST(EcgraspEvalAppTest, SmokeRunWithSimulation) {
       ++simulated;
       successes += p["outcome"] == "success" ? 1 : 0;
       collisions += p["outcome"] == "collision" ? 1 : 0;
+      perturbed_runs += p["perturbed_runs"].get<int>();
+      perturbed_successes += p["perturbed_successes"].get<int>();
     }
     EXPECT_GT(std::filesystem::file_size(out + "/scenes/00000" + std::to_string(i) + ".png"),
               1000u);
@@ -100,6 +103,15 @@ TEST(EcgraspEvalAppTest, SmokeRunWithSimulation) {
   EXPECT_EQ(j["totals"]["simulation"]["outcomes"]["collision"], collisions);
   EXPECT_EQ(successes, 1);
   EXPECT_EQ(collisions, plans - 1);
+  // One perturbed run per plan; the rejected plans are rejected again (the measured points
+  // did not move).
+  EXPECT_EQ(perturbed_runs, plans);
+  EXPECT_EQ(j["totals"]["simulation"]["perturbed"]["runs"], perturbed_runs);
+  EXPECT_EQ(j["totals"]["simulation"]["perturbed"]["successes"], perturbed_successes);
+  EXPECT_LE(perturbed_successes, 1);
+  EXPECT_NE(run.output.find("perturbed: surface " + std::to_string(perturbed_successes) + "/3"),
+            std::string::npos)
+      << run.output;
   const std::string html = ecgrasp::io::ReadTextFile(out + "/index.html");
   for (const char* name : {"table_open", "shelf", "table_wall"}) {
     EXPECT_NE(html.find(std::string("<h3 id='") + name + "'>"), std::string::npos) << name;
@@ -152,7 +164,11 @@ TEST(EcgraspEvalAppTest, BadArgumentsGiveOneLineAndExit2) {
       {"--scenes " + kScenes + "banana --seed 2 --out " + out, "--seed goes with --generate"},
       {"--scenes " + missing + " --out " + out, missing},
       {"--generate 1 --params " + out + "/none.json --out " + out, out + "/none.json"},
-      {"--generate 1 --urdf x.urdf --out " + out, "--urdf and --no-collision-check go with --sim"},
+      {"--generate 1 --urdf x.urdf --out " + out, "--urdf, --no-collision-check and --perturb"},
+      {"--generate 1 --perturb 2 --out " + out, "--perturb* go with --sim"},
+      {"--generate 1 --sim --perturb 101 --out " + out, "--perturb"},
+      {"--generate 1 --sim --perturb 1 --perturb-m -0.1 --out " + out, "--perturb-m"},
+      {"--generate 1 --sim --perturb 1 --perturb-rad x --out " + out, "--perturb-rad"},
       {"--generate 2 --shard 3/2 --out " + out, "option --shard: expected I/N"},
       {"--generate 2 --shard 0/2 --out " + out, "option --shard: expected I/N"},
       {"--generate 2 --shard a/b --out " + out, "option --shard: expected I/N"},

@@ -1,5 +1,8 @@
 #include "ecgrasp/eval/evaluate.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -85,6 +88,101 @@ TEST(EvaluateTest, SimulatedPlansCarryTheirOutcome) {
   EXPECT_GT(r.plans[0].simulated_s, 5.0);
   EXPECT_GT(r.sim_time_s, 0.0);
   EXPECT_EQ(Summarize({r}).success_by_kind.at(ece::EceKind::kSurfaceGrasp), 1);
+}
+
+// Perturbed runs: at zero amplitude the world is the nominal one, and a deterministic simulation
+// gives the nominal outcome every time.
+TEST(EvaluateTest, PerturbedRunsOfTheNominalPoseRepeatItsOutcome) {
+  SimOptions sim;
+  sim.urdf_path = std::string(ECGRASP_DATA_DIR) + "/urdf/wam7_bh262.urdf";
+  sim.perturbed_runs = 2;
+  sim.perturb_position_m = 0.0;
+  sim.perturb_yaw_rad = 0.0;
+  const SceneResult r =
+      EvaluateScene(scene::ReadSceneFile(kScenes + "table_open/scene.json"), {}, {}, &sim);
+  ASSERT_EQ(r.plans.size(), 1u);
+  ASSERT_EQ(r.plans[0].outcome, "success") << r.plans[0].sim_reason;
+  EXPECT_EQ(r.plans[0].perturbed_runs, 2);
+  EXPECT_EQ(r.plans[0].perturbed_successes, 2);
+  const Totals t = Summarize({r});
+  EXPECT_EQ(t.perturbed_runs, 2);
+  EXPECT_EQ(t.perturbed_successes_by_kind.at(ece::EceKind::kSurfaceGrasp), 2);
+  EXPECT_EQ(t.robust_plans, 1);
+  // The counts go through the scene file and back.
+  const SceneResult back = ParseSceneResultJson(FormatSceneResultJson(r, 0), "scene.json");
+  EXPECT_EQ(back.plans[0].perturbed_runs, 2);
+  EXPECT_EQ(back.plans[0].perturbed_successes, 2);
+  std::string text = FormatSceneResultJson(r, 0);
+  const std::string field = "\"perturbed_successes\": 2";
+  ASSERT_NE(text.find(field), std::string::npos) << text;
+  text.replace(text.find(field), field.size(), "\"perturbed_successes\": 3");
+  try {
+    ParseSceneResultJson(text, "scene.json");
+    ADD_FAILURE() << "more successes than runs was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("plans[0].perturbed_successes"), std::string::npos)
+        << e.what();
+  }
+  // A plan that failed in its nominal run is not robust, whatever its perturbed runs did.
+  SceneResult failed = r;
+  failed.plans[0].outcome = "failure";
+  EXPECT_EQ(Summarize({failed}).robust_plans, 0);
+  EXPECT_EQ(Summarize({failed}).perturbed_plans, 1);
+}
+
+// The object moves within the amplitudes, in the plane normal to gravity and about it, the same
+// way for the same scene, plan and run, and differently for another run.
+TEST(EvaluateTest, PerturbedScenesMoveTheObjectWithinTheAmplitudes) {
+  const scene::Scene nominal = scene::ReadSceneFile(kScenes + "banana/scene.json");
+  SimOptions sim;
+  sim.perturb_position_m = 0.005;
+  sim.perturb_yaw_rad = 0.05;
+  const Eigen::Vector3d up = -sim.physics.gravity_W.normalized();
+  const Eigen::Isometry3d& X0 = nominal.object.X_WO;
+  double largest_shift = 0.0;
+  double largest_yaw = 0.0;
+  for (int plan = 1; plan <= 5; ++plan) {
+    for (int run = 0; run < 20; ++run) {
+      const scene::Scene moved = PerturbedScene(nominal, sim, plan, run);
+      const Eigen::Isometry3d& X = moved.object.X_WO;
+      const Eigen::Vector3d shift = X.translation() - X0.translation();
+      EXPECT_NEAR(shift.dot(up), 0.0, 1e-12);
+      const Eigen::Vector3d across = shift - shift.dot(up) * up;
+      EXPECT_LE(across.norm(), std::sqrt(2.0) * sim.perturb_position_m + 1e-12);
+      const Eigen::AngleAxisd turn(X.linear() * X0.linear().transpose());
+      if (turn.angle() > 1e-9) {
+        EXPECT_NEAR(std::abs(turn.axis().dot(up)), 1.0, 1e-9);
+      }
+      EXPECT_LE(turn.angle(), sim.perturb_yaw_rad + 1e-12);
+      largest_shift = std::max(largest_shift, across.norm());
+      largest_yaw = std::max(largest_yaw, turn.angle());
+      EXPECT_TRUE(PerturbedScene(nominal, sim, plan, run).object.X_WO.isApprox(X, 0.0));
+      EXPECT_EQ(moved.object.extents_m, nominal.object.extents_m);
+      EXPECT_EQ(moved.primitives.size(), nominal.primitives.size());
+    }
+  }
+  // 100 draws use most of the range.
+  EXPECT_GT(largest_shift, 0.8 * sim.perturb_position_m);
+  EXPECT_GT(largest_yaw, 0.8 * sim.perturb_yaw_rad);
+  EXPECT_FALSE(PerturbedScene(nominal, sim, 1, 0)
+                   .object.X_WO.isApprox(PerturbedScene(nominal, sim, 1, 1).object.X_WO));
+
+  std::string error;
+  EXPECT_TRUE(sim.IsValid(&error)) << error;
+  SimOptions bad = sim;
+  bad.perturbed_runs = 101;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("perturbed_runs"), std::string::npos) << error;
+  bad = sim;
+  bad.perturb_position_m = -0.001;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("perturb_position_m"), std::string::npos) << error;
+  bad = sim;
+  bad.perturb_yaw_rad = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("perturb_yaw_rad"), std::string::npos) << error;
+  bad.urdf_path = std::string(ECGRASP_DATA_DIR) + "/urdf/wam7_bh262.urdf";
+  EXPECT_THROW(EvaluateScene(nominal, {}, {}, &bad), std::invalid_argument);
 }
 
 SceneResult Made(const std::string& name, std::vector<std::pair<ece::EceKind, bool>> plans) {

@@ -28,6 +28,10 @@ struct PlanVerdict {
   std::string failed_mode;
   double simulated_s = 0.0;
   double sim_wall_s = 0.0;
+  /// With SimOptions::perturbed_runs: the runs of the same plan on the object's true pose
+  /// perturbed, and how many of them succeeded.
+  int perturbed_runs = 0;
+  int perturbed_successes = 0;
 };
 
 /// A scene rendered, planned and judged.
@@ -55,7 +59,23 @@ struct SimOptions {
   sim::PhysicsParams physics;
   /// Check the free-space motions against the measured points first (ecgrasp-sim's default).
   bool collision_check = true;
+  /// Robustness: each plan also runs this many times on the scene with the object's true pose
+  /// perturbed (the plan, made from the unperturbed depth image, stays as it is, as when the
+  /// robot's perception of the object is a little off): shifted in the support plane (the
+  /// plane normal to gravity) by up to perturb_position_m along each of two axes and turned
+  /// about gravity by up to perturb_yaw_rad, uniformly, from a generator seeded by the scene's
+  /// name, the plan and the run (the same draws on every machine).
+  int perturbed_runs = 0;
+  double perturb_position_m = 0.005;
+  double perturb_yaw_rad = 0.05;
+
+  /// perturbed_runs in 0..100, the amplitudes finite and >= 0; otherwise *error names the field.
+  bool IsValid(std::string* error = nullptr) const;
 };
+
+/// The scene with its object moved as the perturbed run `run` (0-based) of plan `plan`
+/// (1-based) draws it (SimOptions).
+scene::Scene PerturbedScene(const scene::Scene& scene, const SimOptions& sim, int plan, int run);
 
 /// Renders `scene` (its sensor model), plans on the depth image with `params` (the default hand
 /// pose, as ecgrasp-plan), and judges every plan's final grasp with JudgeGrasp on the scene's
@@ -88,6 +108,14 @@ struct Totals {
   std::map<std::string, int> outcomes;
   std::map<std::string, int> failure_reasons;
   double sim_time_s = 0.0;
+  /// Robustness (plans run perturbed): the perturbed runs and their successes, per grasp kind;
+  /// the plans that succeeded in the nominal run and in every perturbed one.
+  int perturbed_runs = 0;
+  int perturbed_successes = 0;
+  std::map<ece::EceKind, int> perturbed_runs_by_kind;
+  std::map<ece::EceKind, int> perturbed_successes_by_kind;
+  int perturbed_plans = 0;
+  int robust_plans = 0;
   /// Ranking (simulated scenes with a plan): scenes whose top-ranked plan (plan 1) succeeded,
   /// and the number expected of a plan drawn at random per scene (the sum over those scenes of
   /// the share of their plans that succeeded).
