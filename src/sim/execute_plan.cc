@@ -193,6 +193,266 @@ class ModeWitness {
   double limit_rad_ = 0.0;
 };
 
+// The joint-space branch of the arm through the start pose and every mode's nominal end, for
+// the palm (the automaton's poses are of H, the palm face) in the arm's base frame B.
+robot::ArmBranch SolveBranch(const World& world, const robot::RobotModel& model,
+                             const HybridAutomaton& automaton, const Isometry3d& X_HPalm,
+                             const robot::IkOptions& ik) {
+  const std::vector<Isometry3d> ends_WH = control::NominalEnds(automaton);
+  std::vector<Isometry3d> ends_WPalm;
+  for (const Isometry3d& X : ends_WH) ends_WPalm.push_back(X * X_HPalm);
+  const Isometry3d X_BW = world.LinkPose("wam_base").inverse();
+  std::vector<Isometry3d> targets_B;
+  for (const Isometry3d& X : ends_WPalm) targets_B.push_back(X_BW * X);
+  return robot::SolveArmBranch(model, X_BW * automaton.X_WH_start * X_HPalm, targets_B, ik);
+}
+
+// Teleports the arm to `q_start` with the hand open and gravity compensated, and steps once so
+// that contacts are found; what the robot then touches in the scene (the run cannot start
+// there), or nothing.
+std::optional<std::string> PlaceAtStart(World& world, const Eigen::VectorXd& q_start) {
+  world.ResetArm(q_start);
+  world.ResetHand(Eigen::VectorXd::Zero(kNumHandJoints));
+  world.SetArmTorques(world.ArmGravityTorques());
+  world.Step();
+  if (world.RobotEnvironmentContacts() > 0) return world.RobotEnvironmentContactPair();
+  return std::nullopt;
+}
+
+// `result` with the wall-clock time since `wall_start` (every way out of ExecutePlan).
+ExecutionResult WithWallTime(ExecutionResult& result,
+                             std::chrono::steady_clock::time_point wall_start) {
+  result.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+// One run of the automaton from the start pose: the state carried from control step to control
+// step (the current mode, its trajectory and jump-condition monitor, the filtered sensors) and
+// the result it fills. Constructed right after PlaceAtStart: the constructor reads the object's
+// start pose and the sensors' first values.
+class PlanRun {
+ public:
+  PlanRun(World& world, const HybridAutomaton& automaton, const ExecutionOptions& options,
+          const robot::ArmBranch& arm_plan, const Isometry3d& X_PalmH, double start_time_s)
+      : world_(world),
+        automaton_(automaton),
+        options_(options),
+        arm_plan_(arm_plan),
+        X_PalmH_(X_PalmH),
+        X_HPalm_(X_PalmH.inverse()),
+        dt_(world.params().time_step_s),
+        start_time_s_(start_time_s),
+        up_(-world.params().gravity_W.normalized()),
+        p_WO_start_(world.ObjectPose().translation()),
+        hand_(options.hand),
+        filtered_(ToCore(world.SensorWrenchInWorld())),
+        alpha_(dt_ / (options.wrench_filter_time_constant_s + dt_)),
+        hand_velocity_(world.HandVelocities()),
+        alpha_hand_(dt_ / (options.finger_velocity_filter_time_constant_s + dt_)) {}
+
+  // Runs from the initial mode until a switch to success or failure, or the time limit.
+  ExecutionResult Run() {
+    Enter(automaton_.initial_mode);
+    Frame(false);
+    std::optional<int> end_target;
+    while (!end_target) end_target = Step();
+    Finish(*end_target);
+    return result_;
+  }
+
+ private:
+  // Switches to mode `m`: its trajectory from where the palm is now, its monitor with the
+  // sensors now as the mode's entry values, the arm's and hand's commands and a new record.
+  void Enter(int m) {
+    mode_ = m;
+    mode_start_s_ = world_.time_s();
+    const control::ControlMode& cm = automaton_.modes[m];
+    const control::SensorReading now = Read(world_, X_PalmH_, filtered_, hand_velocity_, 0.0);
+    control::ModeEntry entry;
+    entry.X_WH = now.X_WH;
+    entry.wrench_W = filtered_;
+    entry.p_W_sensor = now.p_W_sensor;
+    entry.proximal_rad = now.proximal_rad;
+    entry.distal_rad = now.distal_rad;
+    trajectory_.emplace(now.X_WH, cm.palm);
+    monitor_.emplace(automaton_, m, entry);
+    witness_.Reset(cm.kind == control::ModeKind::kApproach ||
+                   cm.kind == control::ModeKind::kPositioning ||
+                   (cm.kind == control::ModeKind::kCaging && !cm.palm.force_axes[2]));
+    HybridCommand command = CommandFor(cm, arm_plan_.q_targets[static_cast<std::size_t>(m)]);
+    command.X_WPalm_desired = now.X_WH * X_HPalm_;
+    arm_.SetHybrid(command);
+    CommandHand(cm.hand, hand_);
+    ModeRecord record;
+    record.mode = m;
+    record.name = cm.name;
+    record.entry_time_s = mode_start_s_ - start_time_s_;
+    record.X_WH_entry = now.X_WH;
+    result_.modes.push_back(record);
+    if (cm.kind == control::ModeKind::kHold) {
+      X_PalmO_hold_start_ = world_.PalmPose().inverse() * world_.ObjectPose();
+    }
+  }
+
+  // Hands the world to options.on_frame once every frame period, and at the end (`last`).
+  void Frame(bool last) {
+    const double t = world_.time_s() - start_time_s_;
+    if (!options_.on_frame || (!last && t < next_frame_s_ - 1e-9)) return;
+    options_.on_frame(world_, t, automaton_.modes[mode_].name);
+    next_frame_s_ += options_.frame_period_s;
+  }
+
+  // One control step; the run's end (kSucceeded or kFailed) if a switch or the time limit
+  // ended it, nothing if it goes on (possibly in a mode just entered).
+  std::optional<int> Step() {
+    const double mode_time = world_.time_s() - mode_start_s_;
+    const control::ControlMode& cm = automaton_.modes[mode_];
+    Advance(mode_time);
+    const control::SensorReading now =
+        Read(world_, X_PalmH_, filtered_, hand_velocity_, world_.time_s() - mode_start_s_);
+    const int fired = monitor_->Update(now, dt_);
+    const bool out_of_time = world_.time_s() - start_time_s_ > options_.max_simulated_s;
+    if (fired < 0 && !out_of_time) return std::nullopt;
+    RecordExit(now);
+    if (fired < 0) {
+      result_.reason =
+          "the run took longer than " + std::to_string(options_.max_simulated_s) + " s";
+      result_.failed_mode = cm.name;
+      return control::kFailed;
+    }
+    return TakeSwitch(automaton_.switches[static_cast<std::size_t>(fired)], now, cm);
+  }
+
+  // Moves the controllers' targets along the trajectory, steps the world and the sensor
+  // filters, and notes what the step ran into.
+  void Advance(double mode_time_s) {
+    arm_.UpdateHybridTarget(trajectory_->At(mode_time_s) * X_HPalm_,
+                            arm_.hybrid_command().wrench_T);
+    arm_.Update(world_);
+    hand_.Update(world_);
+    world_.Step();
+    const core::Wrench raw = ToCore(world_.SensorWrenchInWorld());
+    filtered_.force_N += alpha_ * (raw.force_N - filtered_.force_N);
+    filtered_.torque_Nm += alpha_ * (raw.torque_Nm - filtered_.torque_Nm);
+    hand_velocity_ += alpha_hand_ * (world_.HandVelocities() - hand_velocity_);
+    Frame(false);
+    witness_.Observe(world_);
+    if (!result_.arm_touched_environment && world_.ArmEnvironmentContacts() > 0) {
+      result_.arm_touched_environment = true;
+      result_.arm_contact = world_.ArmEnvironmentContactPair();
+      result_.arm_contact_time_s = world_.time_s() - start_time_s_;
+    }
+  }
+
+  // The current mode's record at its exit: time, wrench, contacts, palm and object.
+  void RecordExit(const control::SensorReading& now) {
+    ModeRecord& record = result_.modes.back();
+    record.exit_time_s = world_.time_s() - start_time_s_;
+    record.wrench_at_switch_W = filtered_;
+    record.hand_object_contacts = world_.HandObjectContacts();
+    record.hand_environment_contacts = world_.HandEnvironmentContacts();
+    record.X_WH_exit = now.X_WH;
+    record.p_WO_exit = world_.ObjectPose().translation();
+  }
+
+  // Follows the switch `sw` that fired in mode `cm`: records what it measured, then ends the run
+  // (with the failure's reason) or enters the next mode (nothing returned).
+  std::optional<int> TakeSwitch(const control::ControlSwitch& sw, const control::SensorReading& now,
+                                const control::ControlMode& cm) {
+    ModeRecord& record = result_.modes.back();
+    record.ended_by = sw.name;
+    std::string what;
+    for (const control::JumpCondition& c : sw.conditions) {
+      what += (what.empty() ? "" : ", ") + Describe(c, now, monitor_->entry());
+    }
+    record.condition = what;
+    if (sw.target == control::kFailed) {
+      result_.reason = sw.failure_reason;
+      if (const std::string closest = monitor_->Closest();
+          !closest.empty() && std::holds_alternative<control::Clock>(sw.conditions.front())) {
+        result_.reason += " (" + closest + ")";
+      }
+      if (const std::string seen = witness_.Describe(); !seen.empty()) {
+        result_.reason += "; in the mode: " + seen;
+      }
+      result_.failed_mode = cm.name;
+      return control::kFailed;
+    }
+    if (sw.target == control::kSucceeded) return control::kSucceeded;
+    Enter(sw.target);
+    return std::nullopt;
+  }
+
+  // The last frame and the measurements at the end of the run; a run that reached kSucceeded
+  // is a success only if it meets every criterion of ExecutionOptions.
+  void Finish(int end_target) {
+    Frame(true);
+    result_.simulated_s = world_.time_s() - start_time_s_;
+    result_.object_rise_m = (world_.ObjectPose().translation() - p_WO_start_).dot(up_);
+    result_.finger_contacts = world_.FingerObjectContacts();
+    if (X_PalmO_hold_start_) {
+      const Isometry3d X_PalmO = world_.PalmPose().inverse() * world_.ObjectPose();
+      result_.slip_hold_m = (X_PalmO.translation() - X_PalmO_hold_start_->translation()).norm();
+    }
+    if (end_target == control::kSucceeded) {
+      result_.reason = UnmetCriterion();
+      if (!result_.reason.empty()) result_.failed_mode = automaton_.modes[mode_].name;
+    }
+    result_.success = end_target == control::kSucceeded && result_.reason.empty();
+    result_.outcome = result_.success ? "success" : "failure";
+  }
+
+  // Why a run whose automaton succeeded still failed: the first success criterion of
+  // ExecutionOptions that the end measurements do not meet, or "" if they meet every one.
+  std::string UnmetCriterion() const {
+    const int touching =
+        static_cast<int>(std::count_if(result_.finger_contacts.begin(),
+                                       result_.finger_contacts.end(), [](int n) { return n > 0; }));
+    std::ostringstream why;
+    why.precision(3);
+    if (result_.object_rise_m < options_.min_lift_m) {
+      why << "the object rose " << result_.object_rise_m << " m, less than " << options_.min_lift_m
+          << " m";
+    } else if (touching < options_.min_fingers_touching) {
+      why << touching << " finger(s) touch the object at the end";
+    } else if (result_.slip_hold_m > options_.max_slip_m) {
+      why << "the object slipped " << result_.slip_hold_m << " m in the hand while holding";
+    } else if (result_.arm_touched_environment) {
+      why << "an arm link touched the environment (" << result_.arm_contact << " at "
+          << result_.arm_contact_time_s << " s)";
+    }
+    return why.str();
+  }
+
+  World& world_;
+  const HybridAutomaton& automaton_;
+  const ExecutionOptions& options_;
+  const robot::ArmBranch& arm_plan_;
+  const Isometry3d X_PalmH_;
+  const Isometry3d X_HPalm_;
+  const double dt_;
+  const double start_time_s_;
+  const Vector3d up_;
+  // Initialised in this order, the order of the reads of the world in the constructor.
+  const Vector3d p_WO_start_;
+  ArmController arm_;
+  HandController hand_;
+  core::Wrench filtered_;  // the F/T wrench through the low-pass filter (W)
+  const double alpha_;
+  Eigen::VectorXd hand_velocity_;  // the hand joints' velocities through theirs
+  const double alpha_hand_;
+
+  int mode_ = 0;
+  double mode_start_s_ = 0.0;
+  std::optional<Trajectory> trajectory_;
+  std::optional<control::SwitchMonitor> monitor_;
+  std::optional<Isometry3d> X_PalmO_hold_start_;
+  ModeWitness witness_;
+  double next_frame_s_ = 0.0;
+  ExecutionResult result_;
+};
+
 }  // namespace
 
 bool ExecutionOptions::IsValid(std::string* error) const {
@@ -227,20 +487,9 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
       "sim::ExecutePlan: the robot model has " << model.num_joints() << " joints, the world 7");
   const auto wall_start = std::chrono::steady_clock::now();
   ExecutionResult result;
-  auto finish = [&](ExecutionResult& r) -> ExecutionResult {
-    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    return r;
-  };
   const Isometry3d X_PalmH(Eigen::Translation3d(0.0, 0.0, automaton.palm_face_offset_m));
-  const Isometry3d X_HPalm = X_PalmH.inverse();
-  const std::vector<Isometry3d> ends_WH = control::NominalEnds(automaton);
-  std::vector<Isometry3d> ends_WPalm;
-  for (const Isometry3d& X : ends_WH) ends_WPalm.push_back(X * X_HPalm);
-  const Isometry3d X_BW = world.LinkPose("wam_base").inverse();
-  std::vector<Isometry3d> targets_B;
-  for (const Isometry3d& X : ends_WPalm) targets_B.push_back(X_BW * X);
   const robot::ArmBranch arm_plan =
-      robot::SolveArmBranch(model, X_BW * automaton.X_WH_start * X_HPalm, targets_B, options.ik);
+      SolveBranch(world, model, automaton, X_PalmH.inverse(), options.ik);
   if (!arm_plan.reached_all()) {
     const std::string unreachable =
         arm_plan.q_start.size() == 0
@@ -249,172 +498,18 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
     result.outcome = "unreachable";
     result.failed_mode = unreachable;
     result.reason = "no inverse kinematics for the target of mode '" + unreachable + "'";
-    return finish(result);
+    return WithWallTime(result, wall_start);
   }
 
-  const double dt = world.params().time_step_s;
-  const double start_time = world.time_s();
-  const Vector3d up = -world.params().gravity_W.normalized();
-  world.ResetArm(arm_plan.q_start);
-  world.ResetHand(Eigen::VectorXd::Zero(kNumHandJoints));
-  world.SetArmTorques(world.ArmGravityTorques());
-  world.Step();
-  if (world.RobotEnvironmentContacts() > 0) {
+  const double start_time_s = world.time_s();
+  if (const std::optional<std::string> contact = PlaceAtStart(world, arm_plan.q_start)) {
     result.outcome = "unreachable";
     result.failed_mode = automaton.modes[automaton.initial_mode].name;
-    result.reason = "the robot collides with the scene at the start pose (" +
-                    world.RobotEnvironmentContactPair() + ")";
-    return finish(result);
+    result.reason = "the robot collides with the scene at the start pose (" + *contact + ")";
+    return WithWallTime(result, wall_start);
   }
-  const Vector3d p_WO_start = world.ObjectPose().translation();
-
-  ArmController arm;
-  HandController hand(options.hand);
-  core::Wrench filtered = ToCore(world.SensorWrenchInWorld());
-  const double alpha = dt / (options.wrench_filter_time_constant_s + dt);
-  Eigen::VectorXd hand_velocity = world.HandVelocities();
-  const double alpha_hand = dt / (options.finger_velocity_filter_time_constant_s + dt);
-
-  int mode = automaton.initial_mode;
-  double mode_start = world.time_s();
-  std::optional<Trajectory> trajectory;
-  std::optional<control::SwitchMonitor> monitor;
-  std::optional<Isometry3d> X_PalmO_hold_start;
-  ModeWitness witness;
-  auto enter = [&](int m) {
-    mode = m;
-    mode_start = world.time_s();
-    const control::ControlMode& cm = automaton.modes[m];
-    const control::SensorReading now = Read(world, X_PalmH, filtered, hand_velocity, 0.0);
-    control::ModeEntry entry;
-    entry.X_WH = now.X_WH;
-    entry.wrench_W = filtered;
-    entry.p_W_sensor = now.p_W_sensor;
-    entry.proximal_rad = now.proximal_rad;
-    entry.distal_rad = now.distal_rad;
-    trajectory.emplace(now.X_WH, cm.palm);
-    monitor.emplace(automaton, m, entry);
-    witness.Reset(cm.kind == control::ModeKind::kApproach ||
-                  cm.kind == control::ModeKind::kPositioning ||
-                  (cm.kind == control::ModeKind::kCaging && !cm.palm.force_axes[2]));
-    HybridCommand command = CommandFor(cm, arm_plan.q_targets[static_cast<std::size_t>(m)]);
-    command.X_WPalm_desired = now.X_WH * X_HPalm;
-    arm.SetHybrid(command);
-    CommandHand(cm.hand, hand);
-    ModeRecord record;
-    record.mode = m;
-    record.name = cm.name;
-    record.entry_time_s = mode_start - start_time;
-    record.X_WH_entry = now.X_WH;
-    result.modes.push_back(record);
-    if (cm.kind == control::ModeKind::kHold) {
-      X_PalmO_hold_start = world.PalmPose().inverse() * world.ObjectPose();
-    }
-  };
-  enter(mode);
-  double next_frame_s = 0.0;
-  auto frame = [&](bool last) {
-    const double t = world.time_s() - start_time;
-    if (!options.on_frame || (!last && t < next_frame_s - 1e-9)) return;
-    options.on_frame(world, t, automaton.modes[mode].name);
-    next_frame_s += options.frame_period_s;
-  };
-  frame(false);
-
-  int end_target = control::kFailed;
-  while (true) {
-    const double mode_time = world.time_s() - mode_start;
-    const control::ControlMode& cm = automaton.modes[mode];
-    arm.UpdateHybridTarget(trajectory->At(mode_time) * X_HPalm, arm.hybrid_command().wrench_T);
-    arm.Update(world);
-    hand.Update(world);
-    world.Step();
-    const core::Wrench raw = ToCore(world.SensorWrenchInWorld());
-    filtered.force_N += alpha * (raw.force_N - filtered.force_N);
-    filtered.torque_Nm += alpha * (raw.torque_Nm - filtered.torque_Nm);
-    hand_velocity += alpha_hand * (world.HandVelocities() - hand_velocity);
-    frame(false);
-    witness.Observe(world);
-    if (!result.arm_touched_environment && world.ArmEnvironmentContacts() > 0) {
-      result.arm_touched_environment = true;
-      result.arm_contact = world.ArmEnvironmentContactPair();
-      result.arm_contact_time_s = world.time_s() - start_time;
-    }
-    const control::SensorReading now =
-        Read(world, X_PalmH, filtered, hand_velocity, world.time_s() - mode_start);
-    const int fired = monitor->Update(now, dt);
-    const bool out_of_time = world.time_s() - start_time > options.max_simulated_s;
-    if (fired < 0 && !out_of_time) continue;
-    ModeRecord& record = result.modes.back();
-    record.exit_time_s = world.time_s() - start_time;
-    record.wrench_at_switch_W = filtered;
-    record.hand_object_contacts = world.HandObjectContacts();
-    record.hand_environment_contacts = world.HandEnvironmentContacts();
-    record.X_WH_exit = now.X_WH;
-    record.p_WO_exit = world.ObjectPose().translation();
-    if (fired < 0) {
-      result.reason = "the run took longer than " + std::to_string(options.max_simulated_s) + " s";
-      result.failed_mode = cm.name;
-      break;
-    }
-    const control::ControlSwitch& sw = automaton.switches[static_cast<std::size_t>(fired)];
-    record.ended_by = sw.name;
-    std::string what;
-    for (const control::JumpCondition& c : sw.conditions) {
-      what += (what.empty() ? "" : ", ") + Describe(c, now, monitor->entry());
-    }
-    record.condition = what;
-    if (sw.target == control::kFailed) {
-      result.reason = sw.failure_reason;
-      if (const std::string closest = monitor->Closest();
-          !closest.empty() && std::holds_alternative<control::Clock>(sw.conditions.front())) {
-        result.reason += " (" + closest + ")";
-      }
-      if (const std::string seen = witness.Describe(); !seen.empty()) {
-        result.reason += "; in the mode: " + seen;
-      }
-      result.failed_mode = cm.name;
-      end_target = control::kFailed;
-      break;
-    }
-    if (sw.target == control::kSucceeded) {
-      end_target = control::kSucceeded;
-      break;
-    }
-    enter(sw.target);
-  }
-
-  frame(true);
-  result.simulated_s = world.time_s() - start_time;
-  result.object_rise_m = (world.ObjectPose().translation() - p_WO_start).dot(up);
-  result.finger_contacts = world.FingerObjectContacts();
-  if (X_PalmO_hold_start) {
-    const Isometry3d X_PalmO = world.PalmPose().inverse() * world.ObjectPose();
-    result.slip_hold_m = (X_PalmO.translation() - X_PalmO_hold_start->translation()).norm();
-  }
-  if (end_target == control::kSucceeded) {
-    const int touching = static_cast<int>(std::count_if(
-        result.finger_contacts.begin(), result.finger_contacts.end(), [](int n) { return n > 0; }));
-    const std::string last = automaton.modes[mode].name;
-    std::ostringstream why;
-    why.precision(3);
-    if (result.object_rise_m < options.min_lift_m) {
-      why << "the object rose " << result.object_rise_m << " m, less than " << options.min_lift_m
-          << " m";
-    } else if (touching < options.min_fingers_touching) {
-      why << touching << " finger(s) touch the object at the end";
-    } else if (result.slip_hold_m > options.max_slip_m) {
-      why << "the object slipped " << result.slip_hold_m << " m in the hand while holding";
-    } else if (result.arm_touched_environment) {
-      why << "an arm link touched the environment (" << result.arm_contact << " at "
-          << result.arm_contact_time_s << " s)";
-    }
-    result.reason = why.str();
-    if (!result.reason.empty()) result.failed_mode = last;
-  }
-  result.success = end_target == control::kSucceeded && result.reason.empty();
-  result.outcome = result.success ? "success" : "failure";
-  return finish(result);
+  result = PlanRun(world, automaton, options, arm_plan, X_PalmH, start_time_s).Run();
+  return WithWallTime(result, wall_start);
 }
 
 }  // namespace ecgrasp::sim
