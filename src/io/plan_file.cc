@@ -45,11 +45,9 @@ ordered_json ObbJson(const core::Obb& obb) {
 // every cell of the grid).
 constexpr std::size_t kMaxRotationsPerSet = 4608;
 
-// Orientation sets: exactly one of "all", "approach_within", "about_axis", "rotations",
-// "cells", "ranges" (inclusive [first, last] runs), optionally with "cell_count" to check.
-core::OrientationSet OrientationsFromJson(const Reader& r, const json& j, const std::string& path,
-                                          int level) {
-  r.ExpectObject(j, path);
+// An orientation set's optional "cell_count" must be the file's grid's: a set written on
+// another grid would silently mean other orientations.
+void CheckCellCount(const Reader& r, const json& j, const std::string& path, int level) {
   if (const json* count = r.Find(j, path, "cell_count")) {
     const int cells = r.Integer(*count, Reader::Join(path, "cell_count"));
     if (cells != core::So3Grid::CellCount(level)) {
@@ -58,6 +56,11 @@ core::OrientationSet OrientationsFromJson(const Reader& r, const json& j, const 
                  std::to_string(core::So3Grid::CellCount(level)) + " cells");
     }
   }
+}
+
+// The one key of an orientation set that says how it is given; more than one or none is an
+// error (which one to believe would be a guess).
+const char* OrientationSpec(const Reader& r, const json& j, const std::string& path) {
   static const char* const kSpecs[] = {"all",       "approach_within", "about_axis",
                                        "rotations", "cells",           "ranges"};
   const char* spec = nullptr;
@@ -74,6 +77,77 @@ core::OrientationSet OrientationsFromJson(const Reader& r, const json& j, const 
            "expected one of \"all\", \"approach_within\", \"about_axis\", \"rotations\", "
            "\"cells\", \"ranges\"");
   }
+  return spec;
+}
+
+// An orientation set given as "rotations": the cells within a tolerance of any listed rotation.
+core::OrientationSet RotationsFromJson(const Reader& r, const json& value, const std::string& field,
+                                       int level) {
+  const std::string list_path = Reader::Join(field, "quats_wxyz");
+  const json& list = r.Array(r.Get(value, field, "quats_wxyz"), list_path);
+  // Each rotation is compared with every cell: their number is bounded (a set of more
+  // orientations is written as "cells" or "ranges").
+  if (list.size() > kMaxRotationsPerSet) {
+    r.Fail(list_path, "at most " + std::to_string(kMaxRotationsPerSet) + " rotations, got " +
+                          std::to_string(list.size()) + " (give \"cells\" or \"ranges\")");
+  }
+  std::vector<Eigen::Quaterniond> rotations;
+  for (size_t i = 0; i < list.size(); ++i) {
+    rotations.push_back(r.Quaternion(list[i], Reader::Index(list_path, i)));
+  }
+  return core::OrientationSet::FromRotations(rotations, r.Tolerance(value, field), level);
+}
+
+// A cell index of a grid of `cell_count` cells, checked to be on it.
+int CellFromJson(const Reader& r, const json& c, const std::string& cell_path, int cell_count) {
+  const int index = r.Integer(c, cell_path);
+  if (index < 0 || index >= cell_count) {
+    r.Fail(cell_path, "cell " + std::to_string(index) + " out of range [0, " +
+                          std::to_string(cell_count) + ")");
+  }
+  return index;
+}
+
+// An orientation set given as "cells" (a list of cell indices) or, if `ranges`, as "ranges"
+// (a list of inclusive [first, last] runs of cells).
+core::OrientationSet CellsFromJson(const Reader& r, const json& value, const std::string& field,
+                                   int level, bool ranges) {
+  core::OrientationSet set(level);
+  const int n = set.cell_count();
+  const json& list = r.Array(value, field);
+  // Ranges marked in a difference array and inserted once: O(ranges + cells) however much
+  // they overlap (200 000 overlapping ranges took 32 s inserted one by one).
+  std::vector<int> starts(static_cast<size_t>(n) + 1, 0);
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string item = Reader::Index(field, i);
+    if (!ranges) {
+      set.Insert(CellFromJson(r, list[i], item, n));
+      continue;
+    }
+    if (!list[i].is_array() || list[i].size() != 2) {
+      r.Fail(item, "expected a [first, last] pair, got " + Describe(list[i]));
+    }
+    const int first = CellFromJson(r, list[i][0], Reader::Index(item, 0), n);
+    const int last = CellFromJson(r, list[i][1], Reader::Index(item, 1), n);
+    if (last < first) r.Fail(item, "last cell is before the first");
+    ++starts[static_cast<size_t>(first)];
+    --starts[static_cast<size_t>(last) + 1];
+  }
+  int open = 0;
+  for (int c = 0; c < n; ++c) {
+    open += starts[static_cast<size_t>(c)];
+    if (open > 0) set.Insert(c);
+  }
+  return set;
+}
+
+// Orientation sets: exactly one of "all", "approach_within", "about_axis", "rotations",
+// "cells", "ranges" (inclusive [first, last] runs), optionally with "cell_count" to check.
+core::OrientationSet OrientationsFromJson(const Reader& r, const json& j, const std::string& path,
+                                          int level) {
+  r.ExpectObject(j, path);
+  CheckCellCount(r, j, path, level);
+  const char* spec = OrientationSpec(r, j, path);
   const std::string field = Reader::Join(path, spec);
   const json& value = j.at(spec);
   const std::string s(spec);
@@ -94,56 +168,8 @@ core::OrientationSet OrientationsFromJson(const Reader& r, const json& j, const 
         r.Direction(r.Get(value, field, "axis"), Reader::Join(field, "axis")),
         r.Tolerance(value, field), level);
   }
-  if (s == "rotations") {
-    const std::string list_path = Reader::Join(field, "quats_wxyz");
-    const json& list = r.Array(r.Get(value, field, "quats_wxyz"), list_path);
-    // Each rotation is compared with every cell: their number is bounded (a set of more
-    // orientations is written as "cells" or "ranges").
-    if (list.size() > kMaxRotationsPerSet) {
-      r.Fail(list_path, "at most " + std::to_string(kMaxRotationsPerSet) + " rotations, got " +
-                            std::to_string(list.size()) + " (give \"cells\" or \"ranges\")");
-    }
-    std::vector<Eigen::Quaterniond> rotations;
-    for (size_t i = 0; i < list.size(); ++i) {
-      rotations.push_back(r.Quaternion(list[i], Reader::Index(list_path, i)));
-    }
-    return core::OrientationSet::FromRotations(rotations, r.Tolerance(value, field), level);
-  }
-  core::OrientationSet set(level);
-  const int n = set.cell_count();
-  auto cell = [&](const json& c, const std::string& cell_path) {
-    const int index = r.Integer(c, cell_path);
-    if (index < 0 || index >= n) {
-      r.Fail(cell_path,
-             "cell " + std::to_string(index) + " out of range [0, " + std::to_string(n) + ")");
-    }
-    return index;
-  };
-  const json& list = r.Array(value, field);
-  // Ranges marked in a difference array and inserted once: O(ranges + cells) however much
-  // they overlap (200 000 overlapping ranges took 32 s inserted one by one).
-  std::vector<int> starts(static_cast<size_t>(n) + 1, 0);
-  for (size_t i = 0; i < list.size(); ++i) {
-    const std::string item = Reader::Index(field, i);
-    if (s == "cells") {
-      set.Insert(cell(list[i], item));
-      continue;
-    }
-    if (!list[i].is_array() || list[i].size() != 2) {
-      r.Fail(item, "expected a [first, last] pair, got " + Describe(list[i]));
-    }
-    const int first = cell(list[i][0], Reader::Index(item, 0));
-    const int last = cell(list[i][1], Reader::Index(item, 1));
-    if (last < first) r.Fail(item, "last cell is before the first");
-    ++starts[static_cast<size_t>(first)];
-    --starts[static_cast<size_t>(last) + 1];
-  }
-  int open = 0;
-  for (int c = 0; c < n; ++c) {
-    open += starts[static_cast<size_t>(c)];
-    if (open > 0) set.Insert(c);
-  }
-  return set;
+  if (s == "rotations") return RotationsFromJson(r, value, field, level);
+  return CellsFromJson(r, value, field, level, s == "ranges");
 }
 
 ordered_json OrientationsJson(const core::OrientationSet& set) {
