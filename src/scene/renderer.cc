@@ -48,60 +48,74 @@ std::vector<Shape> MakeShapes(const Scene& scene) {
   return shapes;
 }
 
-// First entry of the ray o + t d (t in (t_min, t_max)) into the shape; o and d in the shape
-// frame S.
-// Inlined into the per-pixel loops: the call dominated the frame time otherwise.
+// The intersections below are inlined into the per-pixel loops: the calls dominated the frame
+// time otherwise.
 #if defined(__GNUC__)
-__attribute__((always_inline))
+#define ECGRASP_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define ECGRASP_ALWAYS_INLINE inline
 #endif
-inline bool
-IntersectLocal(const Shape& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
-               double t_max, Hit* hit) {
-  if (s.type == PrimitiveType::kBox) {
-    double t_enter = -kInfinity;
-    double t_exit = kInfinity;
-    int enter_face = -1;
-    for (int k = 0; k < 3; ++k) {
-      if (std::abs(d[k]) < 1e-15) {
-        if (std::abs(o[k]) > s.half[k]) return false;
-        continue;
-      }
-      const double inv = 1.0 / d[k];
-      double t1 = (-s.half[k] - o[k]) * inv;
-      double t2 = (s.half[k] - o[k]) * inv;
-      int face = 2 * k + 1;  // entering through −k when moving towards +k
-      if (t1 > t2) {
-        std::swap(t1, t2);
-        face = 2 * k;
-      }
-      if (t1 > t_enter) {
-        t_enter = t1;
-        enter_face = face;
-      }
-      t_exit = std::min(t_exit, t2);
-      // t_enter only grows: stop as soon as the box is behind what was already hit.
-      if (t_enter > t_exit || t_enter >= t_max) return false;
+
+// First entry of the ray o + t d (t in (t_min, t_max)) into the box S of half sizes s.half
+// (slab method): the face it enters through is the one of the last slab entered.
+ECGRASP_ALWAYS_INLINE bool IntersectBox(const Shape& s, const Eigen::Vector3d& o,
+                                        const Eigen::Vector3d& d, double t_min, double t_max,
+                                        Hit* hit) {
+  double t_enter = -kInfinity;
+  double t_exit = kInfinity;
+  int enter_face = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-15) {
+      if (std::abs(o[k]) > s.half[k]) return false;
+      continue;
     }
-    if (!(t_enter > t_min && t_enter < t_max) || enter_face < 0) return false;
-    hit->t = t_enter;
-    hit->local_face = enter_face;
-    hit->normal_S = Eigen::Vector3d::Zero();
-    hit->normal_S[enter_face / 2] = (enter_face % 2 == 0) ? 1.0 : -1.0;
-    return true;
+    const double inv = 1.0 / d[k];
+    double t1 = (-s.half[k] - o[k]) * inv;
+    double t2 = (s.half[k] - o[k]) * inv;
+    int face = 2 * k + 1;  // entering through −k when moving towards +k
+    if (t1 > t2) {
+      std::swap(t1, t2);
+      face = 2 * k;
+    }
+    if (t1 > t_enter) {
+      t_enter = t1;
+      enter_face = face;
+    }
+    t_exit = std::min(t_exit, t2);
+    // t_enter only grows: stop as soon as the box is behind what was already hit.
+    if (t_enter > t_exit || t_enter >= t_max) return false;
   }
-  if (s.type == PrimitiveType::kPlane) {
-    if (std::abs(d.z()) < 1e-15) return false;
-    const double t = -o.z() / d.z();
-    if (!(t > t_min && t < t_max)) return false;
-    const Eigen::Vector3d p = o + t * d;
-    if (s.half.x() > 0.0 && std::abs(p.x()) > s.half.x()) return false;
-    if (s.half.y() > 0.0 && std::abs(p.y()) > s.half.y()) return false;
-    hit->t = t;
-    hit->local_face = 0;
-    hit->normal_S = Eigen::Vector3d(0, 0, o.z() >= 0.0 ? 1.0 : -1.0);
-    return true;
-  }
-  // Cylinder about S.z: the side (entering root) and the two caps (entered from outside).
+  if (!(t_enter > t_min && t_enter < t_max) || enter_face < 0) return false;
+  hit->t = t_enter;
+  hit->local_face = enter_face;
+  hit->normal_S = Eigen::Vector3d::Zero();
+  hit->normal_S[enter_face / 2] = (enter_face % 2 == 0) ? 1.0 : -1.0;
+  return true;
+}
+
+// Crossing of the ray o + t d (t in (t_min, t_max)) with the plane z = 0 of S, within its
+// half sizes where they are not 0 (unbounded); the normal faces the ray's origin.
+ECGRASP_ALWAYS_INLINE bool IntersectPlane(const Shape& s, const Eigen::Vector3d& o,
+                                          const Eigen::Vector3d& d, double t_min, double t_max,
+                                          Hit* hit) {
+  if (std::abs(d.z()) < 1e-15) return false;
+  const double t = -o.z() / d.z();
+  if (!(t > t_min && t < t_max)) return false;
+  const Eigen::Vector3d p = o + t * d;
+  if (s.half.x() > 0.0 && std::abs(p.x()) > s.half.x()) return false;
+  if (s.half.y() > 0.0 && std::abs(p.y()) > s.half.y()) return false;
+  hit->t = t;
+  hit->local_face = 0;
+  hit->normal_S = Eigen::Vector3d(0, 0, o.z() >= 0.0 ? 1.0 : -1.0);
+  return true;
+}
+
+// First entry of the ray o + t d (t in (t_min, t_max)) into the cylinder about S.z of radius
+// s.half.x() and half length s.half.z(): the side (entering root) and the two caps (entered
+// from outside), whichever comes first.
+ECGRASP_ALWAYS_INLINE bool IntersectCylinder(const Shape& s, const Eigen::Vector3d& o,
+                                             const Eigen::Vector3d& d, double t_min, double t_max,
+                                             Hit* hit) {
   const double r = s.half.x();
   const double hl = s.half.z();
   bool found = false;
@@ -137,6 +151,18 @@ IntersectLocal(const Shape& s, const Eigen::Vector3d& o, const Eigen::Vector3d& 
   }
   return found;
 }
+
+// First entry of the ray o + t d (t in (t_min, t_max)) into the shape; o and d in the shape
+// frame S.
+ECGRASP_ALWAYS_INLINE bool IntersectLocal(const Shape& s, const Eigen::Vector3d& o,
+                                          const Eigen::Vector3d& d, double t_min, double t_max,
+                                          Hit* hit) {
+  if (s.type == PrimitiveType::kBox) return IntersectBox(s, o, d, t_min, t_max, hit);
+  if (s.type == PrimitiveType::kPlane) return IntersectPlane(s, o, d, t_min, t_max, hit);
+  return IntersectCylinder(s, o, d, t_min, t_max, hit);
+}
+
+#undef ECGRASP_ALWAYS_INLINE
 
 struct PixelRect {
   int u0 = 0, v0 = 0, u1 = -1, v1 = -1;  // inclusive
