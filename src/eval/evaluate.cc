@@ -454,18 +454,20 @@ std::string FormatResultsJson(const std::vector<SceneResult>& results) {
 std::string FormatResultsCsv(const std::vector<SceneResult>& results) {
   std::ostringstream out;
   out << "scene,kind,plan,grasp_kind,grasp_ece,real,reason,outcome,failed_mode,sim_reason,"
-         "simulated_s\n";
+         "simulated_s,perturbed_runs,perturbed_successes\n";
   for (const SceneResult& r : results) {
     if (r.plans.empty()) {
       out << CsvField(r.name) << "," << CsvField(r.kind) << ",0,,,," << CsvField(r.no_plan_reason)
-          << ",,,,\n";
+          << ",,,,,,\n";
     }
     for (const PlanVerdict& v : r.plans) {
       out << CsvField(r.name) << "," << CsvField(r.kind) << "," << v.plan << ","
           << ece::ToString(v.grasp_kind) << "," << v.grasp_ece << "," << (v.real ? 1 : 0) << ","
           << CsvField(v.reason) << "," << v.outcome << "," << CsvField(v.failed_mode) << ","
           << CsvField(v.sim_reason) << ","
-          << (v.outcome.empty() ? std::string() : Fixed(v.simulated_s, 2)) << "\n";
+          << (v.outcome.empty() ? std::string() : Fixed(v.simulated_s, 2)) << ","
+          << (v.perturbed_runs > 0 ? std::to_string(v.perturbed_runs) : std::string()) << ","
+          << (v.perturbed_runs > 0 ? std::to_string(v.perturbed_successes) : std::string()) << "\n";
     }
   }
   return out.str();

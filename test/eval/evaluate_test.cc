@@ -109,6 +109,8 @@ TEST(EvaluateTest, PerturbedRunsOfTheNominalPoseRepeatItsOutcome) {
   EXPECT_EQ(t.perturbed_successes_by_kind.at(ece::EceKind::kSurfaceGrasp), 2);
   EXPECT_EQ(t.robust_plans, 1);
   // The counts go through the scene file and back.
+  EXPECT_EQ(FormatResultsCsv({r}).substr(FormatResultsCsv({r}).size() - 5), ",2,2\n")
+      << FormatResultsCsv({r});
   const SceneResult back = ParseSceneResultJson(FormatSceneResultJson(r, 0), "scene.json");
   EXPECT_EQ(back.plans[0].perturbed_runs, 2);
   EXPECT_EQ(back.plans[0].perturbed_successes, 2);
@@ -233,13 +235,13 @@ TEST(EvaluateTest, TotalsAndFilesCountWhatTheScenesHold) {
 
   const std::string csv = FormatResultsCsv(results);
   EXPECT_EQ(csv.rfind("scene,kind,plan,grasp_kind,grasp_ece,real,reason,outcome,failed_mode,"
-                      "sim_reason,simulated_s\n",
+                      "sim_reason,simulated_s,perturbed_runs,perturbed_successes\n",
                       0),
             0u);
-  EXPECT_NE(csv.find("desk_000,desk,2,edge_grasp,12,0,\"on \"\"nothing\"\", here\",,,,\n"),
+  EXPECT_NE(csv.find("desk_000,desk,2,edge_grasp,12,0,\"on \"\"nothing\"\", here\",,,,,,\n"),
             std::string::npos)
       << csv;
-  EXPECT_NE(csv.find("shelf_001,shelf,0,,,,no goal,,,,\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("shelf_001,shelf,0,,,,no goal,,,,,,\n"), std::string::npos) << csv;
   EXPECT_EQ(all.simulated, 0);
   EXPECT_EQ(j["totals"].count("simulation"), 0u);
 
