@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "ecgrasp/control/jump_condition.h"
+#include "ecgrasp/control/motion_check.h"
 #include "ecgrasp/core/check.h"
 #include "ecgrasp/robot/collision_check.h"
 #include "ecgrasp/sim/arm_controller.h"
@@ -137,8 +138,9 @@ void CommandHand(const control::HandCommand& command, HandController& hand) {
 
 // What a failed mode ran into, seen step by step while it ran, for its failure's reason: an
 // arm joint at its limit (the palm controller cannot pass it; the inverse kinematics' branch
-// differs) and, in free space, what the robot touched (a link on something the camera did not
-// see, or the hand on the object). A timeout or an unexpected contact says why with it.
+// differs) and, in free space (control::MovesInFreeSpace, where an unexpected contact fails
+// the mode), what the robot touched: a link on something the camera did not see, or the hand
+// on the object. A timeout or an unexpected contact says why with it.
 class ModeWitness {
  public:
   void Reset(bool free_space) {
@@ -277,9 +279,7 @@ class PlanRun {
     entry.distal_rad = now.distal_rad;
     trajectory_.emplace(now.X_WH, cm.palm);
     monitor_.emplace(automaton_, m, entry);
-    witness_.Reset(cm.kind == control::ModeKind::kApproach ||
-                   cm.kind == control::ModeKind::kPositioning ||
-                   (cm.kind == control::ModeKind::kCaging && !cm.palm.force_axes[2]));
+    witness_.Reset(control::MovesInFreeSpace(automaton_, m));
     HybridCommand command = CommandFor(cm, arm_plan_.q_targets[static_cast<std::size_t>(m)]);
     command.X_WPalm_desired = now.X_WH * X_HPalm_;
     arm_.SetHybrid(command);
