@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <string>
 #include <thread>
@@ -29,11 +30,12 @@ namespace fs = std::filesystem;
 using ecgrasp::ece::EceKind;
 
 void PrintTotals(const std::string& name, const ecgrasp::eval::Totals& t) {
-  auto kind = [&](EceKind k) {
-    const int plans = t.plans_by_kind.count(k) ? t.plans_by_kind.at(k) : 0;
-    const int real = t.real_by_kind.count(k) ? t.real_by_kind.at(k) : 0;
-    return std::to_string(real) + "/" + std::to_string(plans);
+  // "part/whole" of one grasp kind from two per-kind counts.
+  auto of = [](const std::map<EceKind, int>& part, const std::map<EceKind, int>& whole, EceKind k) {
+    return std::to_string(ecgrasp::eval::CountOf(part, k)) + "/" +
+           std::to_string(ecgrasp::eval::CountOf(whole, k));
   };
+  auto kind = [&](EceKind k) { return of(t.real_by_kind, t.plans_by_kind, k); };
   std::printf(
       "%-8s %3d scenes, %3d with a plan, %4d plans (%.2f per scene, fewest %d); real: surface "
       "%s, wall %s, edge %s, all %d/%d (%.0f %%); on shadow edges %d\n",
@@ -43,11 +45,7 @@ void PrintTotals(const std::string& name, const ecgrasp::eval::Totals& t) {
       kind(EceKind::kEdgeGrasp).c_str(), t.real, t.plans,
       t.plans > 0 ? 100.0 * t.real / t.plans : 0.0, t.shadow_edges);
   if (t.simulated == 0) return;
-  auto ran = [&](EceKind k) {
-    const int run = t.simulated_by_kind.count(k) ? t.simulated_by_kind.at(k) : 0;
-    const int ok = t.success_by_kind.count(k) ? t.success_by_kind.at(k) : 0;
-    return std::to_string(ok) + "/" + std::to_string(run);
-  };
+  auto ran = [&](EceKind k) { return of(t.success_by_kind, t.simulated_by_kind, k); };
   std::printf("%-8s simulated: surface %s, wall %s, edge %s, all %d/%d (%.0f %%), %.1f s of work\n",
               "", ran(EceKind::kSurfaceGrasp).c_str(), ran(EceKind::kWallGrasp).c_str(),
               ran(EceKind::kEdgeGrasp).c_str(), t.successes, t.simulated,
@@ -62,10 +60,7 @@ void PrintTotals(const std::string& name, const ecgrasp::eval::Totals& t) {
   }
   if (t.perturbed_runs > 0) {
     auto perturbed = [&](EceKind k) {
-      const auto runs = t.perturbed_runs_by_kind.find(k);
-      const auto ok = t.perturbed_successes_by_kind.find(k);
-      return std::to_string(ok == t.perturbed_successes_by_kind.end() ? 0 : ok->second) + "/" +
-             std::to_string(runs == t.perturbed_runs_by_kind.end() ? 0 : runs->second);
+      return of(t.perturbed_successes_by_kind, t.perturbed_runs_by_kind, k);
     };
     std::printf(
         "%-8s perturbed: surface %s, wall %s, edge %s, all %d/%d runs (%.0f %%); %d of %d plans "

@@ -63,10 +63,20 @@ double Symmetric(std::mt19937_64& rng) {
   return 2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0;
 }
 
-template <typename Map>
-int CountOf(const Map& map, ece::EceKind kind) {
-  const auto it = map.find(kind);
-  return it == map.end() ? 0 : it->second;
+// {"surface_grasp": {a_name: a, b_name: b}, ...}: two per-kind counts side by side.
+ordered_json ByGraspKind(const char* a_name, const std::map<ece::EceKind, int>& a,
+                         const char* b_name, const std::map<ece::EceKind, int>& b) {
+  ordered_json kinds = ordered_json::object();
+  for (const ece::EceKind kind : kGraspKinds) {
+    kinds[std::string(ece::ToString(kind))] = {{a_name, CountOf(a, kind)},
+                                               {b_name, CountOf(b, kind)}};
+  }
+  return kinds;
+}
+
+// "part/whole (p %)".
+std::string Fraction(int part, int whole) {
+  return std::to_string(part) + "/" + std::to_string(whole) + " (" + Percent(part, whole) + ")";
 }
 
 ordered_json TotalsJson(const Totals& t) {
@@ -78,29 +88,14 @@ ordered_json TotalsJson(const Totals& t) {
   j["plans_per_scene"] = t.scenes > 0 ? static_cast<double>(t.plans) / t.scenes : 0.0;
   j["real"] = t.real;
   j["shadow_edges"] = t.shadow_edges;
-  ordered_json by_kind = ordered_json::object();
-  for (const ece::EceKind kind : kGraspKinds) {
-    const auto plans = t.plans_by_kind.find(kind);
-    const auto real = t.real_by_kind.find(kind);
-    by_kind[std::string(ece::ToString(kind))] = {
-        {"plans", plans == t.plans_by_kind.end() ? 0 : plans->second},
-        {"real", real == t.real_by_kind.end() ? 0 : real->second}};
-  }
-  j["by_grasp_kind"] = std::move(by_kind);
+  j["by_grasp_kind"] = ByGraspKind("plans", t.plans_by_kind, "real", t.real_by_kind);
   j["plan_time_s"] = t.plan_time_s;
   if (t.simulated > 0) {
     ordered_json simulation;
     simulation["plans"] = t.simulated;
     simulation["successes"] = t.successes;
-    ordered_json kinds = ordered_json::object();
-    for (const ece::EceKind kind : kGraspKinds) {
-      const auto run = t.simulated_by_kind.find(kind);
-      const auto ok = t.success_by_kind.find(kind);
-      kinds[std::string(ece::ToString(kind))] = {
-          {"plans", run == t.simulated_by_kind.end() ? 0 : run->second},
-          {"successes", ok == t.success_by_kind.end() ? 0 : ok->second}};
-    }
-    simulation["by_grasp_kind"] = std::move(kinds);
+    simulation["by_grasp_kind"] =
+        ByGraspKind("plans", t.simulated_by_kind, "successes", t.success_by_kind);
     simulation["outcomes"] = t.outcomes;
     simulation["failure_reasons"] = t.failure_reasons;
     simulation["sim_time_s"] = t.sim_time_s;
@@ -111,13 +106,8 @@ ordered_json TotalsJson(const Totals& t) {
       ordered_json perturbed;
       perturbed["runs"] = t.perturbed_runs;
       perturbed["successes"] = t.perturbed_successes;
-      ordered_json perturbed_kinds = ordered_json::object();
-      for (const ece::EceKind kind : kGraspKinds) {
-        perturbed_kinds[std::string(ece::ToString(kind))] = {
-            {"runs", CountOf(t.perturbed_runs_by_kind, kind)},
-            {"successes", CountOf(t.perturbed_successes_by_kind, kind)}};
-      }
-      perturbed["by_grasp_kind"] = std::move(perturbed_kinds);
+      perturbed["by_grasp_kind"] =
+          ByGraspKind("runs", t.perturbed_runs_by_kind, "successes", t.perturbed_successes_by_kind);
       perturbed["plans"] = t.perturbed_plans;
       perturbed["robust_plans"] = t.robust_plans;
       simulation["perturbed"] = std::move(perturbed);
@@ -142,15 +132,13 @@ void TotalsTable(const std::vector<std::pair<std::string, Totals>>& rows, std::o
     const std::string& name = row.first;
     const Totals& t = row.second;
     auto kind = [&](ece::EceKind k) {
-      const int plans = t.plans_by_kind.count(k) ? t.plans_by_kind.at(k) : 0;
-      const int real = t.real_by_kind.count(k) ? t.real_by_kind.at(k) : 0;
-      return std::to_string(real) + "/" + std::to_string(plans) + " (" + Percent(real, plans) + ")";
+      return Fraction(CountOf(t.real_by_kind, k), CountOf(t.plans_by_kind, k));
     };
     out << "| " << name << ": " << t.scenes << " | " << t.scenes_with_plan << " | " << t.plans
         << " (" << Fixed(t.scenes > 0 ? static_cast<double>(t.plans) / t.scenes : 0.0, 2) << ", "
         << t.min_plans << ") | " << kind(ece::EceKind::kSurfaceGrasp) << " | "
         << kind(ece::EceKind::kWallGrasp) << " | " << kind(ece::EceKind::kEdgeGrasp) << " | "
-        << t.real << "/" << t.plans << " (" << Percent(t.real, t.plans) << ") |\n";
+        << Fraction(t.real, t.plans) << " |\n";
   }
 }
 
@@ -185,9 +173,7 @@ void SimulationTables(const std::vector<std::pair<std::string, Totals>>& rows, s
     const std::string& name = row.first;
     const Totals& t = row.second;
     auto kind = [&](ece::EceKind k) {
-      const int run = t.simulated_by_kind.count(k) ? t.simulated_by_kind.at(k) : 0;
-      const int ok = t.success_by_kind.count(k) ? t.success_by_kind.at(k) : 0;
-      return std::to_string(ok) + "/" + std::to_string(run) + " (" + Percent(ok, run) + ")";
+      return Fraction(CountOf(t.success_by_kind, k), CountOf(t.simulated_by_kind, k));
     };
     std::string outcomes;
     for (const auto& [outcome, count] : t.outcomes) {
@@ -195,8 +181,8 @@ void SimulationTables(const std::vector<std::pair<std::string, Totals>>& rows, s
     }
     out << "| " << name << " | " << kind(ece::EceKind::kSurfaceGrasp) << " | "
         << kind(ece::EceKind::kWallGrasp) << " | " << kind(ece::EceKind::kEdgeGrasp) << " | "
-        << t.successes << "/" << t.simulated << " (" << Percent(t.successes, t.simulated) << ") | "
-        << outcomes << " | " << Fixed(t.sim_time_s, 1) << " |\n";
+        << Fraction(t.successes, t.simulated) << " | " << outcomes << " | "
+        << Fixed(t.sim_time_s, 1) << " |\n";
   }
   const Totals& all = rows.back().second;
   out << "\nRanking: the top-ranked plan succeeded in " << all.top_ranked_successes << " of "
@@ -209,10 +195,9 @@ void SimulationTables(const std::vector<std::pair<std::string, Totals>>& rows, s
       << ").\n";
   if (all.perturbed_runs > 0) {
     auto kind = [&](ece::EceKind k) {
-      const int runs = CountOf(all.perturbed_runs_by_kind, k);
-      const int ok = CountOf(all.perturbed_successes_by_kind, k);
-      return std::string(ece::ToString(k)) + " " + std::to_string(ok) + "/" + std::to_string(runs) +
-             " (" + Percent(ok, runs) + ")";
+      return std::string(ece::ToString(k)) + " " +
+             Fraction(CountOf(all.perturbed_successes_by_kind, k),
+                      CountOf(all.perturbed_runs_by_kind, k));
     };
     out << "\nWith the object's pose perturbed: " << all.perturbed_successes << " of "
         << all.perturbed_runs << " runs succeeded ("
@@ -383,6 +368,11 @@ std::vector<std::string> SceneKinds(const std::vector<SceneResult>& results) {
     if (std::find(kinds.begin(), kinds.end(), r.kind) == kinds.end()) kinds.push_back(r.kind);
   }
   return kinds;
+}
+
+int CountOf(const std::map<ece::EceKind, int>& counts, ece::EceKind kind) {
+  const auto it = counts.find(kind);
+  return it == counts.end() ? 0 : it->second;
 }
 
 Totals Summarize(const std::vector<SceneResult>& results, const std::string& kind) {

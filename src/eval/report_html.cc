@@ -49,11 +49,6 @@ std::string Share(int part, int whole) {
   return whole > 0 ? Number(100.0 * part / whole, 0) + " %" : "–";
 }
 
-int Count(const std::map<ece::EceKind, int>& m, ece::EceKind k) {
-  const auto it = m.find(k);
-  return it == m.end() ? 0 : it->second;
-}
-
 // Horizontal bars, one group per label, one bar per series: values in [0, max].
 struct Series {
   std::string name;
@@ -116,7 +111,7 @@ std::string FormatReportHtml(const std::vector<SceneResult>& results,
        << all.scenes << "</td></tr>\n";
   html << "<tr><td>final grasps: edge / surface / wall</td><td>64 / 27 / 9 %</td><td>";
   for (std::size_t k = 0; k < 3; ++k) {
-    html << (k ? " / " : "") << Share(Count(all.plans_by_kind, kKinds[k]), all.plans);
+    html << (k ? " / " : "") << Share(CountOf(all.plans_by_kind, kKinds[k]), all.plans);
   }
   html << "</td></tr>\n<tr><td>plans feasible</td><td>62 % (judged by inspection)</td><td>"
        << Share(all.real, all.plans) << " real (judged by ground truth)</td></tr>\n";
@@ -150,7 +145,7 @@ std::string FormatReportHtml(const std::vector<SceneResult>& results,
   for (std::size_t k = 0; k < 3; ++k) {
     paper.values.push_back(kPaperShare[k]);
     paper.texts.push_back(Number(100.0 * kPaperShare[k], 0) + " %");
-    const int n = Count(all.plans_by_kind, kKinds[k]);
+    const int n = CountOf(all.plans_by_kind, kKinds[k]);
     ours.values.push_back(all.plans > 0 ? static_cast<double>(n) / all.plans : 0.0);
     ours.texts.push_back(Share(n, all.plans));
   }
@@ -158,12 +153,12 @@ std::string FormatReportHtml(const std::vector<SceneResult>& results,
   Series real{"real", "#4e9a06", {}, {}};
   Series success{"succeeded in simulation", "#3465a4", {}, {}};
   for (std::size_t k = 0; k < 3; ++k) {
-    const int n = Count(all.plans_by_kind, kKinds[k]);
-    const int r = Count(all.real_by_kind, kKinds[k]);
+    const int n = CountOf(all.plans_by_kind, kKinds[k]);
+    const int r = CountOf(all.real_by_kind, kKinds[k]);
     real.values.push_back(n > 0 ? static_cast<double>(r) / n : 0.0);
     real.texts.push_back(std::to_string(r) + "/" + std::to_string(n));
-    const int run = Count(all.simulated_by_kind, kKinds[k]);
-    const int ok = Count(all.success_by_kind, kKinds[k]);
+    const int run = CountOf(all.simulated_by_kind, kKinds[k]);
+    const int ok = CountOf(all.success_by_kind, kKinds[k]);
     success.values.push_back(run > 0 ? static_cast<double>(ok) / run : 0.0);
     success.texts.push_back(std::to_string(ok) + "/" + std::to_string(run));
   }
@@ -203,12 +198,12 @@ std::string FormatReportHtml(const std::vector<SceneResult>& results,
     html << "<tr><td>" << Escape(kind.empty() ? "all" : kind) << ": " << t.scenes << "</td><td>"
          << t.scenes_with_plan << "</td><td>" << t.plans << "</td>";
     for (const ece::EceKind k : kKinds) {
-      html << "<td>" << Count(t.real_by_kind, k) << "/" << Count(t.plans_by_kind, k) << "</td>";
+      html << "<td>" << CountOf(t.real_by_kind, k) << "/" << CountOf(t.plans_by_kind, k) << "</td>";
     }
     html << "<td>" << t.real << "/" << t.plans << " (" << Share(t.real, t.plans) << ")</td>";
     if (all.simulated > 0) {
       for (const ece::EceKind k : kKinds) {
-        html << "<td>" << Count(t.success_by_kind, k) << "/" << Count(t.simulated_by_kind, k)
+        html << "<td>" << CountOf(t.success_by_kind, k) << "/" << CountOf(t.simulated_by_kind, k)
              << "</td>";
       }
       html << "<td>" << t.successes << "/" << t.simulated << " (" << Share(t.successes, t.simulated)

@@ -143,6 +143,9 @@ void CommandHand(const control::HandCommand& command, HandController& hand) {
 // on the object. A timeout or an unexpected contact says why with it.
 class ModeWitness {
  public:
+  explicit ModeWitness(const World& world)
+      : lower_(world.ArmLowerLimits()), upper_(world.ArmUpperLimits()) {}
+
   void Reset(bool free_space) {
     free_space_ = free_space;
     touched_.clear();
@@ -153,13 +156,11 @@ class ModeWitness {
   void Observe(const World& world) {
     if (joint_ < 0) {
       const Eigen::VectorXd q = world.ArmPositions();
-      const Eigen::VectorXd lower = world.ArmLowerLimits();
-      const Eigen::VectorXd upper = world.ArmUpperLimits();
       for (int j = 0; j < q.size() && joint_ < 0; ++j) {
-        if (q[j] <= lower[j] + kAtLimit_rad || q[j] >= upper[j] - kAtLimit_rad) {
+        if (q[j] <= lower_[j] + kAtLimit_rad || q[j] >= upper_[j] - kAtLimit_rad) {
           joint_ = j;
-          at_upper_ = q[j] >= upper[j] - kAtLimit_rad;
-          limit_rad_ = at_upper_ ? upper[j] : lower[j];
+          at_upper_ = q[j] >= upper_[j] - kAtLimit_rad;
+          limit_rad_ = at_upper_ ? upper_[j] : lower_[j];
         }
       }
     }
@@ -187,6 +188,7 @@ class ModeWitness {
 
  private:
   static constexpr double kAtLimit_rad = 0.01;
+  const Eigen::VectorXd lower_, upper_;  // the arm's joint limits [rad]
   bool free_space_ = false;
   std::string touched_;
   bool hand_on_object_ = false;
@@ -251,7 +253,8 @@ class PlanRun {
         filtered_(ToCore(world.SensorWrenchInWorld())),
         alpha_(dt_ / (options.wrench_filter_time_constant_s + dt_)),
         hand_velocity_(world.HandVelocities()),
-        alpha_hand_(dt_ / (options.finger_velocity_filter_time_constant_s + dt_)) {}
+        alpha_hand_(dt_ / (options.finger_velocity_filter_time_constant_s + dt_)),
+        witness_(world) {}
 
   // Runs from the initial mode until a switch to success or failure, or the time limit.
   ExecutionResult Run() {

@@ -126,6 +126,10 @@ struct Totals {
 
 Totals Summarize(const std::vector<SceneResult>& results, const std::string& kind = "");
 
+/// One grasp kind's entry of a per-kind count of Totals (plans_by_kind, success_by_kind, ...),
+/// 0 where the kind has none.
+int CountOf(const std::map<ece::EceKind, int>& counts, ece::EceKind kind);
+
 /// The scene kinds of `results`, in the order they first appear.
 std::vector<std::string> SceneKinds(const std::vector<SceneResult>& results);
 
