@@ -5,10 +5,15 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <exception>
-#include <memory>
+#include <fstream>
+#include <istream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -47,48 +52,138 @@ int Fail(const std::string& message, char* error, std::size_t error_size) {
   return 1;
 }
 
-// What the header promises, scanned before PCL's readHeader, which allocates the whole body
-// (WIDTH x HEIGHT points) before anything is read: the sizes are checked against the file's
-// first.
+// What the header promises, scanned before PCL's readHeader. PCL allocates POINTS x the point
+// size the moment it meets a POINTS line, so every number it reads is checked here first. The
+// scan reads lines as PCL does: a line is trimmed, its type is its first word matched by prefix
+// ("WIDTHS" is WIDTH), its values are split at tabs, CRs and spaces, and the loop runs on past
+// DATA until a line of no known type (one of blanks, or the body's first). A header line PCL
+// would read twice, or a value that is not a plain decimal number, is refused.
 struct Layout {
-  long long width = -1, height = 1, point_bytes = 0, values = 0;
+  long long width = -1, height = 1, points = -1, point_bytes = 0, values = 0;
   std::string data;           // ascii, binary, binary_compressed
   long long data_offset = 0;  // of the body
 };
 
-bool ScanHeader(std::FILE* file, Layout* layout) {
-  std::vector<long long> sizes, counts;
-  char line[4096];
-  for (int lines = 0; lines < 1000 && std::fgets(line, sizeof line, file) != nullptr; ++lines) {
-    std::istringstream in(line);
-    std::string key;
-    if (!(in >> key) || key[0] == '#') continue;
-    if (key == "SIZE" || key == "COUNT") {
-      std::vector<long long>& list = key == "SIZE" ? sizes : counts;
-      for (long long n = 0; in >> n;) list.push_back(n);
-    } else if (key == "WIDTH") {
-      in >> layout->width;
-    } else if (key == "HEIGHT") {
-      in >> layout->height;
-    } else if (key == "DATA") {
-      in >> layout->data;
-      layout->data_offset = std::ftell(file);
-      if (counts.empty()) counts.assign(sizes.size(), 1);
-      if (sizes.empty() || sizes.size() != counts.size()) return false;
-      for (std::size_t i = 0; i < sizes.size(); ++i) {
-        if (sizes[i] <= 0 || sizes[i] > 8 || counts[i] <= 0 || counts[i] > 1024) return false;
-        layout->point_bytes += sizes[i] * counts[i];
-        layout->values += counts[i];
-      }
-      return true;
-    }
+bool IsSpace(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
+
+// A count PCL reads with >> from `in`: decimal digits only, in [min, max].
+bool ReadCount(std::istream& in, long long min, long long max, long long* value) {
+  std::string token;
+  if (!(in >> token) || token.size() > 18 ||
+      token.find_first_not_of("0123456789") != std::string::npos) {
+    return false;
   }
-  return false;
+  *value = std::stoll(token);
+  return *value >= min && *value <= max;
 }
 
-// Whether the file holds the body the layout promises of `points` points ("" if so).
-std::string CheckBodySize(std::FILE* file, const Layout& layout, long long points,
-                          long long file_bytes) {
+// The line's words as PCL splits them (at tabs, CRs and spaces; none empty after the trim).
+std::vector<std::string> Words(const std::string& line) {
+  std::vector<std::string> words;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    const std::size_t end = line.find_first_of("\t\r ", i);
+    words.push_back(line.substr(i, end == std::string::npos ? std::string::npos : end - i));
+    if (end == std::string::npos) break;
+    i = line.find_first_not_of("\t\r ", end);
+  }
+  return words;
+}
+
+// The header's line types in the order PCL tests them ("" for a line that ends its header).
+std::string LineType(const std::string& first_word) {
+  for (const char* type : {"#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH",
+                           "HEIGHT", "VIEWPOINT", "POINTS", "DATA"}) {
+    if (first_word.compare(0, std::strlen(type), type) == 0) {
+      return std::string(type) == "COLUMNS" ? "FIELDS" : type;
+    }
+  }
+  return "";
+}
+
+// "" if the header is one PCL reads as *layout says; what is wrong otherwise.
+std::string ScanHeader(std::istream& file, long long max_points, long long file_bytes,
+                       Layout* layout) {
+  std::vector<long long> sizes, counts;
+  std::set<std::string> seen;
+  long long fields = -1, point_step = 0;  // PCL's, as it goes
+  std::string line;
+  while (std::getline(file, line)) {
+    if (line.empty()) continue;
+    const auto first = std::find_if_not(line.begin(), line.end(), IsSpace);
+    const auto last = std::find_if_not(line.rbegin(), line.rend(), IsSpace).base();
+    line = first < last ? std::string(first, last) : std::string();
+    std::istringstream in(line);
+    std::string word;
+    in >> word;
+    const std::string type = LineType(word);
+    if (type.empty()) break;
+    if (type == "#" || type == "VERSION" || type == "VIEWPOINT") continue;
+    if (!seen.insert(type).second) return type + " is given twice";
+    const std::vector<std::string> words = Words(line);
+    const long long n = static_cast<long long>(words.size()) - 1;
+    if (type == "FIELDS") {
+      fields = n;
+      point_step = 4 * n;
+    } else if (type == "SIZE" || type == "COUNT") {
+      if (n != fields)
+        return type + " has " + std::to_string(n) + " values for FIELDS' " +
+               std::to_string(std::max(fields, 0LL));
+      if (type == "COUNT" && sizes.empty()) return "COUNT comes before SIZE";
+      std::vector<long long>& list = type == "SIZE" ? sizes : counts;
+      point_step = 0;
+      for (long long i = 0, value = 0; i < n; ++i) {
+        if (!ReadCount(in, 1, type == "SIZE" ? 8 : 1024, &value)) {
+          return type + ": each value must be a whole number from 1 to " +
+                 (type == "SIZE" ? "8" : "1024");
+        }
+        list.push_back(value);
+        point_step += type == "SIZE" ? value : value * sizes[static_cast<std::size_t>(i)];
+      }
+    }
+    // PCL sums the point's bytes in an int.
+    if (point_step > (1 << 20)) return "a point of more than 1 MiB (FIELDS, SIZE, COUNT)";
+    if (type == "WIDTH" || type == "HEIGHT") {
+      if (!ReadCount(in, 1, max_points, type == "WIDTH" ? &layout->width : &layout->height)) {
+        return type + " must be a whole number from 1 to " + std::to_string(max_points);
+      }
+    } else if (type == "POINTS") {
+      long long& points = layout->points;
+      if (!ReadCount(in, 1, 999999999999999999LL, &points)) {
+        return "POINTS must be a whole number of at least 1";
+      }
+      if (points > max_points) {
+        return "POINTS " + std::to_string(points) + " is more than " + std::to_string(max_points) +
+               " points";
+      }
+      // No encoding holds a point in less than 1/100 of its bytes (LZF: at most 88-fold).
+      if (points * point_step > 100 * file_bytes + 1024) {
+        return "truncated: the header promises " + std::to_string(points) + " points of " +
+               std::to_string(point_step) + " bytes, the file holds " + std::to_string(file_bytes) +
+               " bytes";
+      }
+    } else if (type == "DATA") {
+      layout->data_offset = static_cast<long long>(file.tellg());
+      layout->data = n >= 1 ? words[1] : "";
+    }
+  }
+  if (fields < 1 || sizes.empty() || layout->width < 1 || layout->data.empty() ||
+      layout->points < 1) {
+    return "not a PCD file, or its header is malformed (no DATA, FIELDS, SIZE, WIDTH or POINTS)";
+  }
+  if (counts.empty()) counts.assign(sizes.size(), 1);
+  layout->point_bytes = point_step;
+  for (const long long count : counts) layout->values += count;
+  if (layout->points != layout->width * layout->height) {
+    return "POINTS " + std::to_string(layout->points) + " is not WIDTH x HEIGHT " +
+           std::to_string(layout->width) + "x" + std::to_string(layout->height);
+  }
+  return "";
+}
+
+// Whether the file holds the body the layout promises ("" if so).
+std::string CheckBodySize(std::istream& file, const Layout& layout, long long file_bytes) {
+  const long long points = layout.points;
   const long long body = file_bytes - layout.data_offset;
   const long long uncompressed = points * layout.point_bytes;
   const auto truncated = [&] {
@@ -102,7 +197,9 @@ std::string CheckBodySize(std::FILE* file, const Layout& layout, long long point
   // binary_compressed: the compressed and uncompressed sizes come first (PCL would allocate
   // whatever the second says); LZF expands at most 88-fold (264 bytes from a 3-byte reference).
   std::uint32_t sizes[2] = {0, 0};
-  if (body < 8 || std::fread(sizes, sizeof sizes, 1, file) != 1) return truncated();
+  file.clear();
+  file.seekg(layout.data_offset);
+  if (body < 8 || !file.read(reinterpret_cast<char*>(sizes), sizeof sizes)) return truncated();
   if (sizes[1] != uncompressed || static_cast<long long>(sizes[0]) > body - 8 ||
       static_cast<long long>(sizes[1]) > 100LL * sizes[0] + 1024) {
     return "the compressed body's sizes (" + std::to_string(sizes[0]) + " compressed, " +
@@ -123,25 +220,19 @@ extern "C" int ecgrasp_pcd_read_xyz(const char* path, long long max_points,
     Layout layout;
     std::string problem;
     {
-      std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path, "rb"), &std::fclose);
+      std::ifstream file(path, std::ios::binary);
       if (!file) return Fail("cannot open for reading", error, error_size);
-      if (!ScanHeader(file.get(), &layout) || layout.width <= 0) {
-        return Fail("not a PCD file, or its header is malformed (no DATA, FIELDS, SIZE or WIDTH)",
-                    error, error_size);
+      problem = ScanHeader(file, max_points, status.st_size, &layout);
+      if (problem.empty() && (layout.height < 2 || layout.width < 2)) {
+        problem = "the cloud is not organized (WIDTH " + std::to_string(layout.width) +
+                  ", HEIGHT " + std::to_string(layout.height) + "): it needs its image grid";
       }
-      if (layout.height < 2 || layout.width < 2) {
-        return Fail("the cloud is not organized (WIDTH " + std::to_string(layout.width) +
-                        ", HEIGHT " + std::to_string(layout.height) + "): it needs its image grid",
-                    error, error_size);
+      if (problem.empty() && layout.width * layout.height > max_points) {
+        problem = "WIDTH x HEIGHT " + std::to_string(layout.width) + "x" +
+                  std::to_string(layout.height) + " is more than " + std::to_string(max_points) +
+                  " points";
       }
-      if (layout.width > max_points || layout.height > max_points ||
-          layout.width * layout.height > max_points) {
-        return Fail("WIDTH x HEIGHT " + std::to_string(layout.width) + "x" +
-                        std::to_string(layout.height) + " is more than " +
-                        std::to_string(max_points) + " points",
-                    error, error_size);
-      }
-      problem = CheckBodySize(file.get(), layout, layout.width * layout.height, status.st_size);
+      if (problem.empty()) problem = CheckBodySize(file, layout, status.st_size);
     }
     if (!problem.empty()) return Fail(problem, error, error_size);
 

@@ -166,10 +166,10 @@ TEST(PcdInputTest, BadCloudsAreRefusedWithOneLineNamingTheFile) {
     for (int i = 0; i < n; ++i) body += "0.1 0.2 1.0\n";
     return body;
   };
-  EXPECT_NE(
-      Message("hello", std::nullopt)
-          .find("not a PCD file, or its header is malformed (no DATA, FIELDS, SIZE or WIDTH)"),
-      std::string::npos);
+  EXPECT_NE(Message("hello", std::nullopt)
+                .find("not a PCD file, or its header is malformed (no DATA, FIELDS, SIZE, WIDTH or "
+                      "POINTS)"),
+            std::string::npos);
   EXPECT_NE(Message(Header("x y z", "FFF", 6, 1, "ascii") + points(6), std::nullopt)
                 .find("not organized (WIDTH 6, HEIGHT 1)"),
             std::string::npos);
@@ -211,6 +211,47 @@ TEST(PcdInputTest, BadCloudsAreRefusedWithOneLineNamingTheFile) {
   EXPECT_NE(Message(Header("x y z", "FFF", 8192, 4096, "binary"), std::nullopt)
                 .find("more than 16777216 points"),
             std::string::npos);
+  // Header lines as PCL reads them: it allocates POINTS x the point size when it meets POINTS,
+  // also after DATA (its loop runs on to the first line of no known type), and it matches a
+  // line's type by prefix. A fuzzer's input with "POINTS 172729795564323839" after DATA asked
+  // PCL for 2 EB.
+  const std::string header = Header("x y z", "FFF", 3, 2, "ascii");
+  EXPECT_NE(Message(header + "POINTS 172729795564323839\n" + points(6), std::nullopt)
+                .find("POINTS is given twice"),
+            std::string::npos);
+  std::string huge = header;
+  huge.replace(huge.find("POINTS 6"), 8, "POINTS 172729795564323839");
+  EXPECT_NE(Message(huge + points(6), std::nullopt)
+                .find("POINTS 172729795564323839 is more than 16777216 points"),
+            std::string::npos);
+  std::string big = header;
+  big.replace(big.find("POINTS 6"), 8, "POINTS 16000000");
+  EXPECT_NE(Message(big + points(6), std::nullopt)
+                .find("truncated: the header promises 16000000 points of 12 bytes"),
+            std::string::npos);
+  EXPECT_NE(Message(header + "WIDTHS 3\n" + points(6), std::nullopt).find("WIDTH is given twice"),
+            std::string::npos);
+  std::string negative = header;
+  negative.replace(negative.find("POINTS 6"), 8, "POINTS -6");
+  EXPECT_NE(Message(negative + points(6), std::nullopt)
+                .find("POINTS must be a whole number of at least 1"),
+            std::string::npos);
+  std::string mismatch = header;
+  mismatch.replace(mismatch.find("POINTS 6"), 8, "POINTS 4");
+  EXPECT_NE(Message(mismatch + points(6), std::nullopt).find("POINTS 4 is not WIDTH x HEIGHT 3x2"),
+            std::string::npos);
+  std::string counts = header;
+  counts.replace(counts.find("COUNT 1 1 1"), 11, "COUNT 1 1");
+  EXPECT_NE(Message(counts + points(6), std::nullopt).find("COUNT has 2 values for FIELDS' 3"),
+            std::string::npos);
+  // Comments, a COLUMNS line (an old FIELDS) and CRLF line ends are read as PCL reads them.
+  std::string crlf = header;
+  crlf.replace(crlf.find("FIELDS"), 6, "COLUMNS");
+  for (std::size_t at = crlf.find('\n'); at != std::string::npos; at = crlf.find('\n', at + 2)) {
+    crlf.replace(at, 1, "\r\n");
+  }
+  const std::string read = Message("# a comment\n" + crlf + points(6), std::nullopt);
+  EXPECT_NE(read.find("the points fit no pinhole camera"), std::string::npos) << read;
   // A 3 x 2 cloud against the banana's 320 x 240 camera.
   EXPECT_NE(Message(Header("x y z", "FFF", 3, 2, "ascii") + points(6), camera)
                 .find("the cloud is 3x2 but the intrinsics say 320x240 (camera " + camera + ")"),
