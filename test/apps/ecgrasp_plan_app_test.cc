@@ -435,8 +435,13 @@ TEST(EcgraspPlanAppTest, HostileInputsGiveOneLineNamingTheFileWithoutRunningAway
       "4096\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 16777216\nDATA ";
   std::ofstream(d + "/claim.pcd", std::ios::binary) << pcd_header << "binary\n"
                                                     << std::string(12, '\0');
+  // (16 x 16 points: 4096 x 4096 would be refused first, as the claim above.)
+  std::string small_header = pcd_header;
+  small_header.replace(small_header.find("WIDTH 4096"), 10, "WIDTH 16");
+  small_header.replace(small_header.find("HEIGHT 4096"), 11, "HEIGHT 16");
+  small_header.replace(small_header.find("POINTS 16777216"), 15, "POINTS 256");
   std::ofstream(d + "/lzf.pcd", std::ios::binary)
-      << pcd_header << "binary_compressed\n"
+      << small_header << "binary_compressed\n"
       << std::string("\x04\x00\x00\x00\xf0\xff\xff\xff", 8) << "abcd";
   const std::string inputs = " --depth " + base + "/depth.png --camera " + base +
                              "/camera.json --object " + base + "/object.json";
