@@ -202,6 +202,7 @@ CheckedAutomaton BuildCollisionFreeAutomaton(const planning::Plan& plan,
     if (!hit.hit) {
       result.automaton = std::move(a);
       result.orientation = k;
+      result.arm_branch = hit.arm_branch;
       result.collision_free = true;
       return result;
     }

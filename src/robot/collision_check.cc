@@ -143,9 +143,13 @@ std::vector<LinkShape> ArmLinkShapes(const RobotModel& model, const std::string&
 
 std::vector<Eigen::VectorXd> ArmIkSeeds() {
   std::vector<Eigen::VectorXd> seeds;
-  for (const double q7 : {1.57, -1.57, 0.0}) {
-    for (const double q1 : {0.0, 0.6, -0.6}) {
-      seeds.push_back((Eigen::VectorXd(7) << q1, 0.7, 0.0, 1.9, 0.0, 0.5, q7).finished());
+  // The upper arm untwisted first, then twisted both ways (the elbow swung out to either side:
+  // more room from the wrist's limits, or around an obstacle).
+  for (const double q3 : {0.0, 1.0, -1.0}) {
+    for (const double q7 : {1.57, -1.57, 0.0}) {
+      for (const double q1 : {0.0, 0.6, -0.6}) {
+        seeds.push_back((Eigen::VectorXd(7) << q1, 0.7, q3, 1.9, 0.0, 0.5, q7).finished());
+      }
     }
   }
   return seeds;
@@ -153,31 +157,46 @@ std::vector<Eigen::VectorXd> ArmIkSeeds() {
 
 namespace {
 
+// How far q is from the nearest joint limit [rad].
+double JointLimitMargin(const RobotModel& model, const Eigen::VectorXd& q) {
+  return std::min((q - model.lower_limits()).minCoeff(), (model.upper_limits() - q).minCoeff());
+}
+
+// ... and from the q6 = 0 wrist singularity (J5 and J7 aligned) less 0.1 rad, if nearer.
 double LimitMargin(const RobotModel& model, const Eigen::VectorXd& q) {
-  // Keep off the joint limits and off the q6 = 0 wrist singularity (J5 and J7 aligned).
-  return std::min({(q - model.lower_limits()).minCoeff(), (model.upper_limits() - q).minCoeff(),
-                   std::abs(q[5]) - 0.1});
+  return std::min(JointLimitMargin(model, q), std::abs(q[5]) - 0.1);
 }
 
 }  // namespace
 
-ArmBranch SolveArmBranch(const RobotModel& model, const Isometry3d& X_BE_start,
-                         const std::vector<Isometry3d>& X_BE_targets, const IkOptions& ik) {
-  ECGRASP_THROW_UNLESS(model.num_joints() == 7, "robot::SolveArmBranch: the model has "
+std::vector<ArmBranch> SolveArmBranches(const RobotModel& model, const Isometry3d& X_BE_start,
+                                        const std::vector<Isometry3d>& X_BE_targets,
+                                        const IkOptions& ik) {
+  ECGRASP_THROW_UNLESS(model.num_joints() == 7, "robot::SolveArmBranches: the model has "
                                                     << model.num_joints()
                                                     << " joints, the WAM's seeds 7");
-  ArmBranch best;
-  double best_margin = -std::numeric_limits<double>::infinity();
-  std::size_t best_reached = 0;
+  struct Ranked {
+    ArmBranch branch;
+    double margin;        // LimitMargin, the least along the branch
+    double joint_margin;  // JointLimitMargin, the least along the branch
+    bool twisted;         // from a seed with the upper arm twisted
+  };
+  std::vector<Ranked> ranked;
   IkOptions chained = ik;
   chained.num_restarts = 0;
   for (const Eigen::VectorXd& seed : ArmIkSeeds()) {
     IkResult start = model.SolveIk(X_BE_start, seed, chained);
     if (!start.success) start = model.SolveIk(X_BE_start, seed, ik);
     if (!start.success) continue;
+    // A seed that converged to a start already found gives the same branch.
+    const bool known = std::any_of(ranked.begin(), ranked.end(), [&](const Ranked& r) {
+      return (r.branch.q_start - start.q).cwiseAbs().maxCoeff() < 1e-3;
+    });
+    if (known) continue;
     ArmBranch branch;
     branch.q_start = start.q;
     double margin = LimitMargin(model, start.q);
+    double joint_margin = JointLimitMargin(model, start.q);
     Eigen::VectorXd q = start.q;
     for (std::size_t m = 0; m < X_BE_targets.size(); ++m) {
       IkResult r = model.SolveIk(X_BE_targets[m], q, chained);
@@ -189,16 +208,33 @@ ArmBranch SolveArmBranch(const RobotModel& model, const Isometry3d& X_BE_start,
       q = r.q;
       branch.q_targets.push_back(q);
       margin = std::min(margin, LimitMargin(model, q));
+      joint_margin = std::min(joint_margin, JointLimitMargin(model, q));
     }
-    const std::size_t reached = branch.q_targets.size();
-    if (best.q_start.size() == 0 || reached > best_reached ||
-        (reached == best_reached && margin > best_margin)) {
-      best = branch;
-      best_margin = margin;
-      best_reached = reached;
-    }
+    ranked.push_back({std::move(branch), margin, joint_margin, seed[2] != 0.0});
   }
-  return best;
+  // Most targets first; then those kept kClear_rad off every joint limit; then the untwisted
+  // upper arm (its branches ran every plan before the twisted seeds came: a twisted branch's
+  // larger margin does not make it hold the palm better, and a run's outcome may hang on it);
+  // then the larger margin.
+  constexpr double kClear_rad = 0.1;
+  std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) {
+    if (a.branch.q_targets.size() != b.branch.q_targets.size()) {
+      return a.branch.q_targets.size() > b.branch.q_targets.size();
+    }
+    const bool a_clear = a.joint_margin >= kClear_rad, b_clear = b.joint_margin >= kClear_rad;
+    if (a_clear != b_clear) return a_clear;
+    if (a_clear && a.twisted != b.twisted) return !a.twisted;
+    return a.margin > b.margin;
+  });
+  std::vector<ArmBranch> branches;
+  for (Ranked& r : ranked) branches.push_back(std::move(r.branch));
+  return branches;
+}
+
+ArmBranch SolveArmBranch(const RobotModel& model, const Isometry3d& X_BE_start,
+                         const std::vector<Isometry3d>& X_BE_targets, const IkOptions& ik) {
+  std::vector<ArmBranch> branches = SolveArmBranches(model, X_BE_start, X_BE_targets, ik);
+  return branches.empty() ? ArmBranch() : std::move(branches.front());
 }
 
 MotionCollisionChecker::MotionCollisionChecker(OccupancyMap map, control::HandGeometry hand,
@@ -258,23 +294,40 @@ std::optional<Vector3d> LinkCollision(const OccupancyMap& map, const LinkShape& 
 }  // namespace
 
 control::MotionHit MotionCollisionChecker::Check(const control::HybridAutomaton& a) const {
-  control::MotionHit hit;
   const std::vector<control::FreeSpaceMotion> motions =
       control::FreeSpaceMotions(a, options_.step_m);
-  if (map_.num_occupied_leaves() == 0) return hit;
+  if (map_.num_occupied_leaves() == 0) return {};
+  if (model_ == nullptr) return CheckBranch(a, motions, ArmBranch());
+  // The branches ExecutePlan can run: the arm at the start and at every mode's nominal end.
+  const Isometry3d X_HPalm(Eigen::Translation3d(0.0, 0.0, -a.palm_face_offset_m));
+  const Isometry3d X_BaseW = X_WBase_.inverse();
+  std::vector<Isometry3d> targets;
+  for (const Isometry3d& X_WH : control::NominalEnds(a)) {
+    targets.push_back(X_BaseW * X_WH * X_HPalm);
+  }
+  const std::vector<ArmBranch> branches =
+      SolveArmBranches(*model_, X_BaseW * a.X_WH_start * X_HPalm, targets, options_.ik);
+  if (branches.empty()) return CheckBranch(a, motions, ArmBranch());
+  control::MotionHit best;
+  for (std::size_t k = 0; k < branches.size(); ++k) {
+    control::MotionHit hit = CheckBranch(a, motions, branches[k]);
+    hit.arm_branch = static_cast<int>(k);
+    if (!hit.hit) return hit;
+    if (k == 0) best = hit;
+    // The hand moves the same on every branch: a hand that hits here hits on all the rest.
+    if (hit.part == "palm" || hit.part.front() == 'F') break;
+  }
+  return best;
+}
+
+control::MotionHit MotionCollisionChecker::CheckBranch(
+    const control::HybridAutomaton& a, const std::vector<control::FreeSpaceMotion>& motions,
+    const ArmBranch& branch) const {
+  control::MotionHit hit;
   const Isometry3d X_HPalm(Eigen::Translation3d(0.0, 0.0, -a.palm_face_offset_m));
   const Isometry3d X_BaseW = X_WBase_.inverse();
   IkOptions chained = options_.ik;
   chained.num_restarts = 0;
-  // The branch ExecutePlan runs: the arm at the start and at every mode's nominal end.
-  ArmBranch branch;
-  if (model_ != nullptr) {
-    std::vector<Isometry3d> targets;
-    for (const Isometry3d& X_WH : control::NominalEnds(a)) {
-      targets.push_back(X_BaseW * X_WH * X_HPalm);
-    }
-    branch = SolveArmBranch(*model_, X_BaseW * a.X_WH_start * X_HPalm, targets, options_.ik);
-  }
   Eigen::VectorXd q;  // the arm at the last checked step (empty: not known)
   auto record = [&](const control::FreeSpaceMotion& motion, const std::string& part,
                     const Vector3d& p_W, const Isometry3d& X_WH) {

@@ -197,18 +197,18 @@ class ModeWitness {
   double limit_rad_ = 0.0;
 };
 
-// The joint-space branch of the arm through the start pose and every mode's nominal end, for
-// the palm (the automaton's poses are of H, the palm face) in the arm's base frame B.
-robot::ArmBranch SolveBranch(const World& world, const robot::RobotModel& model,
-                             const HybridAutomaton& automaton, const Isometry3d& X_HPalm,
-                             const robot::IkOptions& ik) {
+// The joint-space branches of the arm through the start pose and every mode's nominal end,
+// for the palm (the automaton's poses are of H, the palm face) in the arm's base frame B.
+std::vector<robot::ArmBranch> SolveBranches(const World& world, const robot::RobotModel& model,
+                                            const HybridAutomaton& automaton,
+                                            const Isometry3d& X_HPalm, const robot::IkOptions& ik) {
   const std::vector<Isometry3d> ends_WH = control::NominalEnds(automaton);
   std::vector<Isometry3d> ends_WPalm;
   for (const Isometry3d& X : ends_WH) ends_WPalm.push_back(X * X_HPalm);
   const Isometry3d X_BW = world.LinkPose("wam_base").inverse();
   std::vector<Isometry3d> targets_B;
   for (const Isometry3d& X : ends_WPalm) targets_B.push_back(X_BW * X);
-  return robot::SolveArmBranch(model, X_BW * automaton.X_WH_start * X_HPalm, targets_B, ik);
+  return robot::SolveArmBranches(model, X_BW * automaton.X_WH_start * X_HPalm, targets_B, ik);
 }
 
 // Teleports the arm to `q_start` with the hand open and gravity compensated, and steps once so
@@ -475,6 +475,7 @@ bool ExecutionOptions::IsValid(std::string* error) const {
   if (message.empty() && (min_fingers_touching < 1 || min_fingers_touching > 3)) {
     message = "min_fingers_touching must be 1, 2 or 3";
   }
+  if (message.empty() && arm_branch < 0) message = "arm_branch must be >= 0";
   if (error != nullptr) *error = message;
   return message.empty();
 }
@@ -491,8 +492,19 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
   const auto wall_start = std::chrono::steady_clock::now();
   ExecutionResult result;
   const Isometry3d X_PalmH(Eigen::Translation3d(0.0, 0.0, automaton.palm_face_offset_m));
-  const robot::ArmBranch arm_plan =
-      SolveBranch(world, model, automaton, X_PalmH.inverse(), options.ik);
+  const std::vector<robot::ArmBranch> branches =
+      SolveBranches(world, model, automaton, X_PalmH.inverse(), options.ik);
+  if (options.arm_branch > 0 && options.arm_branch >= static_cast<int>(branches.size())) {
+    result.outcome = "unreachable";
+    result.failed_mode = automaton.modes[automaton.initial_mode].name;
+    result.reason = "arm branch " + std::to_string(options.arm_branch) +
+                    " asked for, the arm has " + std::to_string(branches.size()) +
+                    " through the plan's poses";
+    return WithWallTime(result, wall_start);
+  }
+  const robot::ArmBranch arm_plan = branches.empty()
+                                        ? robot::ArmBranch()
+                                        : branches[static_cast<std::size_t>(options.arm_branch)];
   if (!arm_plan.reached_all()) {
     const std::string unreachable =
         arm_plan.q_start.size() == 0

@@ -133,8 +133,11 @@ PlanExecution RunPlanOfFile(const scene::Scene& scene, const std::string& urdf_p
   if (checker != nullptr && !checked.collision_free) {
     return RejectedByCollisionCheck(plans, plan_index, checked.first_hit);
   }
+  // The arm branch the check found free.
+  ExecutionOptions run_options = options;
+  run_options.arm_branch = checker != nullptr ? checked.arm_branch : options.arm_branch;
   return SimulatePlan(scene, urdf_path, physics, model, plans, plan_index, checked.automaton,
-                      options);
+                      run_options);
 }
 
 std::string FormatExecutionReport(const std::string& scene_name,

@@ -194,51 +194,85 @@ TEST(MotionCollisionCheckerTest, HandSweepAgreesWithBruteForce) {
   EXPECT_GE(hits, both);
 }
 
-// An obstacle where the WAM's elbow is (from the test's own IK and forward kinematics): the
-// hand's path is free, the arm is not, and the check names an arm link and the place.
+// A 5 cm cube of points around `center`, 1 cm apart.
+std::vector<Vector3d> Cube(const Vector3d& center) {
+  std::vector<Vector3d> cube;
+  for (int i = -2; i <= 2; ++i) {
+    for (int j = -2; j <= 2; ++j) {
+      for (int k = -2; k <= 2; ++k) cube.push_back(center + 0.01 * Vector3d(i, j, k));
+    }
+  }
+  return cube;
+}
+
+// Obstacles where the WAM's elbow is (from the test's own IK and forward kinematics): the
+// hand's path is free, the arm is not. With one branch's elbow blocked the check runs the arm
+// on another; with every branch's blocked it names an arm link and the place.
 TEST(MotionCollisionCheckerTest, ArmLinkInAnObstacleIsNamed) {
   const RobotModel model = RobotModel::FromUrdfFile(kUrdf);
   const control::HandGeometry hand;
   Isometry3d X_WBase = Isometry3d::Identity();
   X_WBase.translation() = Vector3d(0.2, 0.1, 0.0);
   const control::HybridAutomaton a = Descend(Vector3d(0.8, 0.1, 0.45), 0.25, 0.3);
-  // The elbow (wam_link4's origin) at the start pose, in the branch ExecutePlan runs.
   const Isometry3d X_HPalm(Eigen::Translation3d(0, 0, -a.palm_face_offset_m));
   std::vector<Isometry3d> targets;
   for (const Isometry3d& X : control::NominalEnds(a)) {
     targets.push_back(X_WBase.inverse() * X * X_HPalm);
   }
+  const std::vector<ArmBranch> branches =
+      SolveArmBranches(model, X_WBase.inverse() * a.X_WH_start * X_HPalm, targets);
+  ASSERT_GE(branches.size(), 2u);
+  // The best first is SolveArmBranch's; each configuration puts the palm where asked
+  // (forward kinematics, independently); the branches start apart.
   const ArmBranch branch =
       SolveArmBranch(model, X_WBase.inverse() * a.X_WH_start * X_HPalm, targets);
-  ASSERT_TRUE(branch.reached_all());
-  ASSERT_EQ(branch.q_targets.size(), a.modes.size());
-  // Each configuration puts the palm where asked (forward kinematics, independently).
-  EXPECT_TRUE(model.EndPose(branch.q_targets.back()).isApprox(targets.back(), 1e-3));
-  const Vector3d elbow =
-      X_WBase * model.ForwardKinematics(branch.q_start)[model.LinkIndex("wam_link4")].translation();
-  ASSERT_GT((elbow - a.X_WH_start.translation()).norm(), 0.3);
-  std::vector<Vector3d> cube;
-  for (int i = -2; i <= 2; ++i) {
-    for (int j = -2; j <= 2; ++j) {
-      for (int k = -2; k <= 2; ++k) cube.push_back(elbow + 0.01 * Vector3d(i, j, k));
+  EXPECT_TRUE(branch.q_start.isApprox(branches.front().q_start));
+  for (std::size_t k = 0; k < branches.size(); ++k) {
+    ASSERT_TRUE(branches[k].reached_all()) << k;
+    ASSERT_EQ(branches[k].q_targets.size(), a.modes.size());
+    EXPECT_TRUE(model.EndPose(branches[k].q_targets.back()).isApprox(targets.back(), 1e-3)) << k;
+    for (std::size_t j = 0; j < k; ++j) {
+      EXPECT_GE((branches[k].q_start - branches[j].q_start).cwiseAbs().maxCoeff(), 1e-3);
     }
   }
+  auto elbow_of = [&](const ArmBranch& b) {
+    return X_WBase * model.ForwardKinematics(b.q_start)[model.LinkIndex("wam_link4")].translation();
+  };
+  const Vector3d elbow = elbow_of(branches.front());
+  ASSERT_GT((elbow - a.X_WH_start.translation()).norm(), 0.3);
+  const std::vector<Vector3d> cube = Cube(elbow);
   const OccupancyMap map = OccupancyMap::FromPoints(cube, 0.01);
   EXPECT_FALSE(MotionCollisionChecker(map, hand).Check(a).hit);
   const MotionCollisionChecker arm(map, hand, model, kUrdf, X_WBase);
   EXPECT_TRUE(arm.checks_arm());
-  const control::MotionHit hit = arm.Check(a);
+  // The best branch's elbow is in the cube: another branch is free, its elbow clear of it.
+  const control::MotionHit other = arm.Check(a);
+  EXPECT_FALSE(other.hit) << control::DescribeHit(other);
+  ASSERT_GT(other.arm_branch, 0);
+  ASSERT_LT(other.arm_branch, static_cast<int>(branches.size()));
+  EXPECT_GT((elbow_of(branches[static_cast<std::size_t>(other.arm_branch)]) - elbow).norm(), 0.02);
+  // Every branch's elbow blocked: the best branch's hit, an arm link where its elbow is.
+  std::vector<Vector3d> all;
+  for (const ArmBranch& b : branches) {
+    const std::vector<Vector3d> c = Cube(elbow_of(b));
+    all.insert(all.end(), c.begin(), c.end());
+  }
+  const control::MotionHit hit =
+      MotionCollisionChecker(OccupancyMap::FromPoints(all, 0.01), hand, model, kUrdf, X_WBase)
+          .Check(a);
   ASSERT_TRUE(hit.hit);
+  EXPECT_EQ(hit.arm_branch, 0);
   EXPECT_TRUE(hit.part == "wam_link3" || hit.part == "wam_link4") << hit.part;
   EXPECT_EQ(hit.mode, "approach");  // the first free-space motion already starts there
   EXPECT_LT((hit.p_W - elbow).cwiseAbs().maxCoeff(), 0.02 + std::sqrt(3.0) * 0.01);
   // Moved away, the same cube is no obstacle.
   std::vector<Vector3d> away = cube;
   for (Vector3d& p : away) p += Vector3d(0.0, 0.0, 1.5);
-  EXPECT_FALSE(
+  const control::MotionHit free =
       MotionCollisionChecker(OccupancyMap::FromPoints(away, 0.01), hand, model, kUrdf, X_WBase)
-          .Check(a)
-          .hit);
+          .Check(a);
+  EXPECT_FALSE(free.hit);
+  EXPECT_EQ(free.arm_branch, 0);
 }
 
 TEST(MotionCollisionCheckerTest, LinkShapesAndBadInput) {

@@ -325,6 +325,15 @@ TEST(ExecutePlanTest, BadInputThrows) {
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("min_lift_m"), std::string::npos) << error;
   EXPECT_THROW(ExecutePlan(*world, model, SurfaceGraspAutomaton(), options), std::invalid_argument);
+  options = ExecutionOptions();
+  options.arm_branch = -1;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("arm_branch"), std::string::npos) << error;
+  // More branches than the arm has through the plan's poses (27 seeds at most).
+  options.arm_branch = 27;
+  const ExecutionResult r = ExecutePlan(*world, model, SurfaceGraspAutomaton(), options);
+  EXPECT_EQ(r.outcome, "unreachable");
+  EXPECT_NE(r.reason.find("arm branch 27 asked for, the arm has "), std::string::npos) << r.reason;
 }
 
 }  // namespace

@@ -22,6 +22,10 @@ struct MotionHit {
   std::string part;  ///< "palm", "F1", "F2", "F3" or an arm link ("wam_link4")
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();   ///< the point
   Eigen::Vector3d p_WH = Eigen::Vector3d::Zero();  ///< where the hand was then
+  /// The arm branch the check is of, an index into the checker's branches of the arm through
+  /// the automaton's poses (robot::SolveArmBranches; 0, the best, for a hand alone): when no
+  /// hit, the one to run (sim::ExecutionOptions::arm_branch); when a hit, the best's.
+  int arm_branch = 0;
 };
 
 /// "F3 would touch the measured surface at (x, y, z) m, the hand at (x, y, z) m" (mm
@@ -95,6 +99,7 @@ MotionHit CheckFreeSpaceMotions(const HybridAutomaton& automaton, const HandGeom
 struct CheckedAutomaton {
   HybridAutomaton automaton;  ///< options.grasp_orientation's when none is free
   int orientation = 0;
+  int arm_branch = 0;  ///< MotionHit::arm_branch of the free check (0 when none is free)
   bool collision_free = false;
   MotionHit first_hit;  ///< of options.grasp_orientation's automaton, when none is free
 };

@@ -72,8 +72,9 @@ struct LinkShape : CollisionPrimitive {
 /// std::invalid_argument if a chain link has a mesh collision (names link and file).
 std::vector<LinkShape> ArmLinkShapes(const RobotModel& model, const std::string& urdf_path);
 
-/// The arm configurations SolveArmBranch seeds its inverse kinematics with (the WAM's elbow-up
-/// branches: shoulder yaw 0, ±0.6 rad, wrist roll ±pi/2, 0).
+/// The arm configurations SolveArmBranches seeds its inverse kinematics with (the WAM's
+/// elbow-up branches: upper-arm twist 0, ±1 rad, wrist roll ±pi/2, 0, shoulder yaw 0,
+/// ±0.6 rad; 27).
 std::vector<Eigen::VectorXd> ArmIkSeeds();
 
 /// One arm branch through a sequence of end-link poses: a start configuration and one per
@@ -88,9 +89,16 @@ struct ArmBranch {
 
 /// Inverse kinematics of `X_BE_start` and then every target (end-link poses in the model's base
 /// frame), each chained from the last (a restart-free attempt first, `ik` if that fails), for
-/// every seed of ArmIkSeeds; the branch that reaches the most targets, then the one with the
-/// largest margin to the joint limits and to the q6 = 0 wrist singularity, wins. What
-/// ExecutePlan runs and MotionCollisionChecker checks. Deterministic.
+/// every seed of ArmIkSeeds: the distinct branches (start configurations 1e-3 rad apart or
+/// more) with a start solution, best first: those that reach the most targets, then those
+/// with the largest margin to the joint limits and to the q6 = 0 wrist singularity.
+/// Deterministic: ExecutePlan runs the one MotionCollisionChecker found free by its index.
+std::vector<ArmBranch> SolveArmBranches(const RobotModel& model,
+                                        const Eigen::Isometry3d& X_BE_start,
+                                        const std::vector<Eigen::Isometry3d>& X_BE_targets,
+                                        const IkOptions& ik = {});
+
+/// The first of SolveArmBranches (q_start empty when the start pose has no solution).
 ArmBranch SolveArmBranch(const RobotModel& model, const Eigen::Isometry3d& X_BE_start,
                          const std::vector<Eigen::Isometry3d>& X_BE_targets,
                          const IkOptions& ik = {});
@@ -105,9 +113,11 @@ struct CollisionCheckOptions {
 /// against an OccupancyMap: at every step, the hand (control::HandShape at the pre-shape before
 /// the mode and at the mode's own) and, when an arm is given, every arm link at the inverse
 /// kinematics of that hand pose, chained from the step before, starting each motion from the
-/// configuration ExecutePlan will have there (SolveArmBranch over the modes' nominal ends).
-/// A step whose pose has no inverse kinematics is not checked for the arm (ExecutePlan reports
-/// it unreachable). Thread-safe after construction.
+/// configuration ExecutePlan will have there (SolveArmBranches over the modes' nominal ends).
+/// The arm's branches are tried best first until one is free (MotionHit::arm_branch says
+/// which; a hand that hits is the same on every branch). A step whose pose has no inverse
+/// kinematics is not checked for the arm (ExecutePlan reports it unreachable). Thread-safe
+/// after construction.
 class MotionCollisionChecker {
  public:
   /// The hand only.
@@ -132,6 +142,11 @@ class MotionCollisionChecker {
   bool checks_arm() const { return model_ != nullptr; }
 
  private:
+  // The check with the arm on `branch` (empty: the hand only where it has no configuration).
+  control::MotionHit CheckBranch(const control::HybridAutomaton& automaton,
+                                 const std::vector<control::FreeSpaceMotion>& motions,
+                                 const ArmBranch& branch) const;
+
   OccupancyMap map_;
   control::HandGeometry hand_;
   CollisionCheckOptions options_;

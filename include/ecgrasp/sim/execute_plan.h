@@ -35,6 +35,10 @@ struct ExecutionOptions {
   double max_simulated_s = 120.0;
   /// Inverse kinematics of every target (the first target is tried from several seeds).
   robot::IkOptions ik;
+  /// Which of the arm's branches through the automaton's poses to run, an index into
+  /// robot::SolveArmBranches (0: the best; the collision check's choice is
+  /// control::CheckedAutomaton::arm_branch). A plan with fewer branches is unreachable.
+  int arm_branch = 0;
   /// Called with the world, the simulated time since the start [s] and the current mode's name
   /// at the start, every frame_period_s [s] and at the end (a FrameRecorder writes pictures);
   /// empty: not called.

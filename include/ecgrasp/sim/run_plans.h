@@ -62,7 +62,9 @@ PlanExecution RejectedByCollisionCheck(const io::PlanFile& plans, int plan_index
 
 /// Plan `plan_index` of `plans` as ecgrasp-sim runs it: its automaton (AutomatonForPlan, with
 /// the `checker` when given), then rejected by the collision check when no pre-grasp
-/// orientation is free, else simulated (SimulatePlan). *automaton (if given) receives the
+/// orientation is free, else simulated (SimulatePlan) on the arm branch the check found free
+/// (control::CheckedAutomaton::arm_branch; without a checker, options.arm_branch). *automaton
+/// (if given) receives the
 /// automaton built. @throws as AutomatonForPlan and SimulatePlan.
 PlanExecution RunPlanOfFile(const scene::Scene& scene, const std::string& urdf_path,
                             const PhysicsParams& physics, const robot::RobotModel& model,
