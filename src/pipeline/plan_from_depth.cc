@@ -43,7 +43,8 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 
 // The default hand poses when none is given, palm down (hand z along −up), at the highest
 // point where the positioning extractor finds visible free space, up to default_hand_height above
-// the object's top (under a shelf board, lower):
+// the object's top, that free space reaches from 6 cm above the top (under a shelf board, lower;
+// never on the board's far side):
 // 1. beside the object by its half size and a palm, over the support: straight above it the
 //    free-space box could not grow down past the object to the surface the hand slides on
 //    first. Of eight directions around the object (toward the camera first), the first whose
@@ -83,13 +84,20 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
     return X_WH;
   };
   // The highest free pose above `base` (a point at the object's top height), from
-  // default_hand_height down to 6 cm in steps of 2 cm.
+  // default_hand_height down to 6 cm in steps of 2 cm; with free space from 6 cm up to it:
+  // a pose above a shelf board over the object (free, in the compartment above) starts where
+  // no motion reaches the object, so the first height that is not free ends the climb.
   auto highest_free = [&](const Eigen::Vector3d& base) -> std::optional<Eigen::Isometry3d> {
     const int steps =
         static_cast<int>(std::floor((params.default_hand_height_m - 0.06) / 0.02 + 1e-9));
-    for (int s = 0; s <= steps; ++s) {
-      const Eigen::Vector3d p_W = base + (params.default_hand_height_m - 0.02 * s) * up;
-      if (free(p_W)) return palm_down_at(p_W);
+    auto at = [&](int s) { return base + (params.default_hand_height_m - 0.02 * s) * up; };
+    if (free(at(steps))) {
+      int s = steps;
+      while (s > 0 && free(at(s - 1))) --s;
+      return palm_down_at(at(s));
+    }
+    for (int s = 0; s < steps; ++s) {
+      if (free(at(s))) return palm_down_at(at(s));
     }
     return std::nullopt;
   };

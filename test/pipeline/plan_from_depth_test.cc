@@ -167,6 +167,42 @@ TEST(PlanFromDepthTest, ATallObjectIsCagedFromAboveAndGraspedOnTheTable) {
   EXPECT_FALSE(r.planner.search.plans.empty());
 }
 
+// A board 15 cm over the object, seen from a camera low in front (a shelf's compartment): the
+// default hand pose starts under the board, in the free space that reaches the object, not
+// on the board's far side 30 cm up (free too, but cut off from the object by the board).
+TEST(PlanFromDepthTest, TheDefaultHandPoseStartsUnderABoardOverTheObject) {
+  scene::Scene s = scene::ReadSceneFile(kScenes + "table_open/scene.json");
+  const Eigen::Vector3d object = s.object.X_WO.translation();
+  const double top = object.z() + 0.5 * s.object.extents_m.z();
+  scene::Primitive board;
+  board.name = "board";
+  board.label = "shelf";
+  board.extents_m = Eigen::Vector3d(0.6, 0.6, 0.02);
+  board.X_WP.translation() = Eigen::Vector3d(object.x() + 0.1, object.y(), top + 0.16);
+  s.primitives.push_back(board);
+  const double board_bottom = top + 0.15;
+  // A wall behind, for the camera's rays under the board and over it to end on.
+  scene::Primitive wall;
+  wall.name = "back_wall";
+  wall.label = "wall";
+  wall.extents_m = Eigen::Vector3d(0.05, 2.0, 1.0);
+  wall.X_WP.translation() = Eigen::Vector3d(object.x() + 0.5, object.y(), top + 0.5);
+  s.primitives.push_back(wall);
+  // The camera 1 m in front of the object, 10 cm above its top, looking at it: it sees under
+  // the board and over it.
+  const Eigen::Vector3d eye(object.x() - 1.0, object.y(), top + 0.10);
+  const Eigen::Vector3d z = (object - eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  s.camera.X_WC.translation() = eye;
+  s.camera.X_WC.linear() << x, z.cross(x), z;
+  const PlanResult r = PlanFromDepth(InputsOf(s));
+  ExpectWellFormed(r);
+  const Eigen::Vector3d hand = r.X_WH.translation();
+  EXPECT_GT(hand.z(), top + 0.05) << hand.transpose();
+  EXPECT_LT(hand.z(), board_bottom) << hand.transpose();
+  EXPECT_FALSE(r.planner.search.plans.empty());
+}
+
 // table_wall: a wall-grasp plan; its obb lies along the true concave edge (x = the wall's
 // front face, z = the table top, from the scene file).
 TEST(PlanFromDepthTest, TableWallGivesAWallGraspAlongTheTrueEdge) {
