@@ -6,12 +6,17 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "cli.h"
 #include "ecgrasp/io/graphviz.h"
 #include "ecgrasp/io/plan_file.h"
 #include "ecgrasp/pipeline/overlay.h"
 #include "ecgrasp/pipeline/plan_from_depth.h"
+#include "ecgrasp/planning/ece_graph.h"
 
 namespace {
 
@@ -28,7 +33,8 @@ std::string CountByKind(const std::map<EceKind, int>& counts) {
   return text.empty() ? "none" : text;
 }
 
-int Run(int argc, const char* const* argv) {
+// The command line: usage, description, every option and the epilog --help prints.
+ecgrasp::cli::ArgParser MakeArgParser() {
   ecgrasp::cli::ArgParser args(
       "ecgrasp-plan (SCENE_DIR | --depth D.png --camera C.json --object O.json |\n"
       "              --cloud C.pcd [--camera C.json] --object O.json) [options]",
@@ -77,63 +83,86 @@ int Run(int argc, const char* const* argv) {
   args.AddFlag("--print-params", "print the parameters in use as JSON and exit");
   args.AddFlag("--explain",
                "list every pair of ECEs that is not connected, with the failing terms");
+  return args;
+}
 
-  if (const auto code = args.ParseOrExitCode("ecgrasp-plan", argc, argv)) return *code;
+// The parameters in use: the defaults, or --params, with --all-paths on top (so that
+// --print-params shows what the search will do).
+ecgrasp::pipeline::PipelineParams ReadParams(const ecgrasp::cli::ArgParser& args) {
   ecgrasp::pipeline::PipelineParams params;
   if (args.Has("--params")) {
     params = ecgrasp::pipeline::ParsePipelineParams(ecgrasp::io::ReadTextFile(args.Get("--params")),
                                                     args.Get("--params"));
   }
   if (args.Has("--all-paths")) params.search.all_paths = true;
-  if (args.Has("--print-params")) {
-    std::cout << ecgrasp::pipeline::FormatPipelineParams(params);
-    return 0;
-  }
-  std::string depth = args.Get("--depth");
-  std::string camera = args.Get("--camera");
-  std::string object = args.Get("--object");
-  const std::string cloud = args.Get("--cloud");
-  if (!cloud.empty() && (!depth.empty() || args.Has("--depth-scale") ||
-                         !args.positionals().empty() || object.empty())) {
+  return params;
+}
+
+// The input files named on the command line. `cloud` is empty for a depth image; `camera` may
+// be empty with a cloud (the intrinsics are then fitted to its points).
+struct InputPaths {
+  std::string depth;
+  std::string camera;
+  std::string object;
+  std::string cloud;
+};
+
+// The input files of SCENE_DIR, of --depth/--camera/--object or of --cloud/--object. A mix of
+// the ways, or one given incompletely, is a usage error: it is printed to stderr and nullopt
+// returned, so that the caller exits 2 before the depth image or cloud is read.
+std::optional<InputPaths> ResolveInputPaths(const ecgrasp::cli::ArgParser& args) {
+  InputPaths paths{args.Get("--depth"), args.Get("--camera"), args.Get("--object"),
+                   args.Get("--cloud")};
+  if (!paths.cloud.empty() && (!paths.depth.empty() || args.Has("--depth-scale") ||
+                               !args.positionals().empty() || paths.object.empty())) {
     std::cerr << "ecgrasp-plan: --cloud takes --object (and optionally --camera), not SCENE_DIR, "
                  "--depth or --depth-scale (see --help)\n";
-    return 2;
+    return std::nullopt;
   }
-  if (cloud.empty() && args.positionals().size() == 1) {
+  if (paths.cloud.empty() && args.positionals().size() == 1) {
     const std::string dir = args.positionals()[0];
-    if (depth.empty()) depth = dir + "/depth.png";
-    if (camera.empty()) camera = dir + "/camera.json";
-    if (object.empty()) object = dir + "/object.json";
-  } else if (cloud.empty() &&
-             (!args.positionals().empty() || depth.empty() || camera.empty() || object.empty())) {
+    if (paths.depth.empty()) paths.depth = dir + "/depth.png";
+    if (paths.camera.empty()) paths.camera = dir + "/camera.json";
+    if (paths.object.empty()) paths.object = dir + "/object.json";
+  } else if (paths.cloud.empty() && (!args.positionals().empty() || paths.depth.empty() ||
+                                     paths.camera.empty() || paths.object.empty())) {
     std::cerr << "ecgrasp-plan: give SCENE_DIR, --depth, --camera and --object, or --cloud and "
                  "--object (see --help)\n";
-    return 2;
+    return std::nullopt;
   }
+  return paths;
+}
+
+// The depth image (or cloud), camera, object and hand pose. For a cloud the camera in use is
+// printed, since its intrinsics may have been fitted rather than read.
+ecgrasp::pipeline::PlanInputs LoadInputs(const ecgrasp::cli::ArgParser& args,
+                                         const InputPaths& paths) {
   std::optional<double> depth_scale;
   if (args.Has("--depth-scale")) depth_scale = args.GetDouble("--depth-scale", 0.0, 1e-7, 10.0);
   std::optional<std::string> hand_pose;
   if (args.Has("--hand-pose")) hand_pose = args.Get("--hand-pose");
-
-  ecgrasp::pipeline::PlanInputs inputs;
-  if (cloud.empty()) {
-    inputs = ecgrasp::pipeline::LoadPlanInputs(depth, camera, object, depth_scale, hand_pose);
-  } else {
-    ecgrasp::perception::IntrinsicsSource source{};
-    inputs = ecgrasp::pipeline::LoadPlanInputsFromCloud(
-        cloud, camera.empty() ? std::nullopt : std::optional<std::string>(camera), object,
-        hand_pose, &source);
-    const auto& k = inputs.depth.intrinsics;
-    std::printf("camera: %dx%d, fx %.2f fy %.2f cx %.2f cy %.2f px, %s\n", k.width, k.height, k.fx,
-                k.fy, k.cx, k.cy,
-                source == ecgrasp::perception::IntrinsicsSource::kGiven
-                    ? ("from " + camera).c_str()
-                    : "fitted to the cloud's points (no --camera)");
+  if (paths.cloud.empty()) {
+    return ecgrasp::pipeline::LoadPlanInputs(paths.depth, paths.camera, paths.object, depth_scale,
+                                             hand_pose);
   }
-  const ecgrasp::pipeline::PlanResult result = ecgrasp::pipeline::PlanFromDepth(inputs, params);
+  ecgrasp::perception::IntrinsicsSource source{};
+  ecgrasp::pipeline::PlanInputs inputs = ecgrasp::pipeline::LoadPlanInputsFromCloud(
+      paths.cloud, paths.camera.empty() ? std::nullopt : std::optional<std::string>(paths.camera),
+      paths.object, hand_pose, &source);
+  const auto& k = inputs.depth.intrinsics;
+  std::printf("camera: %dx%d, fx %.2f fy %.2f cx %.2f cy %.2f px, %s\n", k.width, k.height, k.fx,
+              k.fy, k.cx, k.cy,
+              source == ecgrasp::perception::IntrinsicsSource::kGiven
+                  ? ("from " + paths.camera).c_str()
+                  : "fitted to the cloud's points (no --camera)");
+  return inputs;
+}
+
+// What perception, the ECE extraction, the graph and the search found, one line each (and a
+// note when the search was cut short).
+void PrintSummary(const ecgrasp::pipeline::PlanResult& result) {
   const auto& graph = result.planner.graph;
   const auto& f = *result.features;
-
   int concave = 0, convex = 0;
   for (const auto& e : f.edges)
     (e.kind == ecgrasp::perception::EdgeKind::kConcave ? concave : convex)++;
@@ -166,13 +195,24 @@ int Run(int argc, const char* const* argv) {
         "  note: the search stopped at its step limit (search.max_expansions); more "
         "plans may exist\n");
   }
-  std::vector<ecgrasp::io::PlanCollisionCheck> checks;
-  double check_s = 0.0;
-  if (args.Has("--check-collisions")) {
-    const auto check_start = std::chrono::steady_clock::now();
-    checks = ecgrasp::pipeline::CheckPlanCollisions(result);
-    check_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - check_start).count();
-  }
+}
+
+// Every plan's collision check, and in *seconds how long the checks took: they run after
+// PlanFromDepth, so result.timings_s does not hold their time.
+std::vector<ecgrasp::io::PlanCollisionCheck> CheckCollisionsTimed(
+    const ecgrasp::pipeline::PlanResult& result, double* seconds) {
+  const auto check_start = std::chrono::steady_clock::now();
+  std::vector<ecgrasp::io::PlanCollisionCheck> checks =
+      ecgrasp::pipeline::CheckPlanCollisions(result);
+  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - check_start).count();
+  return checks;
+}
+
+// One line per plan, numbered from 1 (the numbers ecgrasp-sim --plan takes): its ECEs and,
+// when `checks` is not empty, whether its motions are free.
+void PrintPlans(const ecgrasp::pipeline::PlanResult& result,
+                const std::vector<ecgrasp::io::PlanCollisionCheck>& checks) {
+  const auto& graph = result.planner.graph;
   for (size_t i = 0; i < result.planner.search.plans.size(); ++i) {
     const auto& plan = result.planner.search.plans[i];
     std::printf("  %zu:", i + 1);
@@ -187,30 +227,45 @@ int Run(int argc, const char* const* argv) {
     }
     std::printf("\n");
   }
-  if (args.Has("--check-collisions")) {
-    int free = 0;
-    for (const auto& c : checks) free += c.free ? 1 : 0;
-    std::printf("collision check: %d of %zu plans free (%.1f ms)\n", free, checks.size(),
-                1e3 * check_s);
-  }
+}
+
+// How many plans the collision check found free, and how long it took.
+void PrintCollisionSummary(const std::vector<ecgrasp::io::PlanCollisionCheck>& checks,
+                           double check_s) {
+  int free = 0;
+  for (const auto& c : checks) free += c.free ? 1 : 0;
+  std::printf("collision check: %d of %zu plans free (%.1f ms)\n", free, checks.size(),
+              1e3 * check_s);
+}
+
+// How long each stage of PlanFromDepth took, in ms.
+void PrintTimings(const ecgrasp::pipeline::PlanResult& result) {
   std::printf("time [ms]:");
   for (const auto& [stage, seconds] : result.timings_s)
     std::printf(" %s %.1f", stage.c_str(), 1e3 * seconds);
   std::printf("\n");
+}
 
-  if (args.Has("--explain")) {
-    std::printf("not connected:\n");
-    for (int i = 0; i < graph.num_vertices(); ++i) {
-      for (int j = 0; j < graph.num_vertices(); ++j) {
-        if (i == j || graph.HasEdge(i, j)) continue;
-        const auto terms = graph.rule().Explain(graph.ece(i), graph.ece(j));
-        std::printf("  %d %s -> %d %s: %s\n", graph.ece(i).id,
-                    std::string(ecgrasp::ece::ToString(graph.ece(i).kind)).c_str(), graph.ece(j).id,
-                    std::string(ecgrasp::ece::ToString(graph.ece(j).kind)).c_str(),
-                    terms.DescribeFailures().c_str());
-      }
+// --explain: every ordered pair of ECEs without an edge, with the transition terms that fail.
+void PrintUnconnectedPairs(const ecgrasp::planning::EceGraph& graph) {
+  std::printf("not connected:\n");
+  for (int i = 0; i < graph.num_vertices(); ++i) {
+    for (int j = 0; j < graph.num_vertices(); ++j) {
+      if (i == j || graph.HasEdge(i, j)) continue;
+      const auto terms = graph.rule().Explain(graph.ece(i), graph.ece(j));
+      std::printf("  %d %s -> %d %s: %s\n", graph.ece(i).id,
+                  std::string(ecgrasp::ece::ToString(graph.ece(i).kind)).c_str(), graph.ece(j).id,
+                  std::string(ecgrasp::ece::ToString(graph.ece(j).kind)).c_str(),
+                  terms.DescribeFailures().c_str());
     }
   }
+}
+
+// The files asked for (--out, --graph, --overlay), each announced once written.
+void WriteOutputs(const ecgrasp::cli::ArgParser& args, const ecgrasp::pipeline::PlanInputs& inputs,
+                  const ecgrasp::pipeline::PipelineParams& params,
+                  const ecgrasp::pipeline::PlanResult& result,
+                  const std::vector<ecgrasp::io::PlanCollisionCheck>& checks) {
   if (args.Has("--out")) {
     ecgrasp::io::WritePlanFile(ecgrasp::pipeline::ToPlanFile(result, params.eces.so3_level, checks),
                                args.Get("--out"));
@@ -219,7 +274,7 @@ int Run(int argc, const char* const* argv) {
   if (args.Has("--graph")) {
     std::ofstream dot(args.Get("--graph"));
     if (!dot) throw std::runtime_error(args.Get("--graph") + ": cannot open file for writing");
-    ecgrasp::io::WriteGraphviz(dot, graph, result.planner.start_vertex,
+    ecgrasp::io::WriteGraphviz(dot, result.planner.graph, result.planner.start_vertex,
                                result.planner.search.plans);
     std::printf("wrote %s\n", args.Get("--graph").c_str());
   }
@@ -229,6 +284,30 @@ int Run(int argc, const char* const* argv) {
     ecgrasp::pipeline::WriteOverlay(inputs, result, args.Get("--overlay"), overlay);
     std::printf("wrote %s\n", args.Get("--overlay").c_str());
   }
+}
+
+int Run(int argc, const char* const* argv) {
+  ecgrasp::cli::ArgParser args = MakeArgParser();
+  if (const auto code = args.ParseOrExitCode("ecgrasp-plan", argc, argv)) return *code;
+  const ecgrasp::pipeline::PipelineParams params = ReadParams(args);
+  if (args.Has("--print-params")) {
+    std::cout << ecgrasp::pipeline::FormatPipelineParams(params);
+    return 0;
+  }
+  const std::optional<InputPaths> paths = ResolveInputPaths(args);
+  if (!paths) return 2;
+  const ecgrasp::pipeline::PlanInputs inputs = LoadInputs(args, *paths);
+  const ecgrasp::pipeline::PlanResult result = ecgrasp::pipeline::PlanFromDepth(inputs, params);
+
+  PrintSummary(result);
+  std::vector<ecgrasp::io::PlanCollisionCheck> checks;
+  double check_s = 0.0;
+  if (args.Has("--check-collisions")) checks = CheckCollisionsTimed(result, &check_s);
+  PrintPlans(result, checks);
+  if (args.Has("--check-collisions")) PrintCollisionSummary(checks, check_s);
+  PrintTimings(result);
+  if (args.Has("--explain")) PrintUnconnectedPairs(result.planner.graph);
+  WriteOutputs(args, inputs, params, result, checks);
   return 0;
 }
 
