@@ -132,7 +132,8 @@ int RunPlans(const ecgrasp::cli::ArgParser& args, const ecgrasp::scene::Scene& s
   return 0;
 }
 
-int Run(int argc, const char* const* argv) {
+// The command line: usage, description, every option and the epilog --help prints.
+ecgrasp::cli::ArgParser MakeArgParser() {
   ecgrasp::cli::ArgParser args(
       "ecgrasp-sim --scene SCENE.json [--plans PLANS.json [--plan K | --all] | --grasp] [options]",
       "Builds the Bullet world of a scene (every primitive static, the target box dynamic) with\n"
@@ -195,8 +196,96 @@ int Run(int argc, const char* const* argv) {
                "default they are reported and not run)");
   args.AddFlag("--grasp", "grasp the object from above, lift 10 cm, hold 2 s");
   args.AddOption("--torque", "NM", "finger torque limit of the grasp [N m] (default 2.0)");
-  if (const auto code = args.ParseOrExitCode("ecgrasp-sim", argc, argv)) return *code;
+  return args;
+}
 
+// The options that only --plans uses are refused without it: ignored, a forgotten --plans
+// would run the hold or the grasp instead and write none of the files asked for.
+void RejectPlanOptionsWithoutPlans(const ecgrasp::cli::ArgParser& args) {
+  for (const char* option : {"--plan", "--all", "--report", "--frames", "--automaton",
+                             "--automaton-xml", "--no-collision-check"}) {
+    if (args.Has(option)) throw std::invalid_argument(std::string(option) + " needs --plans");
+  }
+}
+
+// What the world was built with: the scene's primitives and box, the step and the solver.
+void PrintWorldSummary(const ecgrasp::scene::Scene& scene, const ecgrasp::sim::World& world,
+                       const ecgrasp::sim::PhysicsParams& params) {
+  std::printf(
+      "%s: %d static primitives, target box %.3f x %.3f x %.3f m %.3f kg; step %.4f s, "
+      "%d solver iterations\n",
+      scene.name.c_str(), world.num_static_objects(), scene.object.extents_m.x(),
+      scene.object.extents_m.y(), scene.object.extents_m.z(), scene.object.mass_kg,
+      params.time_step_s, params.solver_iterations);
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// --grasp: the top grasp, lift and hold, reported. Returns the exit status: 0 if the object
+// was held, 1 if it was not or could not be reached.
+int GraspFromAbove(ecgrasp::sim::World& world, const std::string& urdf, double torque_Nm) {
+  const auto start = std::chrono::steady_clock::now();
+  ecgrasp::sim::TopGraspOptions options;
+  options.torque_limit_Nm = torque_Nm;
+  const ecgrasp::sim::TopGraspResult r =
+      ecgrasp::sim::RunTopGrasp(world, ecgrasp::robot::RobotModel::FromUrdfFile(urdf), options);
+  const double wall = SecondsSince(start);
+  if (!r.reachable) {
+    std::printf("grasp: not held: %s\n", r.reason.c_str());
+    return 1;
+  }
+  std::printf("grasp: palm at (%.3f, %.3f, %.3f) m, %d hand-object contacts after closing\n",
+              r.X_WPalm_grasp.translation().x(), r.X_WPalm_grasp.translation().y(),
+              r.X_WPalm_grasp.translation().z(), r.contacts_after_closing);
+  std::printf(
+      "palm lifted %.1f mm, object %.1f mm; slip %.1f mm while lifting, %.1f mm while "
+      "holding\n",
+      1e3 * r.palm_lifted_m, 1e3 * r.lifted_m, 1e3 * r.slip_lift_m, 1e3 * r.slip_hold_m);
+  std::printf("F/T force while holding (world) %.3f %.3f %.3f N; object weight %.3f N\n",
+              r.mean_force_W_N.x(), r.mean_force_W_N.y(), r.mean_force_W_N.z(), r.weight_N);
+  std::printf("%s; simulated %.2f s in %.2f s wall (%.1fx real time)\n",
+              r.held ? "held" : ("not held: " + r.reason).c_str(), r.simulated_s, wall,
+              r.simulated_s / wall);
+  return r.held ? 0 : 1;
+}
+
+// Without --plans or --grasp: the arm held at q_hold (clamped to its joint limits) for
+// duration_s, and how far the object moved, which a scene that rests as it claims keeps near 0.
+void HoldArm(ecgrasp::sim::World& world, const ecgrasp::sim::PhysicsParams& params,
+             const Eigen::VectorXd& q_hold, double duration_s) {
+  const auto start = std::chrono::steady_clock::now();
+  world.ResetArm(world.ArmLowerLimits().cwiseMax(q_hold).cwiseMin(world.ArmUpperLimits()));
+  ecgrasp::sim::ArmController arm;
+  arm.SetJointTarget(world.ArmPositions());
+  ecgrasp::sim::HandController hand;
+  const Eigen::Vector3d p_WO_start = world.ObjectPose().translation();
+  const int steps = static_cast<int>(std::lround(duration_s / params.time_step_s));
+  int max_contacts = 0;
+  for (int i = 0; i < steps; ++i) {
+    arm.Update(world);
+    hand.Update(world);
+    world.Step();
+    max_contacts = std::max(max_contacts, world.num_solved_contact_points());
+  }
+  const double wall = SecondsSince(start);
+  const Eigen::Vector3d moved = world.ObjectPose().translation() - p_WO_start;
+  const Eigen::Isometry3d X_WPalm = world.PalmPose();
+  const ecgrasp::sim::Wrench ft = world.SensorWrench();
+  std::printf("simulated %.2f s in %.3f s wall (%.1fx real time), up to %d contact points\n",
+              world.time_s(), wall, world.time_s() / std::max(wall, 1e-9), max_contacts);
+  std::printf(
+      "object moved %.2f mm (%.2f, %.2f, %.2f); palm at (%.3f, %.3f, %.3f) m; F/T "
+      "force %.2f %.2f %.2f N\n",
+      1e3 * moved.norm(), 1e3 * moved.x(), 1e3 * moved.y(), 1e3 * moved.z(),
+      X_WPalm.translation().x(), X_WPalm.translation().y(), X_WPalm.translation().z(),
+      ft.force_N.x(), ft.force_N.y(), ft.force_N.z());
+}
+
+int Run(int argc, const char* const* argv) {
+  ecgrasp::cli::ArgParser args = MakeArgParser();
+  if (const auto code = args.ParseOrExitCode("ecgrasp-sim", argc, argv)) return *code;
   ecgrasp::sim::PhysicsParams params;
   if (args.Has("--params")) params = ecgrasp::sim::ReadPhysicsParamsFile(args.Get("--params"));
   if (args.Has("--print-params")) {
@@ -219,72 +308,11 @@ int Run(int argc, const char* const* argv) {
     if (args.Has("--grasp")) throw std::invalid_argument("--plans and --grasp exclude each other");
     return RunPlans(args, scene, params, urdf);
   }
-  for (const char* option : {"--plan", "--all", "--report", "--frames", "--automaton",
-                             "--automaton-xml", "--no-collision-check"}) {
-    if (args.Has(option)) throw std::invalid_argument(std::string(option) + " needs --plans");
-  }
+  RejectPlanOptionsWithoutPlans(args);
   const auto world = ecgrasp::sim::World::Create(scene, urdf, params);
-  std::printf(
-      "%s: %d static primitives, target box %.3f x %.3f x %.3f m %.3f kg; step %.4f s, "
-      "%d solver iterations\n",
-      scene.name.c_str(), world->num_static_objects(), scene.object.extents_m.x(),
-      scene.object.extents_m.y(), scene.object.extents_m.z(), scene.object.mass_kg,
-      params.time_step_s, params.solver_iterations);
-  const auto start = std::chrono::steady_clock::now();
-  auto wall_s = [&start] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-
-  if (args.Has("--grasp")) {
-    ecgrasp::sim::TopGraspOptions options;
-    options.torque_limit_Nm = torque_Nm;
-    const ecgrasp::sim::TopGraspResult r =
-        ecgrasp::sim::RunTopGrasp(*world, ecgrasp::robot::RobotModel::FromUrdfFile(urdf), options);
-    const double wall = wall_s();
-    if (!r.reachable) {
-      std::printf("grasp: not held: %s\n", r.reason.c_str());
-      return 1;
-    }
-    std::printf("grasp: palm at (%.3f, %.3f, %.3f) m, %d hand-object contacts after closing\n",
-                r.X_WPalm_grasp.translation().x(), r.X_WPalm_grasp.translation().y(),
-                r.X_WPalm_grasp.translation().z(), r.contacts_after_closing);
-    std::printf(
-        "palm lifted %.1f mm, object %.1f mm; slip %.1f mm while lifting, %.1f mm while "
-        "holding\n",
-        1e3 * r.palm_lifted_m, 1e3 * r.lifted_m, 1e3 * r.slip_lift_m, 1e3 * r.slip_hold_m);
-    std::printf("F/T force while holding (world) %.3f %.3f %.3f N; object weight %.3f N\n",
-                r.mean_force_W_N.x(), r.mean_force_W_N.y(), r.mean_force_W_N.z(), r.weight_N);
-    std::printf("%s; simulated %.2f s in %.2f s wall (%.1fx real time)\n",
-                r.held ? "held" : ("not held: " + r.reason).c_str(), r.simulated_s, wall,
-                r.simulated_s / wall);
-    return r.held ? 0 : 1;
-  }
-
-  world->ResetArm(world->ArmLowerLimits().cwiseMax(q_hold).cwiseMin(world->ArmUpperLimits()));
-  ecgrasp::sim::ArmController arm;
-  arm.SetJointTarget(world->ArmPositions());
-  ecgrasp::sim::HandController hand;
-  const Eigen::Vector3d p_WO_start = world->ObjectPose().translation();
-  const int steps = static_cast<int>(std::lround(duration_s / params.time_step_s));
-  int max_contacts = 0;
-  for (int i = 0; i < steps; ++i) {
-    arm.Update(*world);
-    hand.Update(*world);
-    world->Step();
-    max_contacts = std::max(max_contacts, world->num_solved_contact_points());
-  }
-  const double wall = wall_s();
-  const Eigen::Vector3d moved = world->ObjectPose().translation() - p_WO_start;
-  const Eigen::Isometry3d X_WPalm = world->PalmPose();
-  const ecgrasp::sim::Wrench ft = world->SensorWrench();
-  std::printf("simulated %.2f s in %.3f s wall (%.1fx real time), up to %d contact points\n",
-              world->time_s(), wall, world->time_s() / std::max(wall, 1e-9), max_contacts);
-  std::printf(
-      "object moved %.2f mm (%.2f, %.2f, %.2f); palm at (%.3f, %.3f, %.3f) m; F/T "
-      "force %.2f %.2f %.2f N\n",
-      1e3 * moved.norm(), 1e3 * moved.x(), 1e3 * moved.y(), 1e3 * moved.z(),
-      X_WPalm.translation().x(), X_WPalm.translation().y(), X_WPalm.translation().z(),
-      ft.force_N.x(), ft.force_N.y(), ft.force_N.z());
+  PrintWorldSummary(scene, *world, params);
+  if (args.Has("--grasp")) return GraspFromAbove(*world, urdf, torque_Nm);
+  HoldArm(*world, params, q_hold, duration_s);
   return 0;
 }
 
