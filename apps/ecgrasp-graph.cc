@@ -7,6 +7,9 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli.h"
 #include "ecgrasp/io/graphviz.h"
@@ -44,7 +47,8 @@ std::pair<int, int> ParsePair(const std::string& text) {
   }
 }
 
-int Run(int argc, const char* const* argv) {
+// The command line: usage, description, every option and the epilog --help prints.
+ecgrasp::cli::ArgParser MakeArgParser() {
   ecgrasp::cli::ArgParser args(
       "ecgrasp-graph ECE_FILE [options]",
       "Builds the transition graph of a set of environmental-constraint exploitations (ECEs)\n"
@@ -70,30 +74,25 @@ int Run(int argc, const char* const* argv) {
   args.AddFlag("--all-paths",
                "every simple path to every goal (the paper's enumeration), not one plan per goal "
                "(its fewest ECEs, then the lowest ids)");
+  return args;
+}
 
-  if (const auto code = args.ParseOrExitCode("ecgrasp-graph", argc, argv)) return *code;
-  if (args.positionals().size() != 1) {
-    std::cerr << "ecgrasp-graph: expected exactly one ECE_FILE (see --help)\n";
-    return 2;
-  }
-  const std::string path = args.positionals()[0];
-
+ecgrasp::planning::PlannerOptions ReadPlannerOptions(const ecgrasp::cli::ArgParser& args) {
   ecgrasp::planning::PlannerOptions options;
   options.search.max_plan_length = args.GetInt("--max-length", 12, 1, 64);
   options.search.max_plans = args.GetInt("--max-plans", 10000, 1, 1000000);
   options.search.all_paths = args.Has("--all-paths");
-  std::vector<std::pair<int, int>> why;
-  for (const std::string& pair : args.GetAll("--why")) why.push_back(ParsePair(pair));
+  return options;
+}
 
-  ecgrasp::io::PlanFile file = ecgrasp::io::ReadPlanFile(path);
-  if (args.Has("--hand-pose")) file.hand_pose = ecgrasp::io::ReadPoseFile(args.Get("--hand-pose"));
-
+// The input, the graph, the start and the plans found, one line each, and a note for every
+// limit the search reached (its plans are then not all there are).
+void PrintSummary(const std::string& path, const ecgrasp::io::PlanFile& file,
+                  const ecgrasp::planning::PlannerResult& result,
+                  const ecgrasp::planning::PlannerOptions& options) {
+  const ecgrasp::planning::EceGraph& graph = result.graph;
   std::map<EceKind, int> ece_counts;
   for (const auto& e : file.eces) ++ece_counts[e.kind];
-  const ecgrasp::planning::PlannerResult result =
-      ecgrasp::planning::PlanGrasps(file.eces, file.hand_pose, options);
-  const ecgrasp::planning::EceGraph& graph = result.graph;
-
   std::cout << "ECE set: " << path << " (" << file.frame << " frame, "
             << ecgrasp::core::So3Grid::CellCount(file.so3_level) << "-cell SO(3) grid)\n";
   std::cout << "ECEs: " << graph.num_vertices() << " (" << CountByKind(ece_counts) << ")\n";
@@ -127,6 +126,11 @@ int Run(int argc, const char* const* argv) {
     std::cout << "  note: the search stopped after " << options.search.max_expansions
               << " steps (search.max_expansions); more plans may exist\n";
   }
+}
+
+// One line per plan, numbered from 1: its ECEs from the start to the grasp.
+void PrintPlans(const ecgrasp::planning::PlannerResult& result) {
+  const ecgrasp::planning::EceGraph& graph = result.graph;
   for (size_t k = 0; k < result.search.plans.size(); ++k) {
     const auto& plan = result.search.plans[k];
     std::cout << "  " << k + 1 << ":";
@@ -136,57 +140,95 @@ int Run(int argc, const char* const* argv) {
     }
     std::cout << "\n";
   }
-  std::printf("timings: graph %.3f ms, start + plans %.3f ms\n", 1e3 * result.graph_time_s,
-              1e3 * result.search_time_s);
+}
 
-  auto explain = [&](int from_v, int to_v) {
-    const auto& from = graph.ece(from_v);
-    const auto& to = graph.ece(to_v);
-    const auto terms = graph.rule().Explain(from, to);
-    std::cout << "  " << from.id << " " << ecgrasp::ece::ToString(from.kind) << " -> " << to.id
-              << " " << ecgrasp::ece::ToString(to.kind) << ": "
-              << (terms.holds() ? "connected" : "not connected: " + terms.DescribeFailures())
-              << "\n";
-  };
-  if (!why.empty()) {
-    std::cout << "why:\n";
-    for (const auto& [a, b] : why) {
-      const auto va = graph.VertexOfId(a);
-      const auto vb = graph.VertexOfId(b);
-      if (!va || !vb) {
-        std::cerr << "ecgrasp-graph: --why " << a << "," << b << ": " << path
-                  << " has no ECE with id " << (!va ? a : b) << "\n";
-        return 2;
-      }
-      explain(*va, *vb);
+// One line for the ordered pair of vertices from_v -> to_v: connected, or the transition terms
+// that fail.
+void ExplainPair(const ecgrasp::planning::EceGraph& graph, int from_v, int to_v) {
+  const auto& from = graph.ece(from_v);
+  const auto& to = graph.ece(to_v);
+  const auto terms = graph.rule().Explain(from, to);
+  std::cout << "  " << from.id << " " << ecgrasp::ece::ToString(from.kind) << " -> " << to.id << " "
+            << ecgrasp::ece::ToString(to.kind) << ": "
+            << (terms.holds() ? "connected" : "not connected: " + terms.DescribeFailures()) << "\n";
+}
+
+// --why: each pair of ECE ids explained, in the order given. An id the set does not have is
+// printed to stderr and false returned, so that the caller exits 2 without writing any file;
+// the pairs before it have been explained.
+bool PrintWhy(const ecgrasp::planning::EceGraph& graph, const std::vector<std::pair<int, int>>& why,
+              const std::string& path) {
+  std::cout << "why:\n";
+  for (const auto& [a, b] : why) {
+    const auto va = graph.VertexOfId(a);
+    const auto vb = graph.VertexOfId(b);
+    if (!va || !vb) {
+      std::cerr << "ecgrasp-graph: --why " << a << "," << b << ": " << path
+                << " has no ECE with id " << (!va ? a : b) << "\n";
+      return false;
+    }
+    ExplainPair(graph, *va, *vb);
+  }
+  return true;
+}
+
+// --explain: every ordered pair of distinct ECEs without an edge.
+void PrintUnconnectedPairs(const ecgrasp::planning::EceGraph& graph) {
+  std::cout << "not connected:\n";
+  for (int i = 0; i < graph.num_vertices(); ++i) {
+    for (int j = 0; j < graph.num_vertices(); ++j) {
+      if (i != j && !graph.HasEdge(i, j)) ExplainPair(graph, i, j);
     }
   }
-  if (args.Has("--explain")) {
-    std::cout << "not connected:\n";
-    for (int i = 0; i < graph.num_vertices(); ++i) {
-      for (int j = 0; j < graph.num_vertices(); ++j) {
-        if (i != j && !graph.HasEdge(i, j)) explain(i, j);
-      }
-    }
-  }
+}
 
+// The files asked for (--out, --graph), each announced once written. plans.json is the input
+// file with the graph, the plans and their timings added.
+void WriteOutputs(const ecgrasp::cli::ArgParser& args,
+                  const ecgrasp::planning::PlannerResult& result, ecgrasp::io::PlanFile* file) {
   if (args.Has("--out")) {
-    file.timings_s["graph"] = result.graph_time_s;
-    file.timings_s["plans"] = result.search_time_s;
-    ecgrasp::io::SetGraph(graph, result.start_vertex, &file);
-    ecgrasp::io::SetPlans(result.search, &file);
-    ecgrasp::io::WritePlanFile(file, args.Get("--out"));
+    file->timings_s["graph"] = result.graph_time_s;
+    file->timings_s["plans"] = result.search_time_s;
+    ecgrasp::io::SetGraph(result.graph, result.start_vertex, file);
+    ecgrasp::io::SetPlans(result.search, file);
+    ecgrasp::io::WritePlanFile(*file, args.Get("--out"));
     std::cout << "wrote " << args.Get("--out") << "\n";
   }
   if (args.Has("--graph")) {
     const std::string dot_path = args.Get("--graph");
     std::ofstream dot(dot_path);
     if (!dot) throw std::runtime_error(dot_path + ": cannot open file for writing");
-    ecgrasp::io::WriteGraphviz(dot, graph, result.start_vertex, result.search.plans);
+    ecgrasp::io::WriteGraphviz(dot, result.graph, result.start_vertex, result.search.plans);
     dot.close();
     if (!dot) throw std::runtime_error(dot_path + ": write error");
     std::cout << "wrote " << dot_path << "\n";
   }
+}
+
+int Run(int argc, const char* const* argv) {
+  ecgrasp::cli::ArgParser args = MakeArgParser();
+  if (const auto code = args.ParseOrExitCode("ecgrasp-graph", argc, argv)) return *code;
+  if (args.positionals().size() != 1) {
+    std::cerr << "ecgrasp-graph: expected exactly one ECE_FILE (see --help)\n";
+    return 2;
+  }
+  const std::string path = args.positionals()[0];
+  const ecgrasp::planning::PlannerOptions options = ReadPlannerOptions(args);
+  std::vector<std::pair<int, int>> why;
+  for (const std::string& pair : args.GetAll("--why")) why.push_back(ParsePair(pair));
+
+  ecgrasp::io::PlanFile file = ecgrasp::io::ReadPlanFile(path);
+  if (args.Has("--hand-pose")) file.hand_pose = ecgrasp::io::ReadPoseFile(args.Get("--hand-pose"));
+  const ecgrasp::planning::PlannerResult result =
+      ecgrasp::planning::PlanGrasps(file.eces, file.hand_pose, options);
+
+  PrintSummary(path, file, result, options);
+  PrintPlans(result);
+  std::printf("timings: graph %.3f ms, start + plans %.3f ms\n", 1e3 * result.graph_time_s,
+              1e3 * result.search_time_s);
+  if (!why.empty() && !PrintWhy(result.graph, why, path)) return 2;
+  if (args.Has("--explain")) PrintUnconnectedPairs(result.graph);
+  WriteOutputs(args, result, &file);
   return 0;
 }
 
