@@ -34,6 +34,126 @@ Vector6d Rotate(const Eigen::Matrix3d& R, const Vector6d& v) {
   return result;
 }
 
+// Adds the joint-space PD torques towards q_desired to tau.
+void AddJointPdTorques(const World& world, const Eigen::VectorXd& q_desired,
+                       const JointPdGains& gains, const Eigen::VectorXd& q,
+                       const Eigen::VectorXd& qdot, Eigen::VectorXd* tau) {
+  // Each joint's gains are capped at the explicit-integration stability bound of its
+  // effective inertia m = 1 / (M^-1)_jj (see EffectiveGainLimits): with the wrist joints
+  // aligned (q4 or q6 near 0) that inertia falls to ~1e-3 kg m^2 and a fixed kd would
+  // make J5 and J7 oscillate.
+  const Eigen::Matrix<double, 7, 7> M_inv =
+      world.ArmMassMatrix().ldlt().solve(Eigen::Matrix<double, 7, 7>::Identity());
+  const double dt = world.params().time_step_s;
+  for (int j = 0; j < World::kNumArmJoints; ++j) {
+    const double m = 1.0 / M_inv(j, j);
+    const double kp = std::min(gains.kp[j], kMaxStiffnessStep * m / (dt * dt));
+    const double kd = std::min(gains.kd[j], kMaxDampingStep * m / dt);
+    (*tau)[j] += kp * (q_desired[j] - q[j]) - kd * qdot[j];
+  }
+}
+
+// The wrench the palm exerts on the world, about the palm origin, in W: minus what the sensor
+// reads (the world on the hand), moved from the sensor origin.
+Vector6d ExertedWrenchInWorld(const World& world, const Eigen::Isometry3d& X_WPalm) {
+  const Wrench sensed_W = world.SensorWrenchInWorld();
+  const Eigen::Vector3d p_WSensor = world.LinkPose("ft_sensor").translation();
+  Vector6d exerted_W;
+  exerted_W.head<3>() =
+      -(sensed_W.torque_Nm + (p_WSensor - X_WPalm.translation()).cross(sensed_W.force_N));
+  exerted_W.tail<3>() = -sensed_W.force_N;
+  return exerted_W;
+}
+
+// Lambda^-1 (in W) rotated into the task frame T: its diagonal holds the inverse of each task
+// direction's effective mass (inertia).
+Eigen::Matrix<double, 6, 6> TaskInertiaInverseInT(const Eigen::Matrix<double, 6, 6>& Lambda_inv,
+                                                  const Eigen::Matrix3d& R_TW) {
+  Eigen::Matrix<double, 6, 6> R6 = Eigen::Matrix<double, 6, 6>::Zero();
+  R6.topLeftCorner<3, 3>() = R_TW;
+  R6.bottomRightCorner<3, 3>() = R_TW;
+  return R6 * Lambda_inv * R6.transpose();
+}
+
+// The wrench to command in T: the force loop (PI on the sensed wrench, plus damping) in the
+// force-controlled directions, impedance in the others. Advances the force integral.
+Vector6d TaskCommandInT(const HybridCommand& c, const Eigen::Matrix<double, 6, 6>& Lambda_inv_T,
+                        const Vector6d& error_T, const Vector6d& velocity_T,
+                        const Vector6d& exerted_T, double dt, Vector6d* force_integral_T) {
+  // m is the effective mass (inertia) of task direction i in T, 1 / (Lambda^-1)_ii: the gains
+  // of a direction are capped at its explicit-integration stability bound.
+  Vector6d& integral_T = *force_integral_T;
+  Vector6d command_T;
+  for (int i = 0; i < 6; ++i) {
+    if (c.force_controlled[i]) {
+      integral_T[i] += c.force_integral_gain_per_s * (c.wrench_T[i] - exerted_T[i]) * dt;
+      // Anti-windup: the integral never asks for more than the desired value again.
+      const double bound = std::abs(c.wrench_T[i]) + (i < 3 ? 1.0 : 5.0);
+      integral_T[i] = std::clamp(integral_T[i], -bound, bound);
+      const double m = 1.0 / Lambda_inv_T(i, i);
+      const double damping =
+          std::min(i < 3 ? c.torque_damping : c.force_damping, kMaxDampingStep * m / dt);
+      command_T[i] = c.wrench_T[i] + integral_T[i] - damping * velocity_T[i];
+    } else {
+      integral_T[i] = 0.0;
+      const double m = 1.0 / Lambda_inv_T(i, i);
+      const double stiffness = std::min(c.stiffness[i], kMaxStiffnessStep * m / (dt * dt));
+      const double damping = std::min(c.damping[i], kMaxDampingStep * m / dt);
+      command_T[i] = stiffness * error_T[i] - damping * velocity_T[i];
+    }
+  }
+  return command_T;
+}
+
+// Adds the posture torques, projected into the null space of J, to tau.
+void AddNullSpacePostureTorques(const HybridCommand& c, const Eigen::Matrix<double, 6, 7>& J,
+                                const Eigen::LDLT<Eigen::Matrix<double, 7, 7>>& M_ldlt,
+                                const Eigen::Matrix<double, 7, 6>& Minv_Jt,
+                                const Eigen::Matrix<double, 6, 6>& Lambda_inv,
+                                const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, double dt,
+                                Eigen::VectorXd* tau) {
+  // Posture in the dynamically consistent null space of J (Khatib 1987):
+  // N^T = I - J^T Jbar^T with Jbar = M^-1 J^T Lambda, Lambda = (J M^-1 J^T)^-1, so the
+  // posture torque causes no palm acceleration. The plain projector I - J^T J^+T keeps
+  // the static equilibrium but couples through M and drives a slow limit cycle of the
+  // palm orientation (seen at 0.1 rad with posture stiffness 20).
+  const Eigen::Matrix<double, 7, 6> J_bar =
+      Minv_Jt * Lambda_inv.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+  const Eigen::Matrix<double, 7, 7> N =
+      Eigen::Matrix<double, 7, 7>::Identity() - J.transpose() * J_bar.transpose();
+  const Eigen::Matrix<double, 7, 7> M_inv = M_ldlt.solve(Eigen::Matrix<double, 7, 7>::Identity());
+  const double m_min = 1.0 / M_inv.diagonal().maxCoeff();
+  const double posture_damping = std::min(c.posture_damping, kMaxDampingStep * m_min / dt);
+  *tau += N * (c.posture_stiffness * (c.q_posture - q) - posture_damping * qdot);
+}
+
+// Adds the torques of the hybrid position/force command c to tau: the palm's task wrench
+// through J^T, and the posture in the null space of J.
+void AddHybridTorques(const World& world, const HybridCommand& c, const Eigen::VectorXd& q,
+                      const Eigen::VectorXd& qdot, Vector6d* force_integral_T,
+                      Eigen::VectorXd* tau) {
+  const Eigen::Matrix<double, 6, 7> J = world.PalmJacobian();
+  const Eigen::Isometry3d X_WPalm = world.PalmPose();
+  const Eigen::Matrix3d R_TW = c.R_WT.transpose();
+  const Vector6d error_T = Rotate(R_TW, PoseError(c.X_WPalm_desired, X_WPalm));
+  const Vector6d velocity_T = Rotate(R_TW, J * qdot);
+  const Vector6d exerted_T = Rotate(R_TW, ExertedWrenchInWorld(world, X_WPalm));
+  const double dt = world.params().time_step_s;
+  const Eigen::Matrix<double, 7, 7> M = world.ArmMassMatrix();
+  const Eigen::LDLT<Eigen::Matrix<double, 7, 7>> M_ldlt(M);
+  const Eigen::Matrix<double, 7, 6> Minv_Jt = M_ldlt.solve(J.transpose());
+  // Near a singularity (WAM: q4 = 0, or q6 = 0 where J5 and J7 align) Lambda blows up;
+  // a damping of 1e-3 of its mean eigenvalue bounds it and leaks ~1e-3 of the posture
+  // torque into the task elsewhere.
+  Eigen::Matrix<double, 6, 6> Lambda_inv = J * Minv_Jt;
+  Lambda_inv.diagonal().array() += 1e-3 * Lambda_inv.trace() / 6.0;
+  const Vector6d command_T = TaskCommandInT(c, TaskInertiaInverseInT(Lambda_inv, R_TW), error_T,
+                                            velocity_T, exerted_T, dt, force_integral_T);
+  const Vector6d command_W = Rotate(c.R_WT, command_T);
+  *tau += J.transpose() * command_W;
+  AddNullSpacePostureTorques(c, J, M_ldlt, Minv_Jt, Lambda_inv, q, qdot, dt, tau);
+}
+
 }  // namespace
 
 Vector6d PoseError(const Eigen::Isometry3d& X_WD, const Eigen::Isometry3d& X_WA) {
@@ -104,90 +224,12 @@ void ArmController::Update(World& world) {
   switch (mode_) {
     case Mode::kGravityCompensation:
       break;
-    case Mode::kJointPd: {
-      // Each joint's gains are capped at the explicit-integration stability bound of its
-      // effective inertia m = 1 / (M^-1)_jj (see EffectiveGainLimits): with the wrist joints
-      // aligned (q4 or q6 near 0) that inertia falls to ~1e-3 kg m^2 and a fixed kd would
-      // make J5 and J7 oscillate.
-      const Eigen::Matrix<double, 7, 7> M_inv =
-          world.ArmMassMatrix().ldlt().solve(Eigen::Matrix<double, 7, 7>::Identity());
-      const double dt = world.params().time_step_s;
-      for (int j = 0; j < World::kNumArmJoints; ++j) {
-        const double m = 1.0 / M_inv(j, j);
-        const double kp = std::min(gains_.kp[j], kMaxStiffnessStep * m / (dt * dt));
-        const double kd = std::min(gains_.kd[j], kMaxDampingStep * m / dt);
-        tau[j] += kp * (q_desired_[j] - q[j]) - kd * qdot[j];
-      }
+    case Mode::kJointPd:
+      AddJointPdTorques(world, q_desired_, gains_, q, qdot, &tau);
       break;
-    }
-    case Mode::kHybrid: {
-      const HybridCommand& c = hybrid_;
-      const Eigen::Matrix<double, 6, 7> J = world.PalmJacobian();
-      const Eigen::Isometry3d X_WPalm = world.PalmPose();
-      const Eigen::Matrix3d R_TW = c.R_WT.transpose();
-      const Vector6d error_T = Rotate(R_TW, PoseError(c.X_WPalm_desired, X_WPalm));
-      const Vector6d velocity_T = Rotate(R_TW, J * qdot);
-      // The wrench the palm exerts on the world, about the palm origin: minus what the sensor
-      // reads (the world on the hand), moved from the sensor origin.
-      const Wrench sensed_W = world.SensorWrenchInWorld();
-      const Eigen::Vector3d p_WSensor = world.LinkPose("ft_sensor").translation();
-      Vector6d exerted_W;
-      exerted_W.head<3>() =
-          -(sensed_W.torque_Nm + (p_WSensor - X_WPalm.translation()).cross(sensed_W.force_N));
-      exerted_W.tail<3>() = -sensed_W.force_N;
-      const Vector6d exerted_T = Rotate(R_TW, exerted_W);
-      const double dt = world.params().time_step_s;
-      const Eigen::Matrix<double, 7, 7> M = world.ArmMassMatrix();
-      const Eigen::LDLT<Eigen::Matrix<double, 7, 7>> M_ldlt(M);
-      const Eigen::Matrix<double, 7, 6> Minv_Jt = M_ldlt.solve(J.transpose());
-      // Near a singularity (WAM: q4 = 0, or q6 = 0 where J5 and J7 align) Lambda blows up;
-      // a damping of 1e-3 of its mean eigenvalue bounds it and leaks ~1e-3 of the posture
-      // torque into the task elsewhere.
-      Eigen::Matrix<double, 6, 6> Lambda_inv = J * Minv_Jt;
-      Lambda_inv.diagonal().array() += 1e-3 * Lambda_inv.trace() / 6.0;
-      // Effective mass (inertia) of each task direction in T, 1 / (Lambda^-1)_ii: the gains
-      // of a direction are capped at its explicit-integration stability bound.
-      Eigen::Matrix<double, 6, 6> R6 = Eigen::Matrix<double, 6, 6>::Zero();
-      R6.topLeftCorner<3, 3>() = R_TW;
-      R6.bottomRightCorner<3, 3>() = R_TW;
-      const Eigen::Matrix<double, 6, 6> Lambda_inv_T = R6 * Lambda_inv * R6.transpose();
-      Vector6d command_T;
-      for (int i = 0; i < 6; ++i) {
-        if (c.force_controlled[i]) {
-          force_integral_T_[i] += c.force_integral_gain_per_s * (c.wrench_T[i] - exerted_T[i]) * dt;
-          // Anti-windup: the integral never asks for more than the desired value again.
-          const double bound = std::abs(c.wrench_T[i]) + (i < 3 ? 1.0 : 5.0);
-          force_integral_T_[i] = std::clamp(force_integral_T_[i], -bound, bound);
-          const double m = 1.0 / Lambda_inv_T(i, i);
-          const double damping =
-              std::min(i < 3 ? c.torque_damping : c.force_damping, kMaxDampingStep * m / dt);
-          command_T[i] = c.wrench_T[i] + force_integral_T_[i] - damping * velocity_T[i];
-        } else {
-          force_integral_T_[i] = 0.0;
-          const double m = 1.0 / Lambda_inv_T(i, i);
-          const double stiffness = std::min(c.stiffness[i], kMaxStiffnessStep * m / (dt * dt));
-          const double damping = std::min(c.damping[i], kMaxDampingStep * m / dt);
-          command_T[i] = stiffness * error_T[i] - damping * velocity_T[i];
-        }
-      }
-      const Vector6d command_W = Rotate(c.R_WT, command_T);
-      tau += J.transpose() * command_W;
-      // Posture in the dynamically consistent null space of J (Khatib 1987):
-      // N^T = I - J^T Jbar^T with Jbar = M^-1 J^T Lambda, Lambda = (J M^-1 J^T)^-1, so the
-      // posture torque causes no palm acceleration. The plain projector I - J^T J^+T keeps
-      // the static equilibrium but couples through M and drives a slow limit cycle of the
-      // palm orientation (seen at 0.1 rad with posture stiffness 20).
-      const Eigen::Matrix<double, 7, 6> J_bar =
-          Minv_Jt * Lambda_inv.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
-      const Eigen::Matrix<double, 7, 7> N =
-          Eigen::Matrix<double, 7, 7>::Identity() - J.transpose() * J_bar.transpose();
-      const Eigen::Matrix<double, 7, 7> M_inv =
-          M_ldlt.solve(Eigen::Matrix<double, 7, 7>::Identity());
-      const double m_min = 1.0 / M_inv.diagonal().maxCoeff();
-      const double posture_damping = std::min(c.posture_damping, kMaxDampingStep * m_min / dt);
-      tau += N * (c.posture_stiffness * (c.q_posture - q) - posture_damping * qdot);
+    case Mode::kHybrid:
+      AddHybridTorques(world, hybrid_, q, qdot, &force_integral_T_, &tau);
       break;
-    }
   }
   world.SetArmTorques(tau);
 }
