@@ -6,9 +6,20 @@
 #include "ecgrasp/core/check.h"
 
 namespace ecgrasp::planning {
+namespace {
 
-EceGraph::EceGraph(std::vector<ece::Ece> eces, const TransitionRule& rule) : rule_(rule) {
-  const int n = static_cast<int>(eces.size());
+// Flat copies of what the cheap rejections read, so the pair loop stays in cache, and each
+// box's axis-aligned bounds [lo, hi] for the broad phase.
+struct PairFilterData {
+  std::vector<core::ContactModes> modes;
+  std::vector<Eigen::Vector3d> centers;
+  std::vector<double> radii;
+  std::vector<Eigen::Vector3d> lo;
+  std::vector<Eigen::Vector3d> hi;
+};
+
+// Both checks run on each ECE in turn, so the first offending ECE is the one named.
+void CheckIdsAndLevels(const std::vector<ece::Ece>& eces) {
   std::unordered_set<int> ids;
   for (const ece::Ece& e : eces) {
     ECGRASP_THROW_UNLESS(ids.insert(e.id).second, "EceGraph: duplicate ECE id " << e.id);
@@ -17,66 +28,81 @@ EceGraph::EceGraph(std::vector<ece::Ece> eces, const TransitionRule& rule) : rul
                                           << ", ECE " << eces.front().id << " level "
                                           << eces.front().orientations.level());
   }
+}
 
-  // Flat copies of what the cheap rejections read, so the pair loop stays in cache.
-  std::vector<core::ContactModes> modes(static_cast<size_t>(n));
-  std::vector<Eigen::Vector3d> centers(static_cast<size_t>(n));
-  std::vector<double> radii(static_cast<size_t>(n));
-  // Broad phase: each box's axis-aligned bounds; pairs whose bounds are apart along any axis
-  // cannot overlap. Sort and sweep along x: only pairs whose x intervals meet are looked at.
-  std::vector<Eigen::Vector3d> lo(static_cast<size_t>(n)), hi(static_cast<size_t>(n));
+PairFilterData CopyPairFilterData(const std::vector<ece::Ece>& eces) {
+  const int n = static_cast<int>(eces.size());
+  PairFilterData d;
+  d.modes.resize(static_cast<size_t>(n));
+  d.centers.resize(static_cast<size_t>(n));
+  d.radii.resize(static_cast<size_t>(n));
+  d.lo.resize(static_cast<size_t>(n));
+  d.hi.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
-    modes[i] = eces[i].modes;
-    centers[i] = eces[i].obb.center();
-    radii[i] = eces[i].obb.bounding_radius();
+    d.modes[i] = eces[i].modes;
+    d.centers[i] = eces[i].obb.center();
+    d.radii[i] = eces[i].obb.bounding_radius();
     // Grown beyond what Obb::Overlaps can still call touching (its tolerance and its epsilon
     // on |R| per half extent) and beyond a rotation's allowed 1e-6 non-orthonormality.
     const Eigen::Vector3d& half = eces[i].obb.half_extents();
     const Eigen::Vector3d reach = eces[i].obb.rotation().cwiseAbs() * half +
                                   Eigen::Vector3d::Constant(1e-6 + 1e-5 * half.sum());
-    lo[i] = centers[i] - reach;
-    hi[i] = centers[i] + reach;
+    d.lo[i] = d.centers[i] - reach;
+    d.hi[i] = d.centers[i] + reach;
   }
+  return d;
+}
+
+// The vertices by the low x bound of their boxes, ties by vertex: the sweep's order.
+std::vector<int> OrderByLowX(const std::vector<Eigen::Vector3d>& lo) {
+  const int n = static_cast<int>(lo.size());
   std::vector<int> by_x(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) by_x[static_cast<size_t>(i)] = i;
   std::sort(by_x.begin(), by_x.end(), [&](int a, int b) {
     return lo[a].x() < lo[b].x() || (lo[a].x() == lo[b].x() && a < b);
   });
+  return by_x;
+}
 
-  graph_ = EceGraphType(static_cast<EceGraphType::vertices_size_type>(n));
-  for (int i = 0; i < n; ++i) graph_[static_cast<size_t>(i)] = std::move(eces[i]);
-  successors_.assign(static_cast<size_t>(n), {});
+// The rule's narrow phase on the ordered pair (i, j), in the documented order: counts the
+// first term that rejects the pair, or adds the edge i → j to successors.
+void ExaminePair(const PairFilterData& d, const EceGraphType& graph, double wrench_tolerance, int i,
+                 int j, EceGraphStats* stats, std::vector<std::vector<int>>* successors) {
+  if (!TransitionRule::ModesAllow(d.modes[i], d.modes[j])) {
+    ++stats->rejected_by_modes;
+    return;
+  }
+  const ece::Ece& from = graph[static_cast<size_t>(i)];
+  const ece::Ece& to = graph[static_cast<size_t>(j)];
+  if (!core::Differs(from.wrench, to.wrench, wrench_tolerance)) {
+    ++stats->rejected_by_wrench;
+    return;
+  }
+  const double reach = d.radii[i] + d.radii[j] + 1e-6 + 1e-5 * (d.radii[i] + d.radii[j]);
+  if ((d.centers[i] - d.centers[j]).squaredNorm() > reach * reach) {
+    ++stats->rejected_by_bounding_spheres;
+    return;
+  }
+  if (!from.orientations.Intersects(to.orientations)) {
+    ++stats->rejected_by_orientations;
+    return;
+  }
+  if (!from.obb.Overlaps(to.obb)) {
+    ++stats->rejected_by_obb;
+    return;
+  }
+  (*successors)[static_cast<size_t>(i)].push_back(j);
+  ++stats->edges;
+}
 
-  stats_.pairs = static_cast<std::int64_t>(n) * (n > 0 ? n - 1 : 0);
-  const double wrench_tolerance = rule_.options().wrench_tolerance;
-  // The rule's narrow phase on the ordered pair (i, j), in the documented order.
-  auto examine = [&](int i, int j) {
-    if (!TransitionRule::ModesAllow(modes[i], modes[j])) {
-      ++stats_.rejected_by_modes;
-      return;
-    }
-    const ece::Ece& from = graph_[static_cast<size_t>(i)];
-    const ece::Ece& to = graph_[static_cast<size_t>(j)];
-    if (!core::Differs(from.wrench, to.wrench, wrench_tolerance)) {
-      ++stats_.rejected_by_wrench;
-      return;
-    }
-    const double reach = radii[i] + radii[j] + 1e-6 + 1e-5 * (radii[i] + radii[j]);
-    if ((centers[i] - centers[j]).squaredNorm() > reach * reach) {
-      ++stats_.rejected_by_bounding_spheres;
-      return;
-    }
-    if (!from.orientations.Intersects(to.orientations)) {
-      ++stats_.rejected_by_orientations;
-      return;
-    }
-    if (!from.obb.Overlaps(to.obb)) {
-      ++stats_.rejected_by_obb;
-      return;
-    }
-    successors_[static_cast<size_t>(i)].push_back(j);
-    ++stats_.edges;
-  };
+// Broad phase: pairs whose bounds are apart along any axis cannot overlap. Sweeping along x
+// (by_x) looks only at pairs whose x intervals meet; those whose y and z intervals meet too
+// are examined both ways. Returns the number of ordered pairs examined.
+std::int64_t ExamineNearbyPairs(const PairFilterData& d, const std::vector<int>& by_x,
+                                const EceGraphType& graph, double wrench_tolerance,
+                                EceGraphStats* stats, std::vector<std::vector<int>>* successors) {
+  const std::vector<Eigen::Vector3d>& lo = d.lo;
+  const std::vector<Eigen::Vector3d>& hi = d.hi;
   std::int64_t examined = 0;
   for (std::size_t a = 0; a < by_x.size(); ++a) {
     const int i = by_x[a];
@@ -87,18 +113,41 @@ EceGraph::EceGraph(std::vector<ece::Ece> eces, const TransitionRule& rule) : rul
         continue;
       }
       examined += 2;
-      examine(i, j);
-      examine(j, i);
+      ExaminePair(d, graph, wrench_tolerance, i, j, stats, successors);
+      ExaminePair(d, graph, wrench_tolerance, j, i, stats, successors);
     }
   }
-  stats_.rejected_by_broad_phase = stats_.pairs - examined;
-  // Successors in vertex order, and Boost's edges in that order (deterministic output).
+  return examined;
+}
+
+// Successors in vertex order, and Boost's edges in that order (deterministic output).
+void AddEdgesInVertexOrder(std::vector<std::vector<int>>* successors, EceGraphType* graph) {
+  const int n = static_cast<int>(successors->size());
   for (int i = 0; i < n; ++i) {
-    std::vector<int>& next = successors_[static_cast<size_t>(i)];
+    std::vector<int>& next = (*successors)[static_cast<size_t>(i)];
     std::sort(next.begin(), next.end());
     for (const int j : next)
-      boost::add_edge(static_cast<size_t>(i), static_cast<size_t>(j), graph_);
+      boost::add_edge(static_cast<size_t>(i), static_cast<size_t>(j), *graph);
   }
+}
+
+}  // namespace
+
+EceGraph::EceGraph(std::vector<ece::Ece> eces, const TransitionRule& rule) : rule_(rule) {
+  CheckIdsAndLevels(eces);
+  const int n = static_cast<int>(eces.size());
+  const PairFilterData filter = CopyPairFilterData(eces);
+  const std::vector<int> by_x = OrderByLowX(filter.lo);
+
+  graph_ = EceGraphType(static_cast<EceGraphType::vertices_size_type>(n));
+  for (int i = 0; i < n; ++i) graph_[static_cast<size_t>(i)] = std::move(eces[i]);
+  successors_.assign(static_cast<size_t>(n), {});
+
+  stats_.pairs = static_cast<std::int64_t>(n) * (n > 0 ? n - 1 : 0);
+  const std::int64_t examined = ExamineNearbyPairs(
+      filter, by_x, graph_, rule_.options().wrench_tolerance, &stats_, &successors_);
+  stats_.rejected_by_broad_phase = stats_.pairs - examined;
+  AddEdgesInVertexOrder(&successors_, &graph_);
 }
 
 const ece::Ece& EceGraph::ece(int vertex) const {
