@@ -183,6 +183,115 @@ bool InsideFace(const BoxFace& f, const Eigen::Vector3d& p, double tolerance) {
          std::abs(d.dot(f.axis_v)) <= f.axis_v.squaredNorm() + tolerance * f.axis_v.norm();
 }
 
+// How far a support face's plane may be from the object's bottom face, and how deep the
+// object may sink into a primitive, before the scene is not statically stable.
+constexpr double kPlaneTolerance_m = 0.002;
+constexpr double kPenetration_m = 0.001;
+
+// The bottom face of the object's box: its outward normal within the tilt of −z (cos_tilt is
+// the cosine of that angle; at most one face of a box is when it is small), or nullptr.
+const BoxFace* HorizontalBottomFace(const std::array<BoxFace, 6>& object_faces, double cos_tilt) {
+  const BoxFace* bottom = nullptr;
+  for (const BoxFace& f : object_faces) {
+    if (-f.normal.z() >= cos_tilt) bottom = &f;
+  }
+  return bottom;
+}
+
+// Does an upward face of box p hold the bottom face in its plane and p_support (the COM's
+// vertical projection onto the bottom face) inside it?
+bool BoxTopSupports(const Primitive& p, const BoxFace& bottom, const Eigen::Vector3d& p_support,
+                    double cos_tilt) {
+  bool supported = false;
+  for (const BoxFace& f : BoxFaces(p.X_WP, p.extents_m)) {
+    if (f.normal.z() < cos_tilt) continue;
+    const double gap = f.normal.dot(bottom.center - f.center);
+    if (std::abs(gap) > kPlaneTolerance_m) continue;
+    const Eigen::Vector3d on_plane = p_support - f.normal.dot(p_support - f.center) * f.normal;
+    if (InsideFace(f, on_plane, 0.0)) supported = true;
+  }
+  return supported;
+}
+
+// Does the upward plane p hold p_support within its extents (0: unbounded)?
+bool PlaneSupports(const Primitive& p, const Eigen::Vector3d& p_support, double cos_tilt) {
+  const Eigen::Vector3d n = p.X_WP.linear().col(2);
+  if (n.z() < cos_tilt) return false;
+  const Eigen::Vector3d p_P = p.X_WP.inverse() * p_support;
+  if (std::abs(p_P.z()) > kPlaneTolerance_m) return false;
+  const bool in_x = p.extents_m.x() == 0.0 || std::abs(p_P.x()) <= 0.5 * p.extents_m.x();
+  const bool in_y = p.extents_m.y() == 0.0 || std::abs(p_P.y()) <= 0.5 * p.extents_m.y();
+  return in_x && in_y;
+}
+
+// Does an upward cap of cylinder p hold the bottom face in its plane and p_support inside it?
+bool CylinderCapSupports(const Primitive& p, const BoxFace& bottom,
+                         const Eigen::Vector3d& p_support, double cos_tilt) {
+  bool supported = false;
+  const Eigen::Vector3d axis = p.X_WP.linear().col(2);
+  for (double sign : {1.0, -1.0}) {
+    if (sign * axis.z() < cos_tilt) continue;
+    const Eigen::Vector3d cap = p.X_WP.translation() + sign * 0.5 * p.length_m * axis;
+    if (std::abs((bottom.center - cap).dot(sign * axis)) > kPlaneTolerance_m) continue;
+    const Eigen::Vector3d d = p_support - cap;
+    if ((d - d.dot(axis) * axis).norm() <= p.radius_m) supported = true;
+  }
+  return supported;
+}
+
+// Does primitive p (a box, plane or cylinder) hold the bottom face in an upward support plane,
+// and p_support inside that support?
+bool Supports(const Primitive& p, const BoxFace& bottom, const Eigen::Vector3d& p_support,
+              double cos_tilt) {
+  if (p.type == PrimitiveType::kBox) return BoxTopSupports(p, bottom, p_support, cos_tilt);
+  if (p.type == PrimitiveType::kPlane) return PlaneSupports(p, p_support, cos_tilt);
+  return CylinderCapSupports(p, bottom, p_support, cos_tilt);
+}
+
+// Does the object reach more than kPenetration_m below plane p while over it? A plane has no
+// bounding box to test: the object must lie on its positive side.
+bool PenetratesPlane(const TargetObject& object, const Primitive& p) {
+  const Eigen::Vector3d p_WOcm = object.X_WO.translation();
+  const Eigen::Vector3d n = p.X_WP.linear().col(2);
+  const double lowest =
+      n.dot(p_WOcm - p.X_WP.translation()) -
+      (object.X_WO.linear().transpose() * n).cwiseAbs().dot(0.5 * object.extents_m);
+  const Eigen::Vector3d p_P = p.X_WP.inverse() * p_WOcm;
+  const bool over = (p.extents_m.x() == 0.0 || std::abs(p_P.x()) <= 0.5 * p.extents_m.x()) &&
+                    (p.extents_m.y() == 0.0 || std::abs(p_P.y()) <= 0.5 * p.extents_m.y());
+  return over && lowest < -kPenetration_m;
+}
+
+// The bounding box of a box or cylinder primitive.
+core::Obb BoundingObb(const Primitive& p) {
+  if (p.type == PrimitiveType::kBox) {
+    return core::Obb(p.X_WP.translation(), p.X_WP.linear(), 0.5 * p.extents_m);
+  }
+  return core::Obb(p.X_WP.translation(), p.X_WP.linear(),
+                   Eigen::Vector3d(p.radius_m, p.radius_m, 0.5 * p.length_m));
+}
+
+// Why the object penetrates a primitive by more than kPenetration_m, or "" when it does not:
+// the box shrunk by that much overlaps no box's or cylinder's bounding box, and lies over no
+// plane's negative side.
+std::string DescribePenetration(const Scene& scene) {
+  const TargetObject& object = scene.object;
+  const Eigen::Vector3d shrunk = 0.5 * object.extents_m - Eigen::Vector3d::Constant(kPenetration_m);
+  if (!(shrunk.minCoeff() > 0.0)) return "";
+  const core::Obb inner(object.X_WO.translation(), object.X_WO.linear(), shrunk);
+  for (const Primitive& p : scene.primitives) {
+    if (p.type == PrimitiveType::kBox || p.type == PrimitiveType::kCylinder) {
+      if (inner.Overlaps(BoundingObb(p))) {
+        return "not statically stable: the box penetrates primitive \"" + p.name +
+               "\" by more than 1 mm";
+      }
+    } else if (PenetratesPlane(object, p)) {
+      return "not statically stable: the box penetrates plane \"" + p.name + "\"";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string ToString(PrimitiveType type) {
@@ -309,18 +418,12 @@ void WriteSceneFile(const Scene& scene, const std::string& path) {
 }
 
 std::string CheckStaticStability(const Scene& scene) {
-  constexpr double kPlaneTolerance_m = 0.002;
-  constexpr double kPenetration_m = 0.001;
   const double cos_tilt = std::cos(2.0 * M_PI / 180.0);
   const TargetObject& object = scene.object;
   const Eigen::Vector3d p_WOcm = object.X_WO.translation();
 
-  // The bottom face: outward normal closest to −z, within 2°.
   const std::array<BoxFace, 6> object_faces = BoxFaces(object.X_WO, object.extents_m);
-  const BoxFace* bottom = nullptr;
-  for (const BoxFace& f : object_faces) {
-    if (-f.normal.z() >= cos_tilt) bottom = &f;
-  }
+  const BoxFace* bottom = HorizontalBottomFace(object_faces, cos_tilt);
   if (bottom == nullptr)
     return "not statically stable: no face of the box is horizontal (within 2°)";
 
@@ -329,70 +432,13 @@ std::string CheckStaticStability(const Scene& scene) {
   const Eigen::Vector3d p_support(p_WOcm.x(), p_WOcm.y(), bottom->center.z());
   bool supported = false;
   for (const Primitive& p : scene.primitives) {
-    if (p.type == PrimitiveType::kBox) {
-      for (const BoxFace& f : BoxFaces(p.X_WP, p.extents_m)) {
-        if (f.normal.z() < cos_tilt) continue;
-        const double gap = f.normal.dot(bottom->center - f.center);
-        if (std::abs(gap) > kPlaneTolerance_m) continue;
-        const Eigen::Vector3d on_plane = p_support - f.normal.dot(p_support - f.center) * f.normal;
-        if (InsideFace(f, on_plane, 0.0)) supported = true;
-      }
-    } else if (p.type == PrimitiveType::kPlane) {
-      const Eigen::Vector3d n = p.X_WP.linear().col(2);
-      if (n.z() < cos_tilt) continue;
-      const Eigen::Vector3d p_P = p.X_WP.inverse() * p_support;
-      if (std::abs(p_P.z()) > kPlaneTolerance_m) continue;
-      const bool in_x = p.extents_m.x() == 0.0 || std::abs(p_P.x()) <= 0.5 * p.extents_m.x();
-      const bool in_y = p.extents_m.y() == 0.0 || std::abs(p_P.y()) <= 0.5 * p.extents_m.y();
-      if (in_x && in_y) supported = true;
-    } else {  // Cylinder: its top cap.
-      const Eigen::Vector3d axis = p.X_WP.linear().col(2);
-      for (double sign : {1.0, -1.0}) {
-        if (sign * axis.z() < cos_tilt) continue;
-        const Eigen::Vector3d cap = p.X_WP.translation() + sign * 0.5 * p.length_m * axis;
-        if (std::abs((bottom->center - cap).dot(sign * axis)) > kPlaneTolerance_m) continue;
-        const Eigen::Vector3d d = p_support - cap;
-        if ((d - d.dot(axis) * axis).norm() <= p.radius_m) supported = true;
-      }
-    }
+    if (Supports(p, *bottom, p_support, cos_tilt)) supported = true;
   }
   if (!supported) {
     return "not statically stable: its bottom face rests on no upward support face that holds "
            "its centre of mass (within 2 mm)";
   }
-
-  // No penetration: the box shrunk by 1 mm overlaps no primitive's bounding box.
-  const Eigen::Vector3d shrunk = 0.5 * object.extents_m - Eigen::Vector3d::Constant(kPenetration_m);
-  if (shrunk.minCoeff() > 0.0) {
-    const core::Obb inner(p_WOcm, object.X_WO.linear(), shrunk);
-    for (const Primitive& p : scene.primitives) {
-      core::Obb bounds;
-      if (p.type == PrimitiveType::kBox) {
-        bounds = core::Obb(p.X_WP.translation(), p.X_WP.linear(), 0.5 * p.extents_m);
-      } else if (p.type == PrimitiveType::kCylinder) {
-        bounds = core::Obb(p.X_WP.translation(), p.X_WP.linear(),
-                           Eigen::Vector3d(p.radius_m, p.radius_m, 0.5 * p.length_m));
-      } else {
-        // A plane: the object must lie on its positive side.
-        const Eigen::Vector3d n = p.X_WP.linear().col(2);
-        const double lowest =
-            n.dot(p_WOcm - p.X_WP.translation()) -
-            (object.X_WO.linear().transpose() * n).cwiseAbs().dot(0.5 * object.extents_m);
-        const Eigen::Vector3d p_P = p.X_WP.inverse() * p_WOcm;
-        const bool over = (p.extents_m.x() == 0.0 || std::abs(p_P.x()) <= 0.5 * p.extents_m.x()) &&
-                          (p.extents_m.y() == 0.0 || std::abs(p_P.y()) <= 0.5 * p.extents_m.y());
-        if (over && lowest < -kPenetration_m) {
-          return "not statically stable: the box penetrates plane \"" + p.name + "\"";
-        }
-        continue;
-      }
-      if (inner.Overlaps(bounds)) {
-        return "not statically stable: the box penetrates primitive \"" + p.name +
-               "\" by more than 1 mm";
-      }
-    }
-  }
-  return "";
+  return DescribePenetration(scene);
 }
 
 }  // namespace ecgrasp::scene
