@@ -231,6 +231,18 @@ std::vector<ArmBranch> SolveArmBranches(const RobotModel& model, const Isometry3
   return branches;
 }
 
+std::vector<ArmBranch> ArmBranchesOf(const RobotModel& model, const Isometry3d& X_WBase,
+                                     const control::HybridAutomaton& automaton,
+                                     const IkOptions& ik) {
+  const Isometry3d X_HPalm(Eigen::Translation3d(0.0, 0.0, -automaton.palm_face_offset_m));
+  const Isometry3d X_BW = X_WBase.inverse();
+  std::vector<Isometry3d> targets_B;
+  for (const Isometry3d& X_WH : control::NominalEnds(automaton)) {
+    targets_B.push_back(X_BW * (X_WH * X_HPalm));
+  }
+  return SolveArmBranches(model, X_BW * automaton.X_WH_start * X_HPalm, targets_B, ik);
+}
+
 ArmBranch SolveArmBranch(const RobotModel& model, const Isometry3d& X_BE_start,
                          const std::vector<Isometry3d>& X_BE_targets, const IkOptions& ik) {
   std::vector<ArmBranch> branches = SolveArmBranches(model, X_BE_start, X_BE_targets, ik);
@@ -299,14 +311,7 @@ control::MotionHit MotionCollisionChecker::Check(const control::HybridAutomaton&
   if (map_.num_occupied_leaves() == 0) return {};
   if (model_ == nullptr) return CheckBranch(a, motions, ArmBranch());
   // The branches ExecutePlan can run: the arm at the start and at every mode's nominal end.
-  const Isometry3d X_HPalm(Eigen::Translation3d(0.0, 0.0, -a.palm_face_offset_m));
-  const Isometry3d X_BaseW = X_WBase_.inverse();
-  std::vector<Isometry3d> targets;
-  for (const Isometry3d& X_WH : control::NominalEnds(a)) {
-    targets.push_back(X_BaseW * X_WH * X_HPalm);
-  }
-  const std::vector<ArmBranch> branches =
-      SolveArmBranches(*model_, X_BaseW * a.X_WH_start * X_HPalm, targets, options_.ik);
+  const std::vector<ArmBranch> branches = ArmBranchesOf(*model_, X_WBase_, a, options_.ik);
   if (branches.empty()) return CheckBranch(a, motions, ArmBranch());
   control::MotionHit best;
   for (std::size_t k = 0; k < branches.size(); ++k) {

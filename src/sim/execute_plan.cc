@@ -197,20 +197,6 @@ class ModeWitness {
   double limit_rad_ = 0.0;
 };
 
-// The joint-space branches of the arm through the start pose and every mode's nominal end,
-// for the palm (the automaton's poses are of H, the palm face) in the arm's base frame B.
-std::vector<robot::ArmBranch> SolveBranches(const World& world, const robot::RobotModel& model,
-                                            const HybridAutomaton& automaton,
-                                            const Isometry3d& X_HPalm, const robot::IkOptions& ik) {
-  const std::vector<Isometry3d> ends_WH = control::NominalEnds(automaton);
-  std::vector<Isometry3d> ends_WPalm;
-  for (const Isometry3d& X : ends_WH) ends_WPalm.push_back(X * X_HPalm);
-  const Isometry3d X_BW = world.LinkPose("wam_base").inverse();
-  std::vector<Isometry3d> targets_B;
-  for (const Isometry3d& X : ends_WPalm) targets_B.push_back(X_BW * X);
-  return robot::SolveArmBranches(model, X_BW * automaton.X_WH_start * X_HPalm, targets_B, ik);
-}
-
 // Teleports the arm to `q_start` with the hand open and gravity compensated, and steps once so
 // that contacts are found; what the robot then touches in the scene (the run cannot start
 // there), or nothing.
@@ -493,7 +479,7 @@ ExecutionResult ExecutePlan(World& world, const robot::RobotModel& model,
   ExecutionResult result;
   const Isometry3d X_PalmH(Eigen::Translation3d(0.0, 0.0, automaton.palm_face_offset_m));
   const std::vector<robot::ArmBranch> branches =
-      SolveBranches(world, model, automaton, X_PalmH.inverse(), options.ik);
+      robot::ArmBranchesOf(model, world.LinkPose("wam_base"), automaton, options.ik);
   if (options.arm_branch > 0 && options.arm_branch >= static_cast<int>(branches.size())) {
     result.outcome = "unreachable";
     result.failed_mode = automaton.modes[automaton.initial_mode].name;

@@ -98,6 +98,15 @@ std::vector<ArmBranch> SolveArmBranches(const RobotModel& model,
                                         const std::vector<Eigen::Isometry3d>& X_BE_targets,
                                         const IkOptions& ik = {});
 
+/// SolveArmBranches through an automaton's start pose and every mode's nominal end
+/// (control::NominalEnds), for the palm (the automaton's poses are of H, the palm face,
+/// palm_face_offset_m in front of the palm), the arm's base at X_WBase: one computation for
+/// the branches ExecutePlan runs and those MotionCollisionChecker checks, so that an index
+/// means the same branch in both.
+std::vector<ArmBranch> ArmBranchesOf(const RobotModel& model, const Eigen::Isometry3d& X_WBase,
+                                     const control::HybridAutomaton& automaton,
+                                     const IkOptions& ik = {});
+
 /// The first of SolveArmBranches (q_start empty when the start pose has no solution).
 ArmBranch SolveArmBranch(const RobotModel& model, const Eigen::Isometry3d& X_BE_start,
                          const std::vector<Eigen::Isometry3d>& X_BE_targets,
