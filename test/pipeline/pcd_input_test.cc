@@ -216,37 +216,34 @@ TEST(PcdInputTest, BadCloudsAreRefusedWithOneLineNamingTheFile) {
   // line's type by prefix. A fuzzer's input with "POINTS 172729795564323839" after DATA asked
   // PCL for 2 EB.
   const std::string header = Header("x y z", "FFF", 3, 2, "ascii");
+  // The header with its line `from` (FIELDS, POINTS 6, ...) replaced by `to`.
+  auto header_with = [&header](const std::string& from, const std::string& to) {
+    std::string h = header;
+    h.replace(h.find(from), from.size(), to);
+    return h;
+  };
   EXPECT_NE(Message(header + "POINTS 172729795564323839\n" + points(6), std::nullopt)
                 .find("POINTS is given twice"),
             std::string::npos);
-  std::string huge = header;
-  huge.replace(huge.find("POINTS 6"), 8, "POINTS 172729795564323839");
-  EXPECT_NE(Message(huge + points(6), std::nullopt)
+  EXPECT_NE(Message(header_with("POINTS 6", "POINTS 172729795564323839") + points(6), std::nullopt)
                 .find("POINTS 172729795564323839 is more than 16777216 points"),
             std::string::npos);
-  std::string big = header;
-  big.replace(big.find("POINTS 6"), 8, "POINTS 16000000");
-  EXPECT_NE(Message(big + points(6), std::nullopt)
+  EXPECT_NE(Message(header_with("POINTS 6", "POINTS 16000000") + points(6), std::nullopt)
                 .find("truncated: the header promises 16000000 points of 12 bytes"),
             std::string::npos);
   EXPECT_NE(Message(header + "WIDTHS 3\n" + points(6), std::nullopt).find("WIDTH is given twice"),
             std::string::npos);
-  std::string negative = header;
-  negative.replace(negative.find("POINTS 6"), 8, "POINTS -6");
-  EXPECT_NE(Message(negative + points(6), std::nullopt)
+  EXPECT_NE(Message(header_with("POINTS 6", "POINTS -6") + points(6), std::nullopt)
                 .find("POINTS must be a whole number of at least 1"),
             std::string::npos);
-  std::string mismatch = header;
-  mismatch.replace(mismatch.find("POINTS 6"), 8, "POINTS 4");
-  EXPECT_NE(Message(mismatch + points(6), std::nullopt).find("POINTS 4 is not WIDTH x HEIGHT 3x2"),
+  EXPECT_NE(Message(header_with("POINTS 6", "POINTS 4") + points(6), std::nullopt)
+                .find("POINTS 4 is not WIDTH x HEIGHT 3x2"),
             std::string::npos);
-  std::string counts = header;
-  counts.replace(counts.find("COUNT 1 1 1"), 11, "COUNT 1 1");
-  EXPECT_NE(Message(counts + points(6), std::nullopt).find("COUNT has 2 values for FIELDS' 3"),
+  EXPECT_NE(Message(header_with("COUNT 1 1 1", "COUNT 1 1") + points(6), std::nullopt)
+                .find("COUNT has 2 values for FIELDS' 3"),
             std::string::npos);
   // Comments, a COLUMNS line (an old FIELDS) and CRLF line ends are read as PCL reads them.
-  std::string crlf = header;
-  crlf.replace(crlf.find("FIELDS"), 6, "COLUMNS");
+  std::string crlf = header_with("FIELDS", "COLUMNS");
   for (std::size_t at = crlf.find('\n'); at != std::string::npos; at = crlf.find('\n', at + 2)) {
     crlf.replace(at, 1, "\r\n");
   }

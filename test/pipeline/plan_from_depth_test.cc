@@ -174,20 +174,21 @@ TEST(PlanFromDepthTest, TheDefaultHandPoseStartsUnderABoardOverTheObject) {
   scene::Scene s = scene::ReadSceneFile(kScenes + "table_open/scene.json");
   const Eigen::Vector3d object = s.object.X_WO.translation();
   const double top = object.z() + 0.5 * s.object.extents_m.z();
-  scene::Primitive board;
-  board.name = "board";
-  board.label = "shelf";
-  board.extents_m = Eigen::Vector3d(0.6, 0.6, 0.02);
-  board.X_WP.translation() = Eigen::Vector3d(object.x() + 0.1, object.y(), top + 0.16);
-  s.primitives.push_back(board);
+  auto add_box = [&s](const char* name, const char* label, const Eigen::Vector3d& extents_m,
+                      const Eigen::Vector3d& center) {
+    scene::Primitive box;
+    box.name = name;
+    box.label = label;
+    box.extents_m = extents_m;
+    box.X_WP.translation() = center;
+    s.primitives.push_back(box);
+  };
+  add_box("board", "shelf", Eigen::Vector3d(0.6, 0.6, 0.02),
+          Eigen::Vector3d(object.x() + 0.1, object.y(), top + 0.16));
   const double board_bottom = top + 0.15;
   // A wall behind, for the camera's rays under the board and over it to end on.
-  scene::Primitive wall;
-  wall.name = "back_wall";
-  wall.label = "wall";
-  wall.extents_m = Eigen::Vector3d(0.05, 2.0, 1.0);
-  wall.X_WP.translation() = Eigen::Vector3d(object.x() + 0.5, object.y(), top + 0.5);
-  s.primitives.push_back(wall);
+  add_box("back_wall", "wall", Eigen::Vector3d(0.05, 2.0, 1.0),
+          Eigen::Vector3d(object.x() + 0.5, object.y(), top + 0.5));
   // The camera 1 m in front of the object, 10 cm above its top, looking at it: it sees under
   // the board and over it.
   const Eigen::Vector3d eye(object.x() - 1.0, object.y(), top + 0.10);
