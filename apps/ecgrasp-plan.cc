@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -17,6 +18,7 @@
 #include "ecgrasp/pipeline/overlay.h"
 #include "ecgrasp/pipeline/plan_from_depth.h"
 #include "ecgrasp/planning/ece_graph.h"
+#include "ecgrasp/robot/robot_model.h"
 
 namespace {
 
@@ -43,7 +45,8 @@ ecgrasp::cli::ArgParser MakeArgParser() {
       "(positioning, caging, sliding, surface, wall and edge grasps), their transition graph\n"
       "and plans from the current hand pose to a grasp: one per final grasp, its path with\n"
       "the fewest ECEs (--all-paths: every path). SCENE_DIR holds depth.png, camera.json and\n"
-      "object.json (as ecgrasp-render writes them). Instead of a depth image,\n"
+      "object.json, and optionally robot_base.json (as ecgrasp-render writes them). Instead of a\n"
+      "depth image,\n"
       "--cloud takes an organized PCD (PCL's format: ascii, binary or binary_compressed).",
       "Frames: with pose_world_camera in camera.json everything is in that world frame;\n"
       "otherwise gravity is taken from the support plane under the object (the summary says\n"
@@ -66,7 +69,15 @@ ecgrasp::cli::ArgParser MakeArgParser() {
       "--hand-pose", "FILE",
       "current hand pose in the world frame (default: palm down at the highest free point up "
       "to 0.3 m above the object's top, beside it over its support, or straight above it when "
-      "no plan starts beside it)");
+      "no plan starts beside it; with --robot-base lower, or on another side, when no plan "
+      "starts free there for the hand and the arm)");
+  args.AddOption("--robot-base", "FILE",
+                 "the robot's base pose in the world frame, a pose file (default: "
+                 "SCENE_DIR/robot_base.json when there): the default hand pose and "
+                 "--check-collisions then check the arm too; needs pose_world_camera");
+  args.AddOption("--urdf", "FILE",
+                 "with --robot-base: the robot URDF (default: the installed/bundled "
+                 "wam7_bh262.urdf)");
   args.AddOption("--out", "FILE", "write plans.json");
   args.AddOption("--overlay", "FILE",
                  "write an overlay PNG (segments, edges, the plans' ECE boxes, plans numbered, "
@@ -75,8 +86,9 @@ ecgrasp::cli::ArgParser MakeArgParser() {
   args.AddOption("--graph", "FILE", "write the ECE graph as Graphviz DOT");
   args.AddOption("--params", "FILE", "parameters JSON (see --print-params)");
   args.AddFlag("--check-collisions",
-               "check every plan's free-space hand motions against the measured points and "
-               "mark each plan in the listing and in plans.json (collision_check)");
+               "check every plan's free-space hand motions (and the arm's, with --robot-base) "
+               "against the measured points and mark each plan in the listing and in plans.json "
+               "(collision_check)");
   args.AddFlag("--all-paths",
                "list every path to every grasp (the paper's enumeration; search.all_paths), not "
                "one plan per final grasp (its fewest ECEs)");
@@ -105,6 +117,7 @@ struct InputPaths {
   std::string camera;
   std::string object;
   std::string cloud;
+  std::string robot_base;  // empty: the robot is not known
 };
 
 // The input files of SCENE_DIR, of --depth/--camera/--object or of --cloud/--object. A mix of
@@ -112,7 +125,8 @@ struct InputPaths {
 // returned, so that the caller exits 2 before the depth image or cloud is read.
 std::optional<InputPaths> ResolveInputPaths(const ecgrasp::cli::ArgParser& args) {
   InputPaths paths{args.Get("--depth"), args.Get("--camera"), args.Get("--object"),
-                   args.Get("--cloud")};
+                   args.Get("--cloud"), args.Get("--robot-base")};
+
   if (!paths.cloud.empty() && (!paths.depth.empty() || args.Has("--depth-scale") ||
                                !args.positionals().empty() || paths.object.empty())) {
     std::cerr << "ecgrasp-plan: --cloud takes --object (and optionally --camera), not SCENE_DIR, "
@@ -124,10 +138,17 @@ std::optional<InputPaths> ResolveInputPaths(const ecgrasp::cli::ArgParser& args)
     if (paths.depth.empty()) paths.depth = dir + "/depth.png";
     if (paths.camera.empty()) paths.camera = dir + "/camera.json";
     if (paths.object.empty()) paths.object = dir + "/object.json";
+    if (paths.robot_base.empty() && std::filesystem::exists(dir + "/robot_base.json")) {
+      paths.robot_base = dir + "/robot_base.json";
+    }
   } else if (paths.cloud.empty() && (!args.positionals().empty() || paths.depth.empty() ||
                                      paths.camera.empty() || paths.object.empty())) {
     std::cerr << "ecgrasp-plan: give SCENE_DIR, --depth, --camera and --object, or --cloud and "
                  "--object (see --help)\n";
+    return std::nullopt;
+  }
+  if (args.Has("--urdf") && paths.robot_base.empty()) {
+    std::cerr << "ecgrasp-plan: --urdf goes with --robot-base (or SCENE_DIR/robot_base.json)\n";
     return std::nullopt;
   }
   return paths;
@@ -135,8 +156,8 @@ std::optional<InputPaths> ResolveInputPaths(const ecgrasp::cli::ArgParser& args)
 
 // The depth image (or cloud), camera, object and hand pose. For a cloud the camera in use is
 // printed, since its intrinsics may have been fitted rather than read.
-ecgrasp::pipeline::PlanInputs LoadInputs(const ecgrasp::cli::ArgParser& args,
-                                         const InputPaths& paths) {
+ecgrasp::pipeline::PlanInputs LoadSensorInputs(const ecgrasp::cli::ArgParser& args,
+                                               const InputPaths& paths) {
   std::optional<double> depth_scale;
   if (args.Has("--depth-scale")) depth_scale = args.GetDouble("--depth-scale", 0.0, 1e-7, 10.0);
   std::optional<std::string> hand_pose;
@@ -158,6 +179,30 @@ ecgrasp::pipeline::PlanInputs LoadInputs(const ecgrasp::cli::ArgParser& args,
   return inputs;
 }
 
+// The robot's placement of --robot-base (or SCENE_DIR/robot_base.json) and --urdf.
+void LoadRobot(const ecgrasp::cli::ArgParser& args, const InputPaths& paths,
+               ecgrasp::pipeline::PlanInputs* inputs) {
+  if (paths.robot_base.empty()) return;
+  if (!inputs->X_WC) {
+    throw std::runtime_error(paths.robot_base +
+                             ": the robot's base is in the world frame, but the camera's pose in "
+                             "it is not known (give pose_world_camera in camera.json)");
+  }
+  const std::string urdf = args.Get("--urdf", ecgrasp::robot::DefaultUrdfPath());
+  ecgrasp::robot::RobotModel::FromUrdfFile(urdf);  // a bad URDF fails before any work
+  inputs->robot =
+      ecgrasp::pipeline::RobotPlacement{urdf, ecgrasp::io::ReadPoseFile(paths.robot_base)};
+}
+
+// The depth image (or cloud), camera, object, hand pose and robot. For a cloud the camera in
+// use is printed, since its intrinsics may have been fitted rather than read.
+ecgrasp::pipeline::PlanInputs LoadInputs(const ecgrasp::cli::ArgParser& args,
+                                         const InputPaths& paths) {
+  ecgrasp::pipeline::PlanInputs inputs = LoadSensorInputs(args, paths);
+  LoadRobot(args, paths, &inputs);
+  return inputs;
+}
+
 // What perception, the ECE extraction, the graph and the search found, one line each (and a
 // note when the search was cut short).
 void PrintSummary(const ecgrasp::pipeline::PlanResult& result) {
@@ -171,6 +216,13 @@ void PrintSummary(const ecgrasp::pipeline::PlanResult& result) {
       "jump)\n",
       f.segments.size(), concave, convex, f.rejected_edges.size());
   std::printf("frame: world from %s\n", result.environment.gravity_source.c_str());
+  if (result.robot) {
+    const Eigen::Vector3d& p = result.robot->X_WBase.translation();
+    std::printf(
+        "robot: base at (%.3f, %.3f, %.3f) m: the start pose and collision checks "
+        "include the arm\n",
+        p.x(), p.y(), p.z());
+  }
   std::map<EceKind, int> ece_counts;
   for (const auto& e : result.eces) ++ece_counts[e.kind];
   std::printf("ECEs: %zu (%s)\n", result.eces.size(), CountByKind(ece_counts).c_str());

@@ -1,5 +1,5 @@
 // ecgrasp-render: scene.json → depth.png, labels.png, boundaries.png, camera.json, object.json,
-// ground_truth.json, through a structured-light (Kinect/Xtion class) sensor model.
+// robot_base.json, ground_truth.json, through a structured-light (Kinect/Xtion class) sensor model.
 
 #include <cstdio>
 #include <iostream>
@@ -18,7 +18,8 @@ int Run(int argc, const char* const* argv) {
       "planar faces, convex and concave edges with dihedral angles, occlusion boundaries.",
       "Outputs in DIR: depth.png (uint16, millimetres at depth_scale 0.001, 0 = invalid),\n"
       "labels.png (uint16 shape ids), boundaries.png (uint8: 1 occluding, 2 occluded, 3 projector\n"
-      "shadow), camera.json, object.json, ground_truth.json.\n"
+      "shadow), camera.json, object.json, robot_base.json (the robot's base pose in the world\n"
+      "frame), ground_truth.json.\n"
       "Exit status: 0 on success, 2 on bad arguments or a bad scene file.\n\n"
       "Example:\n"
       "  ecgrasp-render --scene data/scenes/banana/scene.json --out build/scenes/banana");

@@ -130,9 +130,15 @@ py::dict ObjectDict(const py::handle& object, bool camera_has_pose) {
   return d;
 }
 
+// A str or os.PathLike as a path.
+std::string PathOf(const py::handle& path) {
+  return py::module_::import("os").attr("fspath")(path).cast<std::string>();
+}
+
 PlanResult Plan(const py::array& depth, const py::object& camera, const py::object& object,
                 const py::object& depth_scale, const py::object& camera_pose,
-                const py::object& hand_pose, const py::object& params) {
+                const py::object& hand_pose, const py::object& params, const py::object& robot_base,
+                const py::object& urdf) {
   ecgrasp::io::CameraFile cam =
       ecgrasp::io::ParseCameraFile(AsJson(CameraDict(camera, depth), "camera"), "camera");
   if (!depth_scale.is_none()) {
@@ -152,17 +158,27 @@ PlanResult Plan(const py::array& depth, const py::object& camera, const py::obje
   std::optional<Eigen::Isometry3d> X_WH;
   if (!hand_pose.is_none())
     X_WH = ecgrasp::io::ParsePose(AsJson(hand_pose, "hand_pose"), "hand_pose");
+  std::optional<ecgrasp::pipeline::RobotPlacement> robot;
+  if (!robot_base.is_none()) {
+    if (!cam.X_WC) {
+      throw py::value_error(
+          "robot_base: the robot's base is in the world frame, but the camera's pose in it is "
+          "not known (give camera_pose, or pose_world_camera in camera)");
+    }
+    robot = ecgrasp::pipeline::RobotPlacement{
+        urdf.is_none() ? ecgrasp::robot::DefaultUrdfPath() : PathOf(urdf),
+        ecgrasp::io::ParsePose(AsJson(robot_base, "robot_base"), "robot_base")};
+    ecgrasp::robot::RobotModel::FromUrdfFile(robot->urdf_path);  // a bad URDF: ValueError here
+  } else if (!urdf.is_none()) {
+    throw py::value_error("urdf: goes with robot_base");
+  }
   ecgrasp::perception::DepthImage image = DepthOf(depth, cam.intrinsics);
   py::gil_scoped_release release;
   ecgrasp::pipeline::PlanInputs inputs =
       ecgrasp::pipeline::MakePlanInputs(std::move(image), cam, box, "camera", "object");
   inputs.X_WH = X_WH;
+  inputs.robot = robot;
   return {ecgrasp::pipeline::PlanFromDepth(inputs, p), p.eces.so3_level};
-}
-
-// A str or os.PathLike as a path.
-std::string PathOf(const py::handle& path) {
-  return py::module_::import("os").attr("fspath")(path).cast<std::string>();
 }
 
 // A scene: a dict like scene.json, or the path of one (str or os.PathLike).
@@ -298,12 +314,15 @@ PYBIND11_MODULE(_ecgrasp, m) {
   m.def("plan", &Plan, py::arg("depth"), py::arg("camera"), py::arg("object"), py::kw_only(),
         py::arg("depth_scale") = py::none(), py::arg("camera_pose") = py::none(),
         py::arg("hand_pose") = py::none(), py::arg("params") = py::none(),
+        py::arg("robot_base") = py::none(), py::arg("urdf") = py::none(),
         "Plans grasps on a depth image: depth a 2-D numpy array (uint16 in units of depth_scale, "
         "or float32 in metres), camera a dict like camera.json or (fx, fy, cx, cy), object a "
         "dict like object.json or (center, quaternion_wxyz, extents_m), camera_pose "
         "{translation, rotation_quat_wxyz} (X_WC), hand_pose likewise (world frame; default: as "
-        "ecgrasp-plan), params a dict like ecgrasp-plan --params. Raises ValueError on bad "
-        "input.");
+        "ecgrasp-plan), params a dict like ecgrasp-plan --params, robot_base the robot's base "
+        "pose likewise (world frame; with it the default start pose is one the arm stands at, "
+        "as ecgrasp-plan --robot-base) and urdf its URDF path (default: the bundled WAM + "
+        "BH-262). Raises ValueError on bad input.");
   m.def("render", &Render, py::arg("scene"),
         "Renders a scene (a dict like scene.json, or its path) with its sensor model, as "
         "ecgrasp-render: (depth uint16 (h, w) in units of the camera's depth_scale, labels "

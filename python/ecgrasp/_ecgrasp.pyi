@@ -31,6 +31,8 @@ def plan(
     camera_pose: Optional[Dict[str, Any]] = None,
     hand_pose: Optional[Dict[str, Any]] = None,
     params: Optional[Dict[str, Any]] = None,
+    robot_base: Optional[Dict[str, Any]] = None,
+    urdf: Optional[Union[str, os.PathLike]] = None,
 ) -> PlanResult:
     """Plans grasps on a depth image.
 
@@ -41,6 +43,9 @@ def plan(
     camera frame. camera_pose: {"translation", "rotation_quat_wxyz"}, the camera's pose in the
     world (overrides the camera dict's pose_world_camera). hand_pose: likewise, the hand's start
     in the world frame (default: ecgrasp-plan's). params: a dict like ecgrasp-plan --params.
+    robot_base: likewise, the robot's base in the world frame: the default start pose is then
+    one the arm stands at (ecgrasp-plan --robot-base); urdf: its URDF (default: the bundled
+    WAM + BH-262).
     Raises ValueError on bad input, with the message ecgrasp-plan prints. The GIL is released
     while planning.
     """

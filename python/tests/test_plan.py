@@ -32,7 +32,13 @@ def banana():
     subprocess.run([f"{APPS}/ecgrasp-render", "--scene", f"{DATA}/scenes/banana/scene.json",
                     "--out", d], check=True, stdout=subprocess.DEVNULL)
     cli, camera, obj = plan_with_the_cli(d)
-    return ecgrasp.read_depth_png(f"{d}/depth.png"), camera, obj, cli
+    return ecgrasp.read_depth_png(f"{d}/depth.png"), camera, obj, cli, d
+
+
+def cli_robot_base(banana):
+    """The robot_base.json ecgrasp-render wrote beside the banana frame."""
+    with open(f"{banana[4]}/robot_base.json") as f:
+        return json.load(f)
 
 
 def without_timings(plans_json):
@@ -42,9 +48,11 @@ def without_timings(plans_json):
 
 
 def test_the_cli_plans_come_back(banana):
-    depth, camera, obj, cli = banana
+    depth, camera, obj, cli, _ = banana
     assert depth.dtype == np.uint16 and depth.shape == (camera["height"], camera["width"])
-    result = ecgrasp.plan(depth, camera, obj)
+    # The CLI read where the robot stands from the folder's robot_base.json.
+    result = ecgrasp.plan(depth, camera, obj, robot_base=cli_robot_base(banana))
+    assert "start_pose_check" in result.timings
     assert without_timings(json.loads(result.to_json())) == without_timings(cli)
     assert [p["ece_ids"] for p in result.plans] == [p["ece_ids"] for p in cli["plans"]]
     kinds = {p["grasp_kind"] for p in result.plans}
@@ -55,7 +63,7 @@ def test_the_cli_plans_come_back(banana):
 
 
 def test_metres_and_slices_give_the_same_plans(banana):
-    depth, camera, obj, cli = banana
+    depth, camera, obj, cli, _ = banana
     metres = np.where(depth > 0, depth * camera["depth_scale"], np.nan).astype(np.float32)
     assert [p["ece_ids"] for p in ecgrasp.plan(metres, camera, obj).plans] == \
         [p["ece_ids"] for p in cli["plans"]]
@@ -69,7 +77,7 @@ def test_metres_and_slices_give_the_same_plans(banana):
 
 
 def test_a_hand_pose_is_the_start(banana):
-    depth, camera, obj, cli = banana
+    depth, camera, obj, cli, _ = banana
     pose = {"translation": cli["hand_pose"]["translation"],
             "rotation_quat_wxyz": cli["hand_pose"]["rotation_quat_wxyz"]}
     assert [p["ece_ids"] for p in ecgrasp.plan(depth, camera, obj, hand_pose=pose).plans] == \
@@ -79,7 +87,7 @@ def test_a_hand_pose_is_the_start(banana):
 
 
 def test_bad_input_raises_value_error_naming_the_problem(banana):
-    depth, camera, obj, _ = banana
+    depth, camera, obj, _, _ = banana
     cases = [
         (depth[0], camera, obj, "2-D"),
         (depth.astype(np.int32), camera, obj, "uint16"),
@@ -98,6 +106,17 @@ def test_bad_input_raises_value_error_naming_the_problem(banana):
         ecgrasp.plan(depth, camera, obj, hand_pose={"translation": [0, 0]})
     with pytest.raises(ValueError, match="depth_scale"):
         ecgrasp.plan(depth, camera, obj, depth_scale=-1.0)
+    with pytest.raises(ValueError, match="robot_base: translation"):
+        ecgrasp.plan(depth, camera, obj, robot_base={"rotation_quat_wxyz": [1, 0, 0, 0]})
+    no_pose = {k: v for k, v in camera.items() if k != "pose_world_camera"}
+    with pytest.raises(ValueError, match="robot_base: the robot's base is in the world frame"):
+        ecgrasp.plan(depth, no_pose, {**obj, "frame": "camera", "center": [0, 0, 1]},
+                     robot_base=cli_robot_base(banana))
+    with pytest.raises(ValueError, match="urdf: goes with robot_base"):
+        ecgrasp.plan(depth, camera, obj, urdf="/nonexistent.urdf")
+    with pytest.raises(ValueError, match="nonexistent.urdf"):
+        ecgrasp.plan(depth, camera, obj, robot_base=cli_robot_base(banana),
+                     urdf="/nonexistent.urdf")
     with pytest.raises(ValueError):
         ecgrasp.read_depth_png("/nonexistent.png")
 
@@ -115,7 +134,7 @@ def test_a_real_frame_gives_the_cli_plans():
 
 
 def test_tuples_and_a_separate_camera_pose_give_the_same_plans(banana):
-    depth, camera, obj, cli = banana
+    depth, camera, obj, cli, _ = banana
     pose = camera["pose_world_camera"]
     intrinsics = (camera["fx"], camera["fy"], camera["cx"], camera["cy"])
     box = (np.array(obj["center"]), obj["rotation_quat_wxyz"], obj["extents_m"])

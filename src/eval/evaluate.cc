@@ -295,9 +295,13 @@ SceneResult EvaluateScene(const scene::Scene& scene, const pipeline::PipelinePar
   // them: the evaluation plans (and with --sim, executes) what the CLI does on the same scene.
   const io::CameraFile camera = io::ReadBack(scene::CameraFileOf(scene));
   const io::ObjectFile object = io::ReadBack(scene::ObjectFileOf(scene));
-  const pipeline::PlanInputs inputs =
+  pipeline::PlanInputs inputs =
       pipeline::MakePlanInputs(perception::DepthImage::FromUnits(camera.intrinsics, frame.depth),
                                camera, object, scene.name + " camera", scene.name + " object");
+  // The robot_base.json ecgrasp-render writes, read back: where the robot stands.
+  inputs.robot = pipeline::RobotPlacement{
+      sim != nullptr ? sim->urdf_path : robot::DefaultUrdfPath(),
+      io::ParsePose(io::FormatPoseFile(scene.X_WRobotBase), scene.name + " robot_base")};
   const auto start = std::chrono::steady_clock::now();
   const pipeline::PlanResult planned = pipeline::PlanFromDepth(inputs, params);
   result.plan_time_s =

@@ -501,4 +501,6 @@ Eigen::Isometry3d ReadPoseFile(const std::string& path) {
   return ParsePose(ReadTextFile(path), path);
 }
 
+std::string FormatPoseFile(const Eigen::Isometry3d& X) { return PoseJson(X).dump(2) + "\n"; }
+
 }  // namespace ecgrasp::io

@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -41,17 +42,21 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// The default hand poses when none is given, palm down (hand z along −up), at the highest
-// point where the positioning extractor finds visible free space, up to default_hand_height above
-// the object's top, that free space reaches from 6 cm above the top (under a shelf board, lower;
-// never on the board's far side):
-// 1. beside the object by its half size and a palm, over the support: straight above it the
-//    free-space box could not grow down past the object to the surface the hand slides on
-//    first. Of eight directions around the object (toward the camera first), the first whose
-//    foot point the camera sees on the support;
-// 2. straight above the object: the free-space box grows down to the object's top, the way to
-//    cage an object taller than the open hand sliding on the support.
-// Poses that are not free are left out; if neither is, the first candidate of 1. is returned
+// The default hand poses when none is given, in the order they are tried, palm down (hand z
+// along −up), at points where the positioning extractor finds visible free space, up to
+// default_hand_height above the object's top, that free space reaches from 6 cm above the top
+// (under a shelf board, lower; never on the board's far side):
+// 1. beside the object by its half size and a palm, over the support, at the highest such
+//    point: straight above it the free-space box could not grow down past the object to the
+//    surface the hand slides on first. Of eight directions around the object (toward the
+//    camera first), the first whose foot point the camera sees on the support;
+// 2. straight above the object, at the highest such point: the free-space box grows down to
+//    the object's top, the way to cage an object taller than the open hand sliding on the
+//    support;
+// 3. then, for a start the robot cannot stand at: the points of 1. and 2. lower, every 4 cm
+//    down to 6 cm; then the other directions of 1. whose foot the camera sees, each from its
+//    highest point down.
+// Poses that are not free are left out; if none is, the first candidate of 1. is returned
 // (it has no positioning ECE, and the planner says so).
 std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
                                                 const ece::EceParams& params) {
@@ -83,25 +88,31 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
         Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), -up).toRotationMatrix();
     return X_WH;
   };
-  // The highest free pose above `base` (a point at the object's top height), from
-  // default_hand_height down to 6 cm in steps of 2 cm; with free space from 6 cm up to it:
-  // a pose above a shelf board over the object (free, in the compartment above) starts where
-  // no motion reaches the object, so the first height that is not free ends the climb.
-  auto highest_free = [&](const Eigen::Vector3d& base) -> std::optional<Eigen::Isometry3d> {
+  // The free points above `base` (a point at the object's top height), highest first: heights
+  // from default_hand_height down to 6 cm in steps of 2 cm; the highest is the top of the free
+  // column from 6 cm up (a pose above a shelf board over the object, free, in the compartment
+  // above, starts where no motion reaches the object: the first height that is not free ends
+  // the climb), else the highest free one. Below it, every 4 cm down the free column.
+  auto free_column = [&](const Eigen::Vector3d& base) {
     const int steps =
         static_cast<int>(std::floor((params.default_hand_height_m - 0.06) / 0.02 + 1e-9));
     auto at = [&](int s) { return base + (params.default_hand_height_m - 0.02 * s) * up; };
+    std::vector<Eigen::Isometry3d> column;
+    int s = 0;
     if (free(at(steps))) {
-      int s = steps;
+      s = steps;
       while (s > 0 && free(at(s - 1))) --s;
-      return palm_down_at(at(s));
+    } else {
+      while (s < steps && !free(at(s))) ++s;
+      if (s == steps) return column;  // not free at 6 cm either: nothing
     }
-    for (int s = 0; s < steps; ++s) {
-      if (free(at(s))) return palm_down_at(at(s));
+    column.push_back(palm_down_at(at(s)));
+    for (int lower = s + 2; lower <= steps && free(at(lower)); lower += 2) {
+      column.push_back(palm_down_at(at(lower)));
     }
-    return std::nullopt;
+    return column;
   };
-  std::vector<Eigen::Isometry3d> poses;
+  std::vector<std::vector<Eigen::Isometry3d>> beside;  // per seen direction, camera's first
   for (int k = 0; k < 8 && env.object_support; ++k) {
     const Eigen::Vector3d direction = Eigen::AngleAxisd(k * M_PI / 4, up) * toward_camera;
     const Eigen::Vector3d foot = object.center() + aside * direction - bottom * up;
@@ -110,12 +121,19 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
         features.segment_of_pixel[static_cast<size_t>(i)] != *env.object_support) {
       continue;
     }
-    if (auto X_WH = highest_free(object.center() + aside * direction + top * up)) {
-      poses.push_back(*X_WH);
-      break;
-    }
+    std::vector<Eigen::Isometry3d> column =
+        free_column(object.center() + aside * direction + top * up);
+    if (!column.empty()) beside.push_back(std::move(column));
   }
-  if (auto X_WH = highest_free(object.center() + top * up)) poses.push_back(*X_WH);
+  const std::vector<Eigen::Isometry3d> above = free_column(object.center() + top * up);
+  std::vector<Eigen::Isometry3d> poses;
+  if (!beside.empty()) poses.push_back(beside.front().front());
+  if (!above.empty()) poses.push_back(above.front());
+  if (!beside.empty()) poses.insert(poses.end(), beside.front().begin() + 1, beside.front().end());
+  if (!above.empty()) poses.insert(poses.end(), above.begin() + 1, above.end());
+  for (std::size_t k = 1; k < beside.size(); ++k) {
+    poses.insert(poses.end(), beside[k].begin(), beside[k].end());
+  }
   if (poses.empty()) {
     poses.push_back(palm_down_at(object.center() + aside * toward_camera +
                                  (top + params.default_hand_height_m) * up));
@@ -531,6 +549,96 @@ PipelineParams ParsePipelineParams(const std::string& json_text, const std::stri
   return p;
 }
 
+namespace {
+
+Eigen::Vector3d GravityOf(const ece::Environment& env) { return -9.81 * env.object_up_W(); }
+
+// The collision checker of the plans: the frame's measured points in an octree of 5 mm leaves,
+// the object box grown by 1 cm left out; the hand, and the arm where the robot is known.
+robot::MotionCollisionChecker PlanChecker(const perception::SceneFeatures* features,
+                                          const ece::Environment& env,
+                                          const control::HandGeometry& hand,
+                                          const std::optional<RobotPlacement>& robot,
+                                          const robot::RobotModel* model) {
+  std::vector<Eigen::Vector3d> points_W;
+  if (features != nullptr) {
+    points_W.reserve(features->points_C.size());
+    for (const Eigen::Vector3f& p_C : features->points_C) {
+      if (p_C.allFinite()) points_W.push_back(env.X_WC * p_C.cast<double>());
+    }
+  }
+  robot::OccupancyMap map = robot::OccupancyMap::FromPoints(points_W, 0.005, env.object_W, 0.01);
+  if (!robot) return robot::MotionCollisionChecker(std::move(map), hand);
+  return robot::MotionCollisionChecker(std::move(map), hand, *model, robot->urdf_path,
+                                       robot->X_WBase);
+}
+
+// Whether the robot can start at X_WH for some plan: in some pre-grasp orientation, the hand
+// free along the plan's approach and the arm free at its start and end on some arm branch
+// (MotionCollisionChecker::CheckStart; the whole plan's check costs too much for every
+// candidate start).
+bool SomePlanStartsFree(const std::vector<planning::Plan>& plans, const std::vector<ece::Ece>& eces,
+                        const ece::Environment& env, const Eigen::Isometry3d& X_WH,
+                        const robot::MotionCollisionChecker& checker) {
+  const control::MotionCheck start = [&](const control::HybridAutomaton& a) {
+    return checker.CheckStart(a);
+  };
+  return std::any_of(plans.begin(), plans.end(), [&](const planning::Plan& plan) {
+    return control::BuildCollisionFreeAutomaton(plan, eces, env.object_W, GravityOf(env), X_WH,
+                                                start, {})
+        .collision_free;
+  });
+}
+
+// No hand pose given: the hand at the first default pre-position (DefaultHandPoses: beside
+// the object over its support, then straight above it, then the others) from which a plan
+// exists; where the robot is known (result->robot), the first from which some plan starts free
+// (SomePlanStartsFree), else the first with a plan. If none has a plan, the first. Only
+// positioning depends on the pose. Sets result's X_WH, eces and planner; adds the graph, search
+// and check times.
+void ChooseDefaultStart(const ece::Environment& env, const ece::EceParams& params,
+                        const planning::PlannerOptions& options, PlanResult* result,
+                        double* graph_s, double* search_s, double* check_s) {
+  const std::vector<ece::Ece> rest = ece::ExtractHandIndependentEces(env, params);
+  const std::vector<Eigen::Isometry3d> poses = DefaultHandPoses(env, params);
+  std::optional<robot::RobotModel> model;
+  std::optional<robot::MotionCollisionChecker> checker;
+  bool have_plans = false;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const Eigen::Isometry3d& X_WH = poses[k];
+    std::vector<ece::Ece> eces = ece::WithPositioning(env, X_WH.translation(), params, rest);
+    planning::PlannerResult planner = planning::PlanGrasps(eces, X_WH, options);
+    *graph_s += planner.graph_time_s;
+    *search_s += planner.search_time_s;
+    bool take = k == 0;
+    bool free = false;
+    if (!planner.search.plans.empty() && !result->robot) {
+      take = !have_plans;
+      free = true;  // nothing to check: the first with a plan
+      have_plans = true;
+    } else if (!planner.search.plans.empty()) {
+      const auto check_start = std::chrono::steady_clock::now();
+      if (!checker) {
+        model.emplace(robot::RobotModel::FromUrdfFile(result->robot->urdf_path));
+        checker.emplace(PlanChecker(result->features.get(), env, control::HandGeometry{},
+                                    result->robot, &*model));
+      }
+      free = SomePlanStartsFree(planner.search.plans, eces, env, X_WH, *checker);
+      *check_s += Seconds(check_start);
+      take = take || !have_plans || free;
+      have_plans = true;
+    }
+    if (take) {
+      result->X_WH = X_WH;
+      result->eces = std::move(eces);
+      result->planner = std::move(planner);
+    }
+    if (free) break;
+  }
+}
+
+}  // namespace
+
 PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params) {
   PlanResult result;
   auto t0 = std::chrono::steady_clock::now();
@@ -552,6 +660,8 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
   // Graph and search times, summed over the hand poses tried; the rest is extraction.
   double graph_s = 0.0;
   double search_s = 0.0;
+  double check_s = 0.0;  // the collision checks of the default start poses
+  result.robot = inputs.robot;
   if (inputs.X_WH) {
     result.X_WH = *inputs.X_WH;
     result.eces = ece::ExtractEces(env, result.X_WH.translation(), params.eces);
@@ -559,26 +669,10 @@ PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params)
     graph_s = result.planner.graph_time_s;
     search_s = result.planner.search_time_s;
   } else {
-    // No hand pose given: the first default pre-position (beside the object over its support,
-    // then straight above it) from which a plan exists, else the first. Only positioning
-    // depends on the pose.
-    const std::vector<ece::Ece> rest = ece::ExtractHandIndependentEces(env, params.eces);
-    bool first = true;
-    for (const Eigen::Isometry3d& X_WH : DefaultHandPoses(env, params.eces)) {
-      std::vector<ece::Ece> eces = ece::WithPositioning(env, X_WH.translation(), params.eces, rest);
-      planning::PlannerResult planner = planning::PlanGrasps(eces, X_WH, options);
-      graph_s += planner.graph_time_s;
-      search_s += planner.search_time_s;
-      if (first || !planner.search.plans.empty()) {
-        result.X_WH = X_WH;
-        result.eces = std::move(eces);
-        result.planner = std::move(planner);
-      }
-      first = false;
-      if (!result.planner.search.plans.empty()) break;
-    }
+    ChooseDefaultStart(env, params.eces, options, &result, &graph_s, &search_s, &check_s);
   }
-  result.timings_s["extractors"] = Seconds(t0) - graph_s - search_s;
+  if (check_s > 0.0) result.timings_s["start_pose_check"] = check_s;
+  result.timings_s["extractors"] = Seconds(t0) - graph_s - search_s - check_s;
   result.timings_s["graph"] = graph_s;
   result.timings_s["plans"] = search_s;
   return result;
@@ -602,22 +696,16 @@ io::PlanFile ToPlanFile(const PlanResult& result, int so3_level,
 
 std::vector<io::PlanCollisionCheck> CheckPlanCollisions(const PlanResult& result,
                                                         const control::AutomatonOptions& options) {
-  std::vector<Eigen::Vector3d> points_W;
-  if (result.features) {
-    points_W.reserve(result.features->points_C.size());
-    for (const Eigen::Vector3f& p_C : result.features->points_C) {
-      if (p_C.allFinite()) points_W.push_back(result.environment.X_WC * p_C.cast<double>());
-    }
-  }
-  const Eigen::Vector3d gravity_W = -9.81 * result.environment.object_up_W();
-  const robot::MotionCollisionChecker checker(
-      robot::OccupancyMap::FromPoints(points_W, 0.005, result.environment.object_W, 0.01),
-      options.hand);
+  std::optional<robot::RobotModel> model;
+  if (result.robot) model.emplace(robot::RobotModel::FromUrdfFile(result.robot->urdf_path));
+  const robot::MotionCollisionChecker checker =
+      PlanChecker(result.features.get(), result.environment, options.hand, result.robot,
+                  model ? &*model : nullptr);
   std::vector<io::PlanCollisionCheck> checks;
   for (const planning::Plan& plan : result.planner.search.plans) {
-    const control::CheckedAutomaton checked =
-        control::BuildCollisionFreeAutomaton(plan, result.eces, result.environment.object_W,
-                                             gravity_W, result.X_WH, checker.AsCheck(), options);
+    const control::CheckedAutomaton checked = control::BuildCollisionFreeAutomaton(
+        plan, result.eces, result.environment.object_W, GravityOf(result.environment), result.X_WH,
+        checker.AsCheck(), options);
     io::PlanCollisionCheck c;
     c.free = checked.collision_free;
     c.grasp_orientation = checked.orientation;

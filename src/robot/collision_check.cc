@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -378,6 +379,53 @@ control::MotionHit MotionCollisionChecker::CheckBranch(
     }
   }
   return hit;
+}
+
+control::MotionHit MotionCollisionChecker::CheckStart(const control::HybridAutomaton& a) const {
+  std::vector<control::FreeSpaceMotion> motions = control::FreeSpaceMotions(a, options_.step_m);
+  motions.erase(std::remove_if(motions.begin(), motions.end(),
+                               [](const control::FreeSpaceMotion& m) { return m.mode != 0; }),
+                motions.end());
+  if (map_.num_occupied_leaves() == 0 || a.modes.empty()) return {};
+  control::MotionHit hit = CheckBranch(a, motions, ArmBranch());  // the hand
+  if (hit.hit || model_ == nullptr) return hit;
+  const Isometry3d X_HPalm(Eigen::Translation3d(0.0, 0.0, -a.palm_face_offset_m));
+  const Isometry3d X_BW = X_WBase_.inverse();
+  const Isometry3d X_WH_end = control::NominalEnds(a).front();
+  const std::vector<ArmBranch> branches = SolveArmBranches(
+      *model_, X_BW * a.X_WH_start * X_HPalm, {X_BW * X_WH_end * X_HPalm}, options_.ik);
+  control::MotionHit first;
+  first.hit = true;
+  first.mode = a.modes.front().name;
+  first.part = "arm";
+  first.p_W = a.X_WH_start.translation();
+  first.p_WH = a.X_WH_start.translation();
+  for (std::size_t k = 0; k < branches.size(); ++k) {
+    const ArmBranch& branch = branches[k];
+    if (!branch.reached_all()) continue;
+    std::optional<control::MotionHit> branch_hit;
+    for (const Eigen::VectorXd* q : {&branch.q_start, &branch.q_targets.front()}) {
+      const std::vector<Isometry3d> X_BaseL = model_->ForwardKinematics(*q);
+      for (const LinkShape& shape : arm_shapes_) {
+        const Isometry3d X_WL = X_WBase_ * X_BaseL[static_cast<std::size_t>(shape.link_index)];
+        if (const auto p = LinkCollision(map_, shape, X_WL)) {
+          branch_hit = first;
+          branch_hit->part = shape.link;
+          branch_hit->p_W = *p;
+          branch_hit->p_WH = (q == &branch.q_start ? a.X_WH_start : X_WH_end).translation();
+          break;
+        }
+      }
+      if (branch_hit) break;
+    }
+    if (!branch_hit) {
+      control::MotionHit free;
+      free.arm_branch = static_cast<int>(k);
+      return free;
+    }
+    if (first.part == "arm") first = *branch_hit;
+  }
+  return first;
 }
 
 control::MotionCheck MotionCollisionChecker::AsCheck() const {

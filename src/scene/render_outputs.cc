@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "ecgrasp/io/camera_file.h"
+#include "ecgrasp/io/plan_file.h"
 #include "ecgrasp/io/png_image.h"
 
 namespace ecgrasp::scene {
@@ -37,6 +38,7 @@ RenderSummary RenderToDirectory(const Scene& scene, const std::string& out_dir) 
   io::WriteTextFile(dir + "camera.json", io::FormatCameraFile(CameraFileOf(scene)));
   io::WriteTextFile(dir + "object.json", io::FormatObjectFile(ObjectFileOf(scene)));
   io::WriteTextFile(dir + "ground_truth.json", FormatGroundTruth(scene, truth));
+  io::WriteTextFile(dir + "robot_base.json", io::FormatPoseFile(scene.X_WRobotBase));
 
   const auto object_label = static_cast<std::uint16_t>(scene.primitives.size() + 1);
   for (size_t i = 0; i < frame.depth.size(); ++i) {

@@ -63,10 +63,10 @@ TEST(EcgraspEvalAppTest, ShippedScenesAreJudged) {
   for (const auto& p : j["scenes"][0]["plans"]) EXPECT_TRUE(p["real"].get<bool>()) << p.dump();
 }
 
-// The smoke evaluation with simulation: three shipped scenes whose plans cost one simulation
-// (table_open's surface grasp lifts the box; the shelf's and table_wall's plans are all
-// rejected by the collision check). The report's totals equal the sums over the per-scene
-// files, and index.html shows every scene with its overlay.
+// The smoke evaluation with simulation: three shipped scenes whose plans cost three simulations
+// (table_open's surface grasp lifts the box; two of the shelf's plans run, the other two and
+// table_wall's are rejected by the collision check). The report's totals equal the sums over
+// the per-scene files, and index.html shows every scene with its overlay.
 TEST(EcgraspEvalAppTest, SmokeRunWithSimulation) {
   const std::string out = ecgrasp::test::ScratchDir() + "/eval_sim";
   const auto run = Eval("--scenes " + kScenes + "table_open " + kScenes + "shelf " + kScenes +
@@ -102,7 +102,7 @@ TEST(EcgraspEvalAppTest, SmokeRunWithSimulation) {
   EXPECT_EQ(j["totals"]["simulation"]["successes"], successes);
   EXPECT_EQ(j["totals"]["simulation"]["outcomes"]["collision"], collisions);
   EXPECT_EQ(successes, 1);
-  EXPECT_EQ(collisions, plans - 1);
+  EXPECT_EQ(collisions, plans - 3);
   // One perturbed run per plan; the rejected plans are rejected again (the measured points
   // did not move).
   EXPECT_EQ(perturbed_runs, plans);

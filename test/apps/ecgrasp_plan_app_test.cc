@@ -339,6 +339,21 @@ TEST(EcgraspPlanAppTest, BadInputsGiveOneLineNamingTheFileAndExit2) {
     const std::string d = Variant("badjson", "object.json", "{");
     cases.push_back({d, d + "/object.json: not valid JSON"});
   }
+  {
+    const std::string d = Variant("robot_no_translation", "robot_base.json",
+                                  R"({"rotation_quat_wxyz": [1, 0, 0, 0]})");
+    cases.push_back({d, d + "/robot_base.json: translation: missing"});
+  }
+  {
+    // The robot's base is in the world frame: without the camera's pose it has no place.
+    nlohmann::json no_pose = nlohmann::json::parse(camera);
+    no_pose.erase("pose_world_camera");
+    const std::string d = Variant("robot_no_camera_pose", "camera.json", no_pose.dump());
+    std::ofstream(d + "/object.json")
+        << R"({"frame": "camera", "center": [0, 0, 1], "rotation_quat_wxyz": [1, 0, 0, 0], "extents_m": [0.1, 0.1, 0.1]})";
+    cases.push_back({d, d + "/robot_base.json: the robot's base is in the world frame, but the "
+                            "camera's pose in it is not known (give pose_world_camera"});
+  }
   for (const Case& c : cases) {
     const auto run = Plan(c.dir);
     EXPECT_EQ(run.exit_code, 2) << c.dir << "\n" << run.output;
@@ -349,6 +364,15 @@ TEST(EcgraspPlanAppTest, BadInputsGiveOneLineNamingTheFileAndExit2) {
   EXPECT_EQ(Plan("").exit_code, 2);
   EXPECT_EQ(Plan(SceneDir() + " --bogus").exit_code, 2);
   EXPECT_EQ(Plan(SceneDir() + " --depth-scale abc").exit_code, 2);
+  const auto bad_urdf = Plan(SceneDir() + " --urdf " + SceneDir() + "/none.urdf");
+  EXPECT_EQ(bad_urdf.exit_code, 2);
+  EXPECT_EQ(bad_urdf.output, "ecgrasp-plan: RobotModel: URDF file " + SceneDir() +
+                                 "/none.urdf: cannot open text file (No such file or directory)\n");
+  const auto urdf_alone = Plan(" --depth " + SceneDir() + "/depth.png --camera " + SceneDir() +
+                               "/camera.json --object " + SceneDir() + "/object.json --urdf x");
+  EXPECT_EQ(urdf_alone.exit_code, 2);
+  EXPECT_NE(urdf_alone.output.find("--urdf goes with --robot-base"), std::string::npos)
+      << urdf_alone.output;
 }
 
 }  // namespace
@@ -683,11 +707,16 @@ TEST(EcgraspPlanAppTest, TheOpenCvModuleIsLoadedForTheOverlayOnly) {
   EXPECT_NE(plain.output.find("plans: "), std::string::npos);
 }
 
+// It is needed for --check-collisions and, with the robot known (SCENE_DIR/robot_base.json,
+// --robot-base), for the default start pose; planning without either does not load it.
 TEST(EcgraspPlanAppTest, TheCollisionModuleIsLoadedForTheCheckOnly) {
   const std::string dir = SceneDir();
+  const std::string files = " --depth " + dir + "/depth.png --camera " + dir +
+                            "/camera.json --object " + dir + "/object.json";
   ::setenv("ECGRASP_FCL_MODULE", "/nonexistent/libecgrasp_fcl.so", 1);
-  const auto missing = Plan(dir + " --check-collisions");
-  const auto unchecked = Plan(dir);
+  const auto missing = Plan(files + " --check-collisions");
+  const auto with_robot = Plan(dir);
+  const auto unchecked = Plan(files);
   ::unsetenv("ECGRASP_FCL_MODULE");
   // The plan summary comes first; the check's failure is the last line.
   EXPECT_EQ(missing.exit_code, 2);
@@ -696,5 +725,10 @@ TEST(EcgraspPlanAppTest, TheCollisionModuleIsLoadedForTheCheckOnly) {
   EXPECT_EQ(last_line.rfind("ecgrasp-plan: collision checks need ecgrasp's FCL module", 0), 0u)
       << missing.output;
   EXPECT_NE(last_line.find("/nonexistent/libecgrasp_fcl.so"), std::string::npos) << last_line;
+  EXPECT_EQ(with_robot.exit_code, 2);
+  EXPECT_EQ(with_robot.output.rfind("ecgrasp-plan: collision checks need ecgrasp's FCL module", 0),
+            0u)
+      << with_robot.output;
   EXPECT_EQ(unchecked.exit_code, 0) << unchecked.output;
+  EXPECT_EQ(unchecked.output.find("robot:"), std::string::npos) << unchecked.output;
 }

@@ -10,8 +10,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "ecgrasp/control/motion_check.h"
+#include "ecgrasp/robot/collision_check.h"
+#include "ecgrasp/robot/robot_model.h"
 #include "ecgrasp/scene/render_outputs.h"
 #include "ecgrasp/scene/scene.h"
+#include "ecgrasp/scene/scene_generator.h"
+#include "ecgrasp/sim/run_plans.h"
+#include "ecgrasp/sim/world.h"
 #include "pipeline/rendered_inputs.h"
 #include "scratch_dir.h"
 
@@ -346,6 +352,62 @@ TEST(PlanFromDepthTest, TableEdgeGivesAnEdgeGraspOnTheConvexEdge) {
     on_edge = on_edge || obb.Contains(Eigen::Vector3d(front_x, obb.center().y(), top_z), 0.02);
   }
   EXPECT_TRUE(on_edge);
+}
+
+// Where the robot is known, the default start pose is one the robot stands at. On a desk of
+// seed 2 (its 10th generated scene) the first default pose puts finger F3 against the measured
+// surface of what stands beside the object, in every pre-grasp orientation; with the robot's
+// placement the pipeline starts elsewhere. Judged by the simulator's check (its own octree of
+// the rendered frame's points, not the planner's) and by Bullet on the scene's true geometry:
+// the arm at the start of the branch the check found free touches nothing.
+TEST(PlanFromDepthTest, WithTheRobotKnownTheStartPoseIsOneTheRobotStandsAt) {
+  const scene::Scene s = scene::GenerateClutterSceneAt(9, 2);
+  ASSERT_EQ(s.name, "desk_009");
+  PlanInputs inputs = test::InputsOf(s);
+  const PlanResult without = PlanFromDepth(inputs);
+  const std::string urdf = robot::DefaultUrdfPath();
+  inputs.robot = RobotPlacement{urdf, s.X_WRobotBase};
+  const PlanResult with = PlanFromDepth(inputs);
+  ASSERT_FALSE(without.planner.search.plans.empty());
+  ASSERT_FALSE(with.planner.search.plans.empty());
+  EXPECT_FALSE(with.X_WH.translation().isApprox(without.X_WH.translation(), 1e-6));
+  EXPECT_GT(with.timings_s.count("start_pose_check"), 0u);
+  EXPECT_EQ(without.timings_s.count("start_pose_check"), 0u);
+
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(urdf);
+  const robot::MotionCollisionChecker checker = sim::SceneCollisionChecker(s, model, urdf);
+  const Eigen::Vector3d gravity_W(0.0, 0.0, -9.81);
+  auto checked = [&](const PlanResult& r, const planning::Plan& plan) {
+    return control::BuildCollisionFreeAutomaton(plan, r.eces, r.environment.object_W, gravity_W,
+                                                r.X_WH, checker.AsCheck(), {});
+  };
+  for (const planning::Plan& plan : without.planner.search.plans) {
+    const control::CheckedAutomaton c = checked(without, plan);
+    EXPECT_FALSE(c.collision_free);
+    EXPECT_EQ(c.first_hit.mode, "0 approach");
+  }
+  std::optional<control::CheckedAutomaton> free;
+  for (const planning::Plan& plan : with.planner.search.plans) {
+    control::CheckedAutomaton c = checked(with, plan);
+    if (c.collision_free && !free) free = std::move(c);
+  }
+  ASSERT_TRUE(free.has_value());
+  const std::vector<robot::ArmBranch> branches =
+      robot::ArmBranchesOf(model, s.X_WRobotBase, free->automaton, robot::IkOptions{});
+  ASSERT_LT(static_cast<std::size_t>(free->arm_branch), branches.size());
+  const robot::ArmBranch& branch = branches[static_cast<std::size_t>(free->arm_branch)];
+  EXPECT_TRUE(branch.reached_all());
+  const std::unique_ptr<sim::World> world = sim::World::Create(s, urdf);
+  world->ResetArm(branch.q_start);
+  world->ResetHand(Eigen::VectorXd::Zero(world->HandPositions().size()));
+  world->SetArmTorques(world->ArmGravityTorques());
+  world->Step();
+  EXPECT_EQ(world->RobotEnvironmentContacts(), 0) << world->RobotEnvironmentContactPair();
+
+  // ecgrasp-render writes where the robot stands, as ecgrasp-plan reads it.
+  const std::string dir = test::ScratchDir() + "/desk_009";
+  scene::RenderToDirectory(s, dir);
+  EXPECT_TRUE(io::ReadPoseFile(dir + "/robot_base.json").isApprox(s.X_WRobotBase, 1e-12));
 }
 
 TEST(PlanFromDepthTest, WithoutCameraPoseGravityComesFromTheSupport) {

@@ -90,5 +90,7 @@ void SetPlans(const planning::PlanSearchResult& search, PlanFile* file);
 /// @throws std::runtime_error naming the source and field.
 Eigen::Isometry3d ParsePose(const std::string& json_text, const std::string& source_name);
 Eigen::Isometry3d ReadPoseFile(const std::string& path);
+/// The pose file of X (ParsePose reads it back).
+std::string FormatPoseFile(const Eigen::Isometry3d& X);
 
 }  // namespace ecgrasp::io

@@ -21,6 +21,14 @@
 
 namespace ecgrasp::pipeline {
 
+/// Where the robot stands: its URDF and the pose of its base in W (the world frame of the
+/// camera pose). With it, the default start pose and CheckPlanCollisions check the arm as well
+/// as the hand.
+struct RobotPlacement {
+  std::string urdf_path;
+  Eigen::Isometry3d X_WBase = Eigen::Isometry3d::Identity();
+};
+
 /// Everything ecgrasp-plan reads, loaded and validated.
 struct PlanInputs {
   perception::DepthImage depth;
@@ -31,6 +39,8 @@ struct PlanInputs {
   bool object_in_camera_frame = false;
   /// The current hand pose X_WH (in W); default: above the object, palm down.
   std::optional<Eigen::Isometry3d> X_WH;
+  /// The robot, when known (needs X_WC): see RobotPlacement.
+  std::optional<RobotPlacement> robot;
 };
 
 /// Loads depth (16-bit PNG, or a 32-bit float image in metres), camera.json (or a ROS
@@ -84,13 +94,20 @@ struct PlanResult {
   std::vector<ece::Ece> eces;
   planning::PlannerResult planner;
   Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();  ///< the hand pose used
+  std::optional<RobotPlacement> robot;                     ///< PlanInputs::robot
   /// Wall-clock seconds per stage: perception (and its parts), extractors (environment and
-  /// ECEs), graph, plans; with default hand poses, graph and plans summed over the poses tried.
+  /// ECEs), graph, plans; with default hand poses, graph and plans summed over the poses tried,
+  /// and, with the robot known, start_pose_check (their collision checks).
   std::map<std::string, double> timings_s;
 };
 
-/// Depth → features → ECEs → graph → plans (the paper's Sections III–IV).
-/// @throws std::invalid_argument on invalid parameters.
+/// Depth → features → ECEs → graph → plans (the paper's Sections III–IV). Without
+/// inputs.X_WH, the hand starts at the first default pose (see ecgrasp-plan --hand-pose) from
+/// which a plan exists; with inputs.robot, the first from which some plan starts free
+/// (robot::MotionCollisionChecker::CheckStart on the measured points: the hand along its
+/// approach, the arm at its start and the approach's end), else the first with a plan.
+/// @throws std::invalid_argument on invalid parameters; std::runtime_error for a URDF that
+/// cannot be read.
 PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params = PipelineParams());
 
 /// The plans.json of a result (what ecgrasp-plan --out writes): world frame with the camera
@@ -102,10 +119,11 @@ io::PlanFile ToPlanFile(const PlanResult& result, int so3_level,
 /// The free-space hand motions of every plan's hybrid automaton (control::BuildAutomaton with
 /// `options`, gravity along the environment's down) checked with FCL against an OctoMap
 /// octree (5 mm leaves) of the frame's measured points, the object box left out
-/// (robot::MotionCollisionChecker, hand only: the planner does not know where the robot
-/// stands): per plan, in order, whether some pre-grasp orientation is free and which, or what
-/// the first one hits (control::DescribeHit and the mode: "F3 would touch the measured surface
-/// at (x, y, z) m, the hand at (x, y, z) m in mode '1 positioning (ECE 0)'").
+/// (robot::MotionCollisionChecker: the hand, and with result.robot the arm along the
+/// motions, on the arm branches ExecutePlan runs): per plan, in order, whether some pre-grasp
+/// orientation is free and which, or what the first one hits (control::DescribeHit and the mode:
+/// "F3 would touch the measured surface at (x, y, z) m, the hand at (x, y, z) m in mode '1
+/// positioning (ECE 0)'").
 std::vector<io::PlanCollisionCheck> CheckPlanCollisions(
     const PlanResult& result, const control::AutomatonOptions& options = {});
 

@@ -147,6 +147,14 @@ class MotionCollisionChecker {
   /// As a control::MotionCheck (for control::BuildCollisionFreeAutomaton).
   control::MotionCheck AsCheck() const;
 
+  /// The start of the automaton only, far cheaper than Check: the hand along the first mode's
+  /// free-space motions (the approach) and, with an arm, the arm at the start pose and at the
+  /// first mode's end on the distinct inverse-kinematics solutions through the two
+  /// (SolveArmBranches), best first, until one is free. A hit when the hand hits, or the arm on
+  /// every solution (part: the first solution's link; "arm" with p_W the hand's place when no
+  /// solution reaches both poses). @throws as control::FreeSpaceMotions.
+  control::MotionHit CheckStart(const control::HybridAutomaton& automaton) const;
+
   const OccupancyMap& map() const { return map_; }
   bool checks_arm() const { return model_ != nullptr; }
 

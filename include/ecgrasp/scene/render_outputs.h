@@ -27,7 +27,8 @@ io::ObjectFile ObjectFileOf(const Scene& scene);
 /// Renders the scene and writes into `out_dir` (created if needed): depth.png (uint16, units of
 /// depth_scale, 0 = invalid), labels.png (uint16 shape ids, see ground_truth.json "labels"),
 /// boundaries.png (uint8 PixelBoundary), camera.json (with pose_world_camera), object.json
-/// (target box in the world frame) and ground_truth.json.
+/// (target box in the world frame), robot_base.json (io::FormatPoseFile of X_WRobotBase) and
+/// ground_truth.json.
 /// @throws std::runtime_error naming the file that cannot be written.
 RenderSummary RenderToDirectory(const Scene& scene, const std::string& out_dir);
 
