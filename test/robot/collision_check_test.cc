@@ -275,6 +275,57 @@ TEST(MotionCollisionCheckerTest, ArmLinkInAnObstacleIsNamed) {
   EXPECT_EQ(free.arm_branch, 0);
 }
 
+// CheckStart judges the approach only: an obstacle where the hand goes down later is no hit
+// for it (Check's is), one at the start is, for the hand and, every branch's elbow blocked
+// (the elbows placed by forward kinematics, independently), for the arm.
+TEST(MotionCollisionCheckerTest, CheckStartJudgesTheApproachOnly) {
+  const RobotModel model = RobotModel::FromUrdfFile(kUrdf);
+  const control::HandGeometry hand;
+  Isometry3d X_WBase = Isometry3d::Identity();
+  X_WBase.translation() = Vector3d(0.2, 0.1, 0.0);
+  const control::HybridAutomaton a = Descend(Vector3d(0.8, 0.1, 0.45), 0.25, 0.3);
+  // 10 cm below the start, where the positioning takes the palm.
+  const OccupancyMap below = OccupancyMap::FromPoints(Cube(Vector3d(0.8, 0.1, 0.32)), 0.01);
+  const MotionCollisionChecker hand_only(below, hand);
+  EXPECT_TRUE(hand_only.Check(a).hit);
+  EXPECT_EQ(hand_only.Check(a).mode, "positioning");
+  EXPECT_FALSE(hand_only.CheckStart(a).hit) << control::DescribeHit(hand_only.CheckStart(a));
+  const MotionCollisionChecker with_arm(below, hand, model, kUrdf, X_WBase);
+  EXPECT_TRUE(with_arm.Check(a).hit);
+  const control::MotionHit start = with_arm.CheckStart(a);
+  ASSERT_FALSE(start.hit) << control::DescribeHit(start);
+  // At the start, in the palm.
+  const OccupancyMap at_start = OccupancyMap::FromPoints({Vector3d(0.8, 0.1, 0.45 + 0.01)}, 0.01);
+  const control::MotionHit palm = MotionCollisionChecker(at_start, hand).CheckStart(a);
+  EXPECT_TRUE(palm.hit);
+  EXPECT_EQ(palm.part, "palm");
+  EXPECT_EQ(palm.mode, "approach");
+  // Every start branch's elbow blocked: an arm link, where an elbow is.
+  const Isometry3d X_HPalm(Eigen::Translation3d(0, 0, -a.palm_face_offset_m));
+  const Isometry3d X_BW = X_WBase.inverse();
+  const std::vector<ArmBranch> branches = SolveArmBranches(
+      model, X_BW * a.X_WH_start * X_HPalm, {X_BW * control::NominalEnds(a).front() * X_HPalm});
+  ASSERT_GE(branches.size(), 2u);
+  ASSERT_GE(start.arm_branch, 0);
+  ASSERT_LT(start.arm_branch, static_cast<int>(branches.size()));
+  std::vector<Vector3d> elbows;
+  for (const ArmBranch& b : branches) {
+    const Vector3d elbow =
+        X_WBase * model.ForwardKinematics(b.q_start)[model.LinkIndex("wam_link4")].translation();
+    const std::vector<Vector3d> c = Cube(elbow);
+    elbows.insert(elbows.end(), c.begin(), c.end());
+  }
+  const control::MotionHit arm =
+      MotionCollisionChecker(OccupancyMap::FromPoints(elbows, 0.01), hand, model, kUrdf, X_WBase)
+          .CheckStart(a);
+  ASSERT_TRUE(arm.hit);
+  EXPECT_TRUE(arm.part == "wam_link3" || arm.part == "wam_link4") << arm.part;
+  EXPECT_EQ(arm.mode, "approach");
+  // Without an arm the same points are free for the hand.
+  EXPECT_FALSE(
+      MotionCollisionChecker(OccupancyMap::FromPoints(elbows, 0.01), hand).CheckStart(a).hit);
+}
+
 TEST(MotionCollisionCheckerTest, LinkShapesAndBadInput) {
   const RobotModel model = RobotModel::FromUrdfFile(kUrdf);
   const std::vector<LinkShape> shapes = ArmLinkShapes(model, kUrdf);
