@@ -45,9 +45,9 @@ ecgrasp::cli::ArgParser MakeArgParser() {
       "(positioning, caging, sliding, surface, wall and edge grasps), their transition graph\n"
       "and plans from the current hand pose to a grasp: one per final grasp, its path with\n"
       "the fewest ECEs (--all-paths: every path). SCENE_DIR holds depth.png, camera.json and\n"
-      "object.json, and optionally robot_base.json (as ecgrasp-render writes them). Instead of a\n"
-      "depth image,\n"
-      "--cloud takes an organized PCD (PCL's format: ascii, binary or binary_compressed).",
+      "object.json, and optionally robot_base.json (as ecgrasp-render writes them). Instead\n"
+      "of a depth image, --cloud takes an organized PCD (PCL's format: ascii, binary or\n"
+      "binary_compressed).",
       "Frames: with pose_world_camera in camera.json everything is in that world frame;\n"
       "otherwise gravity is taken from the support plane under the object (the summary says\n"
       "which). Exit status: 0 on success (also with no plan: the summary says why), 2 on bad\n"
@@ -126,7 +126,6 @@ struct InputPaths {
 std::optional<InputPaths> ResolveInputPaths(const ecgrasp::cli::ArgParser& args) {
   InputPaths paths{args.Get("--depth"), args.Get("--camera"), args.Get("--object"),
                    args.Get("--cloud"), args.Get("--robot-base")};
-
   if (!paths.cloud.empty() && (!paths.depth.empty() || args.Has("--depth-scale") ||
                                !args.positionals().empty() || paths.object.empty())) {
     std::cerr << "ecgrasp-plan: --cloud takes --object (and optionally --camera), not SCENE_DIR, "
