@@ -218,8 +218,8 @@ void PrintSummary(const ecgrasp::pipeline::PlanResult& result) {
   if (result.robot) {
     const Eigen::Vector3d& p = result.robot->X_WBase.translation();
     std::printf(
-        "robot: base at (%.3f, %.3f, %.3f) m: the start pose and collision checks "
-        "include the arm\n",
+        "robot: base at (%.3f, %.3f, %.3f) m: the arm is checked (default start pose, "
+        "--check-collisions)\n",
         p.x(), p.y(), p.z());
   }
   std::map<EceKind, int> ece_counts;

@@ -64,15 +64,16 @@ def test_the_cli_plans_come_back(banana):
 
 def test_metres_and_slices_give_the_same_plans(banana):
     depth, camera, obj, cli, _ = banana
+    base = cli_robot_base(banana)
     metres = np.where(depth > 0, depth * camera["depth_scale"], np.nan).astype(np.float32)
-    assert [p["ece_ids"] for p in ecgrasp.plan(metres, camera, obj).plans] == \
+    assert [p["ece_ids"] for p in ecgrasp.plan(metres, camera, obj, robot_base=base).plans] == \
         [p["ece_ids"] for p in cli["plans"]]
     # A non-contiguous view (every other column of a twice-as-wide array).
     wide = np.zeros((depth.shape[0], 2 * depth.shape[1]), dtype=np.uint16)
     wide[:, ::2] = depth
     view = wide[:, ::2]
     assert not view.flags["C_CONTIGUOUS"]
-    assert [p["ece_ids"] for p in ecgrasp.plan(view, camera, obj).plans] == \
+    assert [p["ece_ids"] for p in ecgrasp.plan(view, camera, obj, robot_base=base).plans] == \
         [p["ece_ids"] for p in cli["plans"]]
 
 
@@ -139,7 +140,7 @@ def test_tuples_and_a_separate_camera_pose_give_the_same_plans(banana):
     intrinsics = (camera["fx"], camera["fy"], camera["cx"], camera["cy"])
     box = (np.array(obj["center"]), obj["rotation_quat_wxyz"], obj["extents_m"])
     result = ecgrasp.plan(depth, intrinsics, box, depth_scale=camera["depth_scale"],
-                          camera_pose=pose)
+                          camera_pose=pose, robot_base=cli_robot_base(banana))
     assert [p["ece_ids"] for p in result.plans] == [p["ece_ids"] for p in cli["plans"]]
     # camera_pose overrides the dict's pose: a camera 1 m higher sees the table 1 m lower.
     lifted = {"translation": [pose["translation"][0], pose["translation"][1],

@@ -53,13 +53,13 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 // 2. straight above the object, at the highest such point: the free-space box grows down to
 //    the object's top, the way to cage an object taller than the open hand sliding on the
 //    support;
-// 3. then, for a start the robot cannot stand at: the points of 1. and 2. lower, every 4 cm
-//    down to 6 cm; then the other directions of 1. whose foot the camera sees, each from its
-//    highest point down.
+// 3. with `more` (the robot known: for a start the robot cannot stand at), the points of 1. and
+//    2. lower, every 4 cm down the free column (to 6 or 8 cm above the top); then the other
+//    directions of 1. whose foot the camera sees, each from its highest point down.
 // Poses that are not free are left out; if none is, the first candidate of 1. is returned
 // (it has no positioning ECE, and the planner says so).
 std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
-                                                const ece::EceParams& params) {
+                                                const ece::EceParams& params, bool more) {
   const perception::SceneFeatures& features = *env.features;
   const Eigen::Vector3d up = env.object_up_W();
   const core::Obb& object = env.object_W;
@@ -124,13 +124,15 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
     std::vector<Eigen::Isometry3d> column =
         free_column(object.center() + aside * direction + top * up);
     if (!column.empty()) beside.push_back(std::move(column));
+    if (!beside.empty() && !more) break;  // the first direction is all that is tried
   }
   const std::vector<Eigen::Isometry3d> above = free_column(object.center() + top * up);
   std::vector<Eigen::Isometry3d> poses;
   if (!beside.empty()) poses.push_back(beside.front().front());
   if (!above.empty()) poses.push_back(above.front());
+  if (!more) beside.clear();
   if (!beside.empty()) poses.insert(poses.end(), beside.front().begin() + 1, beside.front().end());
-  if (!above.empty()) poses.insert(poses.end(), above.begin() + 1, above.end());
+  if (more && !above.empty()) poses.insert(poses.end(), above.begin() + 1, above.end());
   for (std::size_t k = 1; k < beside.size(); ++k) {
     poses.insert(poses.end(), beside[k].begin(), beside[k].end());
   }
@@ -600,7 +602,8 @@ void ChooseDefaultStart(const ece::Environment& env, const ece::EceParams& param
                         const planning::PlannerOptions& options, PlanResult* result,
                         double* graph_s, double* search_s, double* check_s) {
   const std::vector<ece::Ece> rest = ece::ExtractHandIndependentEces(env, params);
-  const std::vector<Eigen::Isometry3d> poses = DefaultHandPoses(env, params);
+  const std::vector<Eigen::Isometry3d> poses =
+      DefaultHandPoses(env, params, result->robot.has_value());
   std::optional<robot::RobotModel> model;
   std::optional<robot::MotionCollisionChecker> checker;
   bool have_plans = false;
@@ -640,6 +643,11 @@ void ChooseDefaultStart(const ece::Environment& env, const ece::EceParams& param
 }  // namespace
 
 PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params) {
+  if (inputs.robot && !inputs.X_WC) {
+    throw std::invalid_argument(
+        "pipeline::PlanFromDepth: PlanInputs::robot is in the world frame, but X_WC (the camera's "
+        "pose in it) is not given");
+  }
   PlanResult result;
   auto t0 = std::chrono::steady_clock::now();
   auto features = std::make_shared<perception::SceneFeatures>(

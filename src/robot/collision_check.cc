@@ -393,7 +393,7 @@ control::MotionHit MotionCollisionChecker::CheckStart(const control::HybridAutom
   const Isometry3d X_BW = X_WBase_.inverse();
   const Isometry3d X_WH_end = control::NominalEnds(a).front();
   const std::vector<ArmBranch> branches = SolveArmBranches(
-      *model_, X_BW * a.X_WH_start * X_HPalm, {X_BW * X_WH_end * X_HPalm}, options_.ik);
+      *model_, X_BW * a.X_WH_start * X_HPalm, {X_BW * (X_WH_end * X_HPalm)}, options_.ik);
   control::MotionHit first;
   first.hit = true;
   first.mode = a.modes.front().name;

@@ -731,4 +731,11 @@ TEST(EcgraspPlanAppTest, TheCollisionModuleIsLoadedForTheCheckOnly) {
       << with_robot.output;
   EXPECT_EQ(unchecked.exit_code, 0) << unchecked.output;
   EXPECT_EQ(unchecked.output.find("robot:"), std::string::npos) << unchecked.output;
+  // The robot given explicitly, as SCENE_DIR/robot_base.json gives it.
+  const auto explicit_robot = Plan(files + " --robot-base " + dir + "/robot_base.json");
+  EXPECT_EQ(explicit_robot.exit_code, 0) << explicit_robot.output;
+  EXPECT_NE(explicit_robot.output.find("robot: base at ("), std::string::npos)
+      << explicit_robot.output;
+  const auto from_dir = Plan(dir);
+  EXPECT_NE(from_dir.output.find("robot: base at ("), std::string::npos) << from_dir.output;
 }

@@ -410,6 +410,30 @@ TEST(PlanFromDepthTest, WithTheRobotKnownTheStartPoseIsOneTheRobotStandsAt) {
   EXPECT_TRUE(io::ReadPoseFile(dir + "/robot_base.json").isApprox(s.X_WRobotBase, 1e-12));
 }
 
+// CheckPlanCollisions checks the arm where the robot is known: in seed 2's kitchen_002, from
+// the start chosen without the robot, every plan's hand motions are free, but the elbow meets
+// the measured upper cabinet in the approach.
+TEST(PlanFromDepthTest, CheckPlanCollisionsChecksTheArmWhereTheRobotIsKnown) {
+  const scene::Scene s = scene::GenerateClutterSceneAt(2, 2);
+  ASSERT_EQ(s.name, "kitchen_002");
+  PlanInputs inputs = test::InputsOf(s);
+  PlanResult result = PlanFromDepth(inputs);
+  ASSERT_FALSE(result.planner.search.plans.empty());
+  for (const io::PlanCollisionCheck& c : CheckPlanCollisions(result)) {
+    EXPECT_TRUE(c.free) << c.hit;
+  }
+  result.robot = RobotPlacement{robot::DefaultUrdfPath(), s.X_WRobotBase};
+  for (const io::PlanCollisionCheck& c : CheckPlanCollisions(result)) {
+    EXPECT_FALSE(c.free);
+    EXPECT_EQ(c.hit.rfind("wam_link", 0), 0u) << c.hit;
+    EXPECT_NE(c.hit.find("in mode '0 approach'"), std::string::npos) << c.hit;
+  }
+  // The robot's base is in the world frame: without the camera's pose it has no place.
+  inputs.robot = result.robot;
+  inputs.X_WC.reset();
+  EXPECT_THROW(PlanFromDepth(inputs), std::invalid_argument);
+}
+
 TEST(PlanFromDepthTest, WithoutCameraPoseGravityComesFromTheSupport) {
   const scene::Scene s = scene::ReadSceneFile(kScenes + "table_wall/scene.json");
   PlanInputs inputs = InputsOf(s);

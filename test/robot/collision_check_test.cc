@@ -284,7 +284,7 @@ TEST(MotionCollisionCheckerTest, CheckStartJudgesTheApproachOnly) {
   Isometry3d X_WBase = Isometry3d::Identity();
   X_WBase.translation() = Vector3d(0.2, 0.1, 0.0);
   const control::HybridAutomaton a = Descend(Vector3d(0.8, 0.1, 0.45), 0.25, 0.3);
-  // 10 cm below the start, where the positioning takes the palm.
+  // 11 to 15 cm below the start, where the positioning takes the palm.
   const OccupancyMap below = OccupancyMap::FromPoints(Cube(Vector3d(0.8, 0.1, 0.32)), 0.01);
   const MotionCollisionChecker hand_only(below, hand);
   EXPECT_TRUE(hand_only.Check(a).hit);
@@ -321,6 +321,22 @@ TEST(MotionCollisionCheckerTest, CheckStartJudgesTheApproachOnly) {
   ASSERT_TRUE(arm.hit);
   EXPECT_TRUE(arm.part == "wam_link3" || arm.part == "wam_link4") << arm.part;
   EXPECT_EQ(arm.mode, "approach");
+  // The best branch's elbow alone blocked: another branch is free, its elbow clear of it.
+  const Vector3d elbow0 =
+      X_WBase *
+      model.ForwardKinematics(branches.front().q_start)[model.LinkIndex("wam_link4")].translation();
+  const control::MotionHit other =
+      MotionCollisionChecker(OccupancyMap::FromPoints(Cube(elbow0), 0.01), hand, model, kUrdf,
+                             X_WBase)
+          .CheckStart(a);
+  EXPECT_FALSE(other.hit) << control::DescribeHit(other);
+  ASSERT_GT(other.arm_branch, 0);
+  const ArmBranch& free_branch = branches[static_cast<std::size_t>(other.arm_branch)];
+  EXPECT_GT((X_WBase * model.ForwardKinematics(free_branch.q_start)[model.LinkIndex("wam_link4")]
+                           .translation() -
+             elbow0)
+                .norm(),
+            0.02);
   // Without an arm the same points are free for the hand.
   EXPECT_FALSE(
       MotionCollisionChecker(OccupancyMap::FromPoints(elbows, 0.01), hand).CheckStart(a).hit);

@@ -106,8 +106,8 @@ struct PlanResult {
 /// which a plan exists; with inputs.robot, the first from which some plan starts free
 /// (robot::MotionCollisionChecker::CheckStart on the measured points: the hand along its
 /// approach, the arm at its start and the approach's end), else the first with a plan.
-/// @throws std::invalid_argument on invalid parameters; std::runtime_error for a URDF that
-/// cannot be read.
+/// @throws std::invalid_argument on invalid parameters or inputs.robot without inputs.X_WC;
+/// std::runtime_error for a URDF that cannot be read.
 PlanResult PlanFromDepth(const PlanInputs& inputs, const PipelineParams& params = PipelineParams());
 
 /// The plans.json of a result (what ecgrasp-plan --out writes): world frame with the camera

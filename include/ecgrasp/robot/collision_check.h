@@ -152,7 +152,8 @@ class MotionCollisionChecker {
   /// first mode's end on the distinct inverse-kinematics solutions through the two
   /// (SolveArmBranches), best first, until one is free. A hit when the hand hits, or the arm on
   /// every solution (part: the first solution's link; "arm" with p_W the hand's place when no
-  /// solution reaches both poses). @throws as control::FreeSpaceMotions.
+  /// solution reaches both poses); an empty map is free. MotionHit::arm_branch indexes these
+  /// solutions, not ArmBranchesOf's. @throws as control::FreeSpaceMotions.
   control::MotionHit CheckStart(const control::HybridAutomaton& automaton) const;
 
   const OccupancyMap& map() const { return map_; }
