@@ -92,7 +92,8 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
   // from default_hand_height down to 6 cm in steps of 2 cm; the highest is the top of the free
   // column from 6 cm up (a pose above a shelf board over the object, free, in the compartment
   // above, starts where no motion reaches the object: the first height that is not free ends
-  // the climb), else the highest free one. Below it, every 4 cm down the free column.
+  // the climb), else the highest free one. Below it, with `more`, every 4 cm down the free
+  // column.
   auto free_column = [&](const Eigen::Vector3d& base) {
     const int steps =
         static_cast<int>(std::floor((params.default_hand_height_m - 0.06) / 0.02 + 1e-9));
@@ -107,7 +108,7 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
       if (s == steps) return column;  // not free at 6 cm either: nothing
     }
     column.push_back(palm_down_at(at(s)));
-    for (int lower = s + 2; lower <= steps && free(at(lower)); lower += 2) {
+    for (int lower = s + 2; more && lower <= steps && free(at(lower)); lower += 2) {
       column.push_back(palm_down_at(at(lower)));
     }
     return column;
@@ -128,11 +129,12 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
   }
   const std::vector<Eigen::Isometry3d> above = free_column(object.center() + top * up);
   std::vector<Eigen::Isometry3d> poses;
+  // Each column's highest point first: then beside's and above's lower points (only `more`
+  // made any), then the other directions (only `more` looked for them).
   if (!beside.empty()) poses.push_back(beside.front().front());
   if (!above.empty()) poses.push_back(above.front());
-  if (!more) beside.clear();
   if (!beside.empty()) poses.insert(poses.end(), beside.front().begin() + 1, beside.front().end());
-  if (more && !above.empty()) poses.insert(poses.end(), above.begin() + 1, above.end());
+  if (!above.empty()) poses.insert(poses.end(), above.begin() + 1, above.end());
   for (std::size_t k = 1; k < beside.size(); ++k) {
     poses.insert(poses.end(), beside[k].begin(), beside[k].end());
   }
@@ -560,8 +562,7 @@ Eigen::Vector3d GravityOf(const ece::Environment& env) { return -9.81 * env.obje
 robot::MotionCollisionChecker PlanChecker(const perception::SceneFeatures* features,
                                           const ece::Environment& env,
                                           const control::HandGeometry& hand,
-                                          const std::optional<RobotPlacement>& robot,
-                                          const robot::RobotModel* model) {
+                                          const std::optional<RobotPlacement>& robot) {
   std::vector<Eigen::Vector3d> points_W;
   if (features != nullptr) {
     points_W.reserve(features->points_C.size());
@@ -571,8 +572,9 @@ robot::MotionCollisionChecker PlanChecker(const perception::SceneFeatures* featu
   }
   robot::OccupancyMap map = robot::OccupancyMap::FromPoints(points_W, 0.005, env.object_W, 0.01);
   if (!robot) return robot::MotionCollisionChecker(std::move(map), hand);
-  return robot::MotionCollisionChecker(std::move(map), hand, *model, robot->urdf_path,
-                                       robot->X_WBase);
+  return robot::MotionCollisionChecker(std::move(map), hand,
+                                       robot::RobotModel::FromUrdfFile(robot->urdf_path),
+                                       robot->urdf_path, robot->X_WBase);
 }
 
 // Whether the robot can start at X_WH for some plan: in some pre-grasp orientation, the hand
@@ -604,8 +606,7 @@ void ChooseDefaultStart(const ece::Environment& env, const ece::EceParams& param
   const std::vector<ece::Ece> rest = ece::ExtractHandIndependentEces(env, params);
   const std::vector<Eigen::Isometry3d> poses =
       DefaultHandPoses(env, params, result->robot.has_value());
-  std::optional<robot::RobotModel> model;
-  std::optional<robot::MotionCollisionChecker> checker;
+  std::optional<robot::MotionCollisionChecker> checker;  // built for the first start checked
   bool have_plans = false;
   for (std::size_t k = 0; k < poses.size(); ++k) {
     const Eigen::Isometry3d& X_WH = poses[k];
@@ -615,19 +616,17 @@ void ChooseDefaultStart(const ece::Environment& env, const ece::EceParams& param
     *search_s += planner.search_time_s;
     bool take = k == 0;
     bool free = false;
-    if (!planner.search.plans.empty() && !result->robot) {
-      take = !have_plans;
-      free = true;  // nothing to check: the first with a plan
-      have_plans = true;
-    } else if (!planner.search.plans.empty()) {
-      const auto check_start = std::chrono::steady_clock::now();
-      if (!checker) {
-        model.emplace(robot::RobotModel::FromUrdfFile(result->robot->urdf_path));
-        checker.emplace(PlanChecker(result->features.get(), env, control::HandGeometry{},
-                                    result->robot, &*model));
+    if (!planner.search.plans.empty()) {
+      free = true;  // without the robot nothing to check: the first with a plan
+      if (result->robot) {
+        const auto check_start = std::chrono::steady_clock::now();
+        if (!checker) {
+          checker.emplace(
+              PlanChecker(result->features.get(), env, control::HandGeometry{}, result->robot));
+        }
+        free = SomePlanStartsFree(planner.search.plans, eces, env, X_WH, *checker);
+        *check_s += Seconds(check_start);
       }
-      free = SomePlanStartsFree(planner.search.plans, eces, env, X_WH, *checker);
-      *check_s += Seconds(check_start);
       take = take || !have_plans || free;
       have_plans = true;
     }
@@ -704,11 +703,8 @@ io::PlanFile ToPlanFile(const PlanResult& result, int so3_level,
 
 std::vector<io::PlanCollisionCheck> CheckPlanCollisions(const PlanResult& result,
                                                         const control::AutomatonOptions& options) {
-  std::optional<robot::RobotModel> model;
-  if (result.robot) model.emplace(robot::RobotModel::FromUrdfFile(result.robot->urdf_path));
   const robot::MotionCollisionChecker checker =
-      PlanChecker(result.features.get(), result.environment, options.hand, result.robot,
-                  model ? &*model : nullptr);
+      PlanChecker(result.features.get(), result.environment, options.hand, result.robot);
   std::vector<io::PlanCollisionCheck> checks;
   for (const planning::Plan& plan : result.planner.search.plans) {
     const control::CheckedAutomaton checked = control::BuildCollisionFreeAutomaton(

@@ -368,13 +368,9 @@ control::MotionHit MotionCollisionChecker::CheckBranch(
       const IkResult ik = model_->SolveIk(X_BasePalm, q, chained);
       if (!ik.success) continue;
       q = ik.q;
-      const std::vector<Isometry3d> X_BaseL = model_->ForwardKinematics(q);
-      for (const LinkShape& shape : arm_shapes_) {
-        const Isometry3d X_WL = X_WBase_ * X_BaseL[static_cast<std::size_t>(shape.link_index)];
-        if (const auto p = LinkCollision(map_, shape, X_WL)) {
-          record(motion, shape.link, *p, X_WH);
-          return hit;
-        }
+      if (const auto c = ArmCollision(q)) {
+        record(motion, c->first, c->second, X_WH);
+        return hit;
       }
     }
   }
@@ -403,29 +399,31 @@ control::MotionHit MotionCollisionChecker::CheckStart(const control::HybridAutom
   for (std::size_t k = 0; k < branches.size(); ++k) {
     const ArmBranch& branch = branches[k];
     if (!branch.reached_all()) continue;
-    std::optional<control::MotionHit> branch_hit;
-    for (const Eigen::VectorXd* q : {&branch.q_start, &branch.q_targets.front()}) {
-      const std::vector<Isometry3d> X_BaseL = model_->ForwardKinematics(*q);
-      for (const LinkShape& shape : arm_shapes_) {
-        const Isometry3d X_WL = X_WBase_ * X_BaseL[static_cast<std::size_t>(shape.link_index)];
-        if (const auto p = LinkCollision(map_, shape, X_WL)) {
-          branch_hit = first;
-          branch_hit->part = shape.link;
-          branch_hit->p_W = *p;
-          branch_hit->p_WH = (q == &branch.q_start ? a.X_WH_start : X_WH_end).translation();
-          break;
-        }
-      }
-      if (branch_hit) break;
-    }
-    if (!branch_hit) {
+    auto c = ArmCollision(branch.q_start);
+    const Isometry3d& X_WH = c ? a.X_WH_start : X_WH_end;
+    if (!c) c = ArmCollision(branch.q_targets.front());
+    if (!c) {
       control::MotionHit free;
       free.arm_branch = static_cast<int>(k);
       return free;
     }
-    if (first.part == "arm") first = *branch_hit;
+    if (first.part == "arm") {  // the best solution's hit is the one reported
+      first.part = c->first;
+      first.p_W = c->second;
+      first.p_WH = X_WH.translation();
+    }
   }
   return first;
+}
+
+std::optional<std::pair<std::string, Vector3d>> MotionCollisionChecker::ArmCollision(
+    const Eigen::VectorXd& q) const {
+  const std::vector<Isometry3d> X_BaseL = model_->ForwardKinematics(q);
+  for (const LinkShape& shape : arm_shapes_) {
+    const Isometry3d X_WL = X_WBase_ * X_BaseL[static_cast<std::size_t>(shape.link_index)];
+    if (const auto p = LinkCollision(map_, shape, X_WL)) return {{shape.link, *p}};
+  }
+  return std::nullopt;
 }
 
 control::MotionCheck MotionCollisionChecker::AsCheck() const {

@@ -205,6 +205,11 @@ std::vector<Vector3d> Cube(const Vector3d& center) {
   return cube;
 }
 
+// Where the WAM's elbow (wam_link4) is at a branch's start, by forward kinematics.
+Vector3d ElbowAtStart(const RobotModel& model, const Isometry3d& X_WBase, const ArmBranch& b) {
+  return X_WBase * model.ForwardKinematics(b.q_start)[model.LinkIndex("wam_link4")].translation();
+}
+
 // Obstacles where the WAM's elbow is (from the test's own IK and forward kinematics): the
 // hand's path is free, the arm is not. With one branch's elbow blocked the check runs the arm
 // on another; with every branch's blocked it names an arm link and the place.
@@ -235,9 +240,7 @@ TEST(MotionCollisionCheckerTest, ArmLinkInAnObstacleIsNamed) {
       EXPECT_GE((branches[k].q_start - branches[j].q_start).cwiseAbs().maxCoeff(), 1e-3);
     }
   }
-  auto elbow_of = [&](const ArmBranch& b) {
-    return X_WBase * model.ForwardKinematics(b.q_start)[model.LinkIndex("wam_link4")].translation();
-  };
+  auto elbow_of = [&](const ArmBranch& b) { return ElbowAtStart(model, X_WBase, b); };
   const Vector3d elbow = elbow_of(branches.front());
   ASSERT_GT((elbow - a.X_WH_start.translation()).norm(), 0.3);
   const std::vector<Vector3d> cube = Cube(elbow);
@@ -310,9 +313,7 @@ TEST(MotionCollisionCheckerTest, CheckStartJudgesTheApproachOnly) {
   ASSERT_LT(start.arm_branch, static_cast<int>(branches.size()));
   std::vector<Vector3d> elbows;
   for (const ArmBranch& b : branches) {
-    const Vector3d elbow =
-        X_WBase * model.ForwardKinematics(b.q_start)[model.LinkIndex("wam_link4")].translation();
-    const std::vector<Vector3d> c = Cube(elbow);
+    const std::vector<Vector3d> c = Cube(ElbowAtStart(model, X_WBase, b));
     elbows.insert(elbows.end(), c.begin(), c.end());
   }
   const control::MotionHit arm =
@@ -322,9 +323,7 @@ TEST(MotionCollisionCheckerTest, CheckStartJudgesTheApproachOnly) {
   EXPECT_TRUE(arm.part == "wam_link3" || arm.part == "wam_link4") << arm.part;
   EXPECT_EQ(arm.mode, "approach");
   // The best branch's elbow alone blocked: another branch is free, its elbow clear of it.
-  const Vector3d elbow0 =
-      X_WBase *
-      model.ForwardKinematics(branches.front().q_start)[model.LinkIndex("wam_link4")].translation();
+  const Vector3d elbow0 = ElbowAtStart(model, X_WBase, branches.front());
   const control::MotionHit other =
       MotionCollisionChecker(OccupancyMap::FromPoints(Cube(elbow0), 0.01), hand, model, kUrdf,
                              X_WBase)
@@ -332,11 +331,7 @@ TEST(MotionCollisionCheckerTest, CheckStartJudgesTheApproachOnly) {
   EXPECT_FALSE(other.hit) << control::DescribeHit(other);
   ASSERT_GT(other.arm_branch, 0);
   const ArmBranch& free_branch = branches[static_cast<std::size_t>(other.arm_branch)];
-  EXPECT_GT((X_WBase * model.ForwardKinematics(free_branch.q_start)[model.LinkIndex("wam_link4")]
-                           .translation() -
-             elbow0)
-                .norm(),
-            0.02);
+  EXPECT_GT((ElbowAtStart(model, X_WBase, free_branch) - elbow0).norm(), 0.02);
   // Without an arm the same points are free for the hand.
   EXPECT_FALSE(
       MotionCollisionChecker(OccupancyMap::FromPoints(elbows, 0.01), hand).CheckStart(a).hit);

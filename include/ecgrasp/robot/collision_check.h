@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -161,6 +162,9 @@ class MotionCollisionChecker {
 
  private:
   // The check with the arm on `branch` (empty: the hand only where it has no configuration).
+  // The first arm link at configuration q that touches the map: its name and the place.
+  std::optional<std::pair<std::string, Eigen::Vector3d>> ArmCollision(
+      const Eigen::VectorXd& q) const;
   control::MotionHit CheckBranch(const control::HybridAutomaton& automaton,
                                  const std::vector<control::FreeSpaceMotion>& motions,
                                  const ArmBranch& branch) const;
