@@ -148,6 +148,13 @@ class Builder {
     const double slide =
         SlidingPreshape(o_.hand, half_close_, o_.finger_gap_m, height_ + o_.finger_gap_m);
     slide_preshape_ = slide >= 0.0 ? slide : 0.0;
+    // From the side (the approach horizontal): the hand slides on its side toward the face
+    // with the fingers already open around the object.
+    side_ = std::abs(R_grasp.col(2).dot(up_)) < 0.5;
+    if (side_) {
+      face_normal_ = -R_grasp.col(2);
+      slide_preshape_ = cage_preshape_;
+    }
     X_hand_ = X_WH_start;
     object_center_ = object.center();
     a_.X_WH_start = X_WH_start;
@@ -184,7 +191,7 @@ class Builder {
           AddCaging(e, next);
           break;
         case ece::EceKind::kSurfaceGrasp:
-          AddClose(e, ModeKind::kSurfaceGrasp, up_, PressForce(e));
+          AddClose(e, ModeKind::kSurfaceGrasp, side_ ? face_normal_ : up_, PressForce(e));
           break;
         case ece::EceKind::kWallGrasp:
           AddWallGrasp(e, prev, guarded);
@@ -234,7 +241,9 @@ class Builder {
         b == nullptr ? a.orientations : a.orientations.And(b->orientations);
     const std::vector<int> cells = both.Cells();
     *in_both = !cells.empty();
-    if (cells.empty()) return R_grasp_;
+    // A side grasp's ECEs all hold the face's two rotations (to the grid's resolution): the
+    // pre-grasp orientation itself, not a grid cell up to its covering radius off it.
+    if (cells.empty() || side_) return R_grasp_;
     const core::So3Grid& grid = both.grid();
     int best = cells.front();
     double best_distance = std::numeric_limits<double>::infinity();
@@ -259,9 +268,28 @@ class Builder {
   // The pre-grasp pose over the object: palm over its centre, fingertips `clearance_m` above
   // the support (the palm face at least that far above the object's top).
   Isometry3d PreGrasp() const {
+    if (side_) return SidePreGrasp(o_.clearance_m);
     const double reach = o_.hand.ReachBeyondPalm(cage_preshape_);
     const double height = std::max(reach, height_) + o_.clearance_m;
     const Vector3d p = object_center_ + (height - SupportHeight(object_center_)) * up_;
+    return Pose(R_grasp_, p);
+  }
+
+  // How far the side hand reaches below H toward the support: the palm plate's edge or the
+  // lower of F1, F2 (its x is vertical).
+  double SideLowerExtent() const {
+    return std::max(o_.hand.palm_half_x_m, o_.hand.finger_offset_x_m + o_.hand.finger_half_width_m);
+  }
+  // The side pre-grasp: the palm face `gap` in front of the object's face, the palm at the
+  // object's mid-height, but with the lower finger a finger gap over the support and F3 (at
+  // H's height) 1.2 cm under the top where the two conflict... the lower bound wins.
+  Isometry3d SidePreGrasp(double gap) const {
+    const double low = SideLowerExtent() + o_.finger_gap_m;
+    const double high = height_ - o_.hand.finger_half_width_m;
+    const double h = std::max(low, std::min(0.5 * height_, high));
+    const Vector3d on_support = object_center_ - SupportHeight(object_center_) * up_;
+    const Vector3d p =
+        on_support + h * up_ + (object_.HalfExtentAlong(face_normal_) + gap) * face_normal_;
     return Pose(R_grasp_, p);
   }
 
@@ -461,6 +489,15 @@ class Builder {
   // side the hand comes from, `run_up_m` before it, so that the slide carries the open fingers
   // past it (or on the object's top when the ECE is the object's own top face).
   Isometry3d TouchDown(const ece::Ece& slide, const ece::Ece& from, bool* in_both) const {
+    if (side_) {
+      // At the pre-grasp, the open fingers beside the object, the lower edge on the support.
+      Isometry3d X = SidePreGrasp(o_.clearance_m);
+      X.translation() -= (SupportHeight(X.translation()) - SideLowerExtent()) * up_;
+      bool orientation_ok = false;
+      X.linear() = Orientation(from, &slide, &orientation_ok);
+      *in_both = orientation_ok && InBoth(from.obb, slide.obb, X.translation());
+      return X;
+    }
     const Vector3d n = SurfaceNormal(slide);
     const Vector3d plane = ContactPlanePoint(slide);
     const bool on_object_top = std::abs(SupportHeight(plane) - height_) < 0.01;
@@ -512,7 +549,8 @@ class Builder {
   void AddGuardedContact(const ece::Ece& e, const ece::Ece& prev) {
     ControlMode mode = NewMode(ModeKindOf(e.kind), &e, "contact", Open(PreshapeFor(e)));
     const bool slide = e.kind == ece::EceKind::kSliding;
-    const Vector3d n = slide ? SurfaceNormal(e) : up_;
+    // From the side the palm meets the object's face.
+    const Vector3d n = slide ? SurfaceNormal(e) : side_ ? face_normal_ : up_;
     // The descent can only make the normal force; what else the change predicts (an edge's
     // torque, a wall's push) comes from the moves after it.
     const core::Wrench change = Minus(e.wrench, prev.wrench);
@@ -527,13 +565,26 @@ class Builder {
     // The hand stops at the contact, not at the end of its guarded trajectory.
     X_hand_.translation() -= depth;
     X_hand_.translation() -= o_.clearance_m * n;
+    if (side_ && !slide) {
+      // A light object slides on its support before it pushes back: the palm a finger gap
+      // past the face (the object pushed on by that much, so on the palm) is the contact too.
+      ControlSwitch pushed;
+      pushed.source = static_cast<int>(a_.modes.size()) - 1;
+      pushed.name = a_.modes.back().name + " pushing";
+      pushed.target = pushed.source + 1;
+      pushed.conditions = {PoseSwitch(
+          Waypoint{Pose(X_hand_.linear(), X_hand_.translation() - o_.finger_gap_m * n), false})};
+      a_.switches.push_back(std::move(pushed));
+    }
   }
 
   // Sliding {away}: the open hand slides on the surface until it is over the object.
   void AddSlide(const ece::Ece& e, const ece::Ece* next) {
     ControlMode mode = NewMode(ModeKind::kSliding, &e, "", Open(slide_preshape_));
     const Vector3d n = SurfaceNormal(e);
-    Vector3d p = object_center_ + (X_hand_.translation() - object_center_).dot(n) * n;
+    // Over the object; from the side, to the pre-grasp in front of its face.
+    const Vector3d over = side_ ? SidePreGrasp(o_.clearance_m).translation() : object_center_;
+    Vector3d p = over + (X_hand_.translation() - over).dot(n) * n;
     bool orientation_ok = false;
     const Matrix3d R = Orientation(e, next, &orientation_ok);
     if (next != nullptr) {
@@ -888,6 +939,8 @@ class Builder {
   double half_close_ = 0.0;
   double cage_preshape_ = 0.0;
   double slide_preshape_ = 0.0;
+  bool side_ = false;           // a side grasp: palm facing the object's face
+  Vector3d face_normal_ = up_;  // that face's outward normal
   // Where the hand and the object are expected to be when the next mode starts.
   Isometry3d X_hand_;
   Vector3d object_center_;
@@ -1002,6 +1055,22 @@ std::vector<Eigen::Matrix3d> GraspOrientations(const planning::Plan& plan,
       const bool pair_leads = push.norm() > 0.0 && y.dot(push) < 0.0;
       candidates.push_back(
           {R, 10.0 * axis_rank + (pair_leads ? 5.0 : 0.0) + RotationAngle(X_WH_start.linear(), R)});
+    }
+  }
+  // A side pre-grasp (its caging ECE beside the object, holding no approach from above): the
+  // palm facing that face, closing along it, either way; the least rotation from the start
+  // first. Not checked against the caging ECE's cells: the face's rotations for this object
+  // box (the true one, in simulation) may fall in a neighbouring cell of those of the
+  // perceived box.
+  if (candidates.empty() && caging != nullptr) {
+    const Vector3d n = Tangent(caging->obb.center() - object_W.center(), up);
+    for (const double sign : {1.0, -1.0}) {
+      const Vector3d z = -n;
+      const Vector3d y = sign * up.cross(n);
+      Matrix3d R;
+      R << y.cross(z), y, z;
+      if (n.norm() == 0.0) continue;
+      candidates.push_back({R, RotationAngle(X_WH_start.linear(), R)});
     }
   }
   std::stable_sort(

@@ -41,6 +41,8 @@ bool EceParams::IsValid(std::string* error) const {
       {"free_space_max_half_extent_m", free_space_max_half_extent_m, 0.0, 10.0, true},
       {"free_space_margin_m", free_space_margin_m, 0.0, 1.0, false},
       {"default_hand_height_m", default_hand_height_m, 0.06, 2.0, false},
+      {"top_grasp_headroom_m", top_grasp_headroom_m, 0.0, 2.0, false},
+      {"side_grasp_min_height_m", side_grasp_min_height_m, 0.0, 1.0, false},
   };
   for (const auto& r : ranges) {
     if (!InRange(r.value, r.lo, r.hi) || (r.open_lo && r.value == r.lo)) {

@@ -2,6 +2,7 @@
 // free space starting from the current hand pose until collision with a depth measurement".
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "ecgrasp/ece/extractors.h"
 #include "extract_common.h"
@@ -12,12 +13,10 @@ namespace {
 // A point is in visible free space when the camera sees it in front of the measured depth.
 // Where the depth is missing (projector shadows next to every occluder), the nearest surface
 // measured within a few pixels stands in for it: conservative, since it is the closest one.
-bool VisiblyFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Eigen::Vector3d& p_W,
-                 double margin_m) {
-  const perception::SceneFeatures& f = *env.features;
-  const Eigen::Vector3d p_C = X_CW * p_W;
+// The depth measured at p_C's pixel (NaN outside the image or with no measurement near).
+float DepthAt(const perception::SceneFeatures& f, const Eigen::Vector3d& p_C) {
   const std::optional<Eigen::Vector2i> pixel = f.intrinsics.PixelOf(p_C);
-  if (!pixel) return false;
+  if (!pixel) return std::numeric_limits<float>::quiet_NaN();
   const int u = pixel->x();
   const int v = pixel->y();
   const int width = f.intrinsics.width;
@@ -34,6 +33,13 @@ bool VisiblyFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Ei
       }
     }
   }
+  return z;
+}
+
+bool VisiblyFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Eigen::Vector3d& p_W,
+                 double margin_m) {
+  const Eigen::Vector3d p_C = X_CW * p_W;
+  const float z = DepthAt(*env.features, p_C);
   return std::isfinite(z) && p_C.z() < z - margin_m;
 }
 
@@ -56,6 +62,12 @@ bool GridFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Eigen
 }
 
 }  // namespace
+
+bool MeasuredInFront(const Environment& env, const Eigen::Vector3d& p_W, const EceParams& params) {
+  const Eigen::Vector3d p_C = env.X_WC.inverse() * p_W;
+  const float z = DepthAt(*env.features, p_C);
+  return std::isfinite(z) && p_C.z() >= z - params.free_space_margin_m;
+}
 
 bool PositioningStartsAt(const Environment& env, const Eigen::Vector3d& p_WH,
                          const EceParams& params) {

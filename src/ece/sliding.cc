@@ -59,6 +59,32 @@ std::vector<Ece> ExtractSliding(const Environment& env, const EceParams& params)
         core::OrientationSet::ApproachWithin(-up, params.sliding_tolerance_rad, params.so3_level),
         core::Wrench::Force(params.contact_force_N * up), {core::ContactMode::kAway}));
   }
+  // The side pre-grasps' contact (SideGraspFaces): the hand on its side at the pre-grasp, the
+  // open fingers beside the object, comes down until its lower edge touches the support;
+  // {away}. The slab holds the palm's centre from the support to 2 slab_half_thickness_m above
+  // it, from the face to half finger_reach_m out, across the face and a palm beyond each side;
+  // R = the side pre-grasp's.
+  if (env.object_support) {
+    const Eigen::Vector3d& n = env.surfaces[static_cast<size_t>(*env.object_support)].normal_W;
+    const Eigen::Vector3d up = env.object_up_W();
+    const double bottom = object.HalfExtentAlong(up);
+    for (const SideFace& face : SideGraspFaces(env, params)) {
+      const Eigen::Vector3d& out = face.normal_W;
+      const double depth = 0.25 * params.finger_reach_m;
+      const Eigen::Matrix3d R = internal::Frame(out, n);
+      const Eigen::Vector3d center = object.center() - bottom * up +
+                                     (object.HalfExtentAlong(out) + depth) * out +
+                                     params.slab_half_thickness_m * n;
+      const core::Obb slab(
+          center, R,
+          Eigen::Vector3d(depth, object.HalfExtentAlong(R.col(1)) + 2.0 * params.palm_half_size_m,
+                          params.slab_half_thickness_m));
+      eces.push_back(internal::MakeEce(
+          EceKind::kSliding, slab,
+          core::OrientationSet::FromRotations(face.rotations, 0.0, params.so3_level),
+          core::Wrench::Force(params.contact_force_N * n), {core::ContactMode::kAway}));
+    }
+  }
   return eces;
 }
 

@@ -46,6 +46,9 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 // along −up), at points where the positioning extractor finds visible free space, up to
 // default_hand_height above the object's top, that free space reaches from 6 cm above the top
 // (under a shelf board, lower; never on the board's far side):
+// 0. where the hand cannot come from above (ece::SideGraspFaces), first the hand on its side
+//    facing each such face, 20 cm out at the object's centre (with `more` also 14 cm), where
+//    free;
 // 1. beside the object by its half size and a palm, over the support, at the highest such
 //    point: straight above it the free-space box could not grow down past the object to the
 //    surface the hand slides on first. Of eight directions around the object (toward the
@@ -129,6 +132,18 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
   }
   const std::vector<Eigen::Isometry3d> above = free_column(object.center() + top * up);
   std::vector<Eigen::Isometry3d> poses;
+  // Where the hand cannot come from above, the side pre-grasps first: the hand facing each
+  // side face, 20 cm out (beyond the fingers' reach), at the object's mid-height.
+  for (const ece::SideFace& face : ece::SideGraspFaces(env, params)) {
+    for (const double stand_off : {0.2, 0.14}) {
+      Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+      X_WH.translation() =
+          object.center() + (object.HalfExtentAlong(face.normal_W) + stand_off) * face.normal_W;
+      X_WH.linear() = face.rotations.front().toRotationMatrix();
+      if (free(X_WH.translation())) poses.push_back(X_WH);
+      if (!more) break;
+    }
+  }
   // Each column's highest point first: then beside's and above's lower points (only `more`
   // made any), then the other directions (only `more` looked for them).
   if (!beside.empty()) poses.push_back(beside.front().front());
@@ -417,7 +432,9 @@ const std::vector<EceField>& EceFields() {
       {"free_space_step_m", &E::free_space_step_m},
       {"free_space_max_half_extent_m", &E::free_space_max_half_extent_m},
       {"free_space_margin_m", &E::free_space_margin_m},
-      {"default_hand_height_m", &E::default_hand_height_m}};
+      {"default_hand_height_m", &E::default_hand_height_m},
+      {"top_grasp_headroom_m", &E::top_grasp_headroom_m},
+      {"side_grasp_min_height_m", &E::side_grasp_min_height_m}};
   return fields;
 }
 

@@ -64,9 +64,10 @@ TEST(EcgraspEvalAppTest, ShippedScenesAreJudged) {
 }
 
 // The smoke evaluation with simulation: three shipped scenes whose plans cost three simulations
-// (table_open's surface grasp lifts the box; two of the shelf's plans run, the other two and
-// table_wall's are rejected by the collision check). The report's totals equal the sums over
-// the per-scene files, and index.html shows every scene with its overlay.
+// (table_open's surface grasp lifts the box; two of the shelf's plans run, the other three — two
+// wall grasps and the grasp from the side, planned from the palm-down start the robot reaches
+// the others from — and table_wall's are rejected by the collision check). The report's totals
+// equal the sums over the per-scene files, and index.html shows every scene with its overlay.
 TEST(EcgraspEvalAppTest, SmokeRunWithSimulation) {
   const std::string out = ecgrasp::test::ScratchDir() + "/eval_sim";
   const auto run = Eval("--scenes " + kScenes + "table_open " + kScenes + "shelf " + kScenes +
@@ -75,7 +76,7 @@ TEST(EcgraspEvalAppTest, SmokeRunWithSimulation) {
   EXPECT_NE(run.output.find("table_open: 1 plans, 1 real, 1 succeeded in simulation"),
             std::string::npos)
       << run.output;
-  EXPECT_NE(run.output.find("simulated: surface 1/3"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("simulated: surface 1/4"), std::string::npos) << run.output;
   const nlohmann::json j = nlohmann::json::parse(ecgrasp::io::ReadTextFile(out + "/results.json"));
   int plans = 0, real = 0, simulated = 0, successes = 0, collisions = 0;
   int perturbed_runs = 0, perturbed_successes = 0;
@@ -109,7 +110,7 @@ TEST(EcgraspEvalAppTest, SmokeRunWithSimulation) {
   EXPECT_EQ(j["totals"]["simulation"]["perturbed"]["runs"], perturbed_runs);
   EXPECT_EQ(j["totals"]["simulation"]["perturbed"]["successes"], perturbed_successes);
   EXPECT_LE(perturbed_successes, 1);
-  EXPECT_NE(run.output.find("perturbed: surface " + std::to_string(perturbed_successes) + "/3"),
+  EXPECT_NE(run.output.find("perturbed: surface " + std::to_string(perturbed_successes) + "/4"),
             std::string::npos)
       << run.output;
   const std::string html = ecgrasp::io::ReadTextFile(out + "/index.html");

@@ -11,6 +11,7 @@
 #include "ecgrasp/perception/extract_features.h"
 #include "ecgrasp/scene/renderer.h"
 #include "ecgrasp/scene/scene.h"
+#include "ecgrasp/scene/scene_generator.h"
 #include "scene/table_edge_clutter.h"
 
 namespace ecgrasp::ece {
@@ -269,6 +270,86 @@ TEST(ExtractorsTest, CagingClosesAcrossTheLongerSideOnlyWhenItFitsTheHand) {
   std::string error;
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_EQ(error, "max_caging_width_m must be in [0, 2]");
+}
+
+// Side grasps where the hand cannot come from above: in seed 1's shelf_013 the board over
+// the object leaves 17 cm (ground truth: the scene file), less than the palm-down hand's 22 cm,
+// so the faces the camera sees free space in front of get a side caging, a side contact on the
+// board and a side surface grasp, their orientation sets disjoint from every other ECE's but
+// positioning's (side pre-grasps lead only to side grasps). Without that board (and what stands
+// on it) there is room above, and none.
+TEST(ExtractorsTest, SideGraspsOnlyWhereTheHandCannotComeFromAbove) {
+  scene::Scene s = scene::GenerateClutterSceneAt(13, 1);
+  ASSERT_EQ(s.name, "shelf_013");
+  const EceParams params;
+  auto environment = [&](const scene::Scene& scene, perception::SceneFeatures* features) {
+    const scene::RenderedFrame frame = scene::Render(scene);
+    *features = perception::ExtractFeatures(
+        perception::DepthImage::FromUnits(frame.intrinsics, frame.depth));
+    return MakeEnvironment(*features, scene.camera.X_WC,
+                           core::Obb(scene.object.X_WO.translation(), scene.object.X_WO.linear(),
+                                     0.5 * scene.object.extents_m),
+                           false, params.support_max_tilt_rad, params.rectangle_cell_m);
+  };
+  const double top = s.object.X_WO.translation().z() + 0.5 * s.object.extents_m.z();
+  double board_above = 10.0;
+  for (const scene::Primitive& p : s.primitives) {
+    const double bottom = p.X_WP.translation().z() - 0.5 * p.extents_m.z();
+    if (p.name.rfind("shelf_board", 0) == 0 && bottom > top)
+      board_above = std::min(board_above, bottom);
+  }
+  ASSERT_LT(board_above - top, params.top_grasp_headroom_m);
+
+  perception::SceneFeatures features;
+  const Environment env = environment(s, &features);
+  const std::vector<SideFace> faces = SideGraspFaces(env, params);
+  ASSERT_FALSE(faces.empty());
+  const std::vector<Ece> eces = ExtractHandIndependentEces(env, params);
+  auto count = [&](EceKind kind) {
+    return std::count_if(eces.begin(), eces.end(), [&](const Ece& e) { return e.kind == kind; });
+  };
+  EXPECT_EQ(count(EceKind::kCaging), 1 + static_cast<long>(faces.size()));
+  EXPECT_EQ(count(EceKind::kSurfaceGrasp), 1 + static_cast<long>(faces.size()));
+  // The side ECEs hold the face's rotation; no grasp, caging or sliding on a support (palm
+  // down) that does not hold it meets them. (Sliding {away} on a wall, palm facing it, may.)
+  const Eigen::Vector3d up = env.object_up_W();
+  auto on_support = [&](const Ece& e) {
+    return e.kind == EceKind::kSliding && e.wrench.force_N.normalized().dot(up) > 0.9;
+  };
+  for (const SideFace& face : faces) {
+    EXPECT_LT(std::abs(face.normal_W.dot(up)), 1e-9);
+    int side_caging = 0, side_grasp = 0, side_contact = 0;
+    for (const Ece& e : eces) {
+      if (!e.orientations.ContainsRotation(face.rotations.front())) continue;
+      side_caging += e.kind == EceKind::kCaging ? 1 : 0;
+      side_grasp += e.kind == EceKind::kSurfaceGrasp ? 1 : 0;
+      side_contact += on_support(e) ? 1 : 0;
+      for (const Ece& other : eces) {
+        if (other.orientations.ContainsRotation(face.rotations.front())) continue;
+        if (other.kind == EceKind::kSliding && !on_support(other)) continue;
+        EXPECT_FALSE(e.orientations.Intersects(other.orientations))
+            << ToString(e.kind) << " and " << ToString(other.kind);
+      }
+    }
+    EXPECT_EQ(side_caging, 1);
+    EXPECT_EQ(side_grasp, 1);
+    EXPECT_EQ(side_contact, 1);  // the hand on its side coming down on the board
+  }
+
+  std::vector<scene::Primitive> kept;
+  for (const scene::Primitive& p : s.primitives) {
+    const double z = p.X_WP.translation().z();
+    if (!(z > top + 0.1 && z < top + 0.4)) kept.push_back(p);
+  }
+  s.primitives = kept;
+  perception::SceneFeatures open_features;
+  EXPECT_TRUE(SideGraspFaces(environment(s, &open_features), params).empty());
+
+  EceParams bad;
+  bad.top_grasp_headroom_m = -0.1;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_EQ(error, "top_grasp_headroom_m must be in [0, 2]");
 }
 
 // Without a camera pose, up is the normal of the largest segment under the box (within 30° of

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "ecgrasp/control/motion_check.h"
+#include "ecgrasp/ece/extractors.h"
+#include "ecgrasp/io/plan_file.h"
 #include "ecgrasp/robot/collision_check.h"
 #include "ecgrasp/robot/robot_model.h"
 #include "ecgrasp/scene/render_outputs.h"
@@ -408,6 +410,48 @@ TEST(PlanFromDepthTest, WithTheRobotKnownTheStartPoseIsOneTheRobotStandsAt) {
   const std::string dir = test::ScratchDir() + "/desk_009";
   scene::RenderToDirectory(s, dir);
   EXPECT_TRUE(io::ReadPoseFile(dir + "/robot_base.json").isApprox(s.X_WRobotBase, 1e-12));
+}
+
+// A shelf compartment too low for the hand from above: in seed 1's shelf_013 (its 14th
+// generated scene) the board over the object leaves 17 cm, and palm down the elbow meets the
+// board from every start (the scene's only plan before side grasps). With side grasps the
+// planner starts the hand facing the object's front, and the plan it finds free runs in Bullet
+// on the scene's true geometry: the object lifted 10 cm, held, no arm link touching the shelf.
+TEST(PlanFromDepthTest, AnObjectUnderAShelfBoardIsGraspedFromTheSide) {
+  const scene::Scene s = scene::GenerateClutterSceneAt(13, 1);
+  ASSERT_EQ(s.name, "shelf_013");
+  PlanInputs inputs = test::InputsOf(s);
+  const std::string urdf = robot::DefaultUrdfPath();
+  inputs.robot = RobotPlacement{urdf, s.X_WRobotBase};
+  const PlanResult result = PlanFromDepth(inputs);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  // The start: hand horizontal (approach within 1° of level), facing the object.
+  EXPECT_LT(std::abs(result.X_WH.linear().col(2).dot(up)), 0.02);
+  const std::vector<ece::SideFace> faces =
+      ece::SideGraspFaces(result.environment, ece::EceParams{});
+  ASSERT_FALSE(faces.empty());
+  const io::PlanFile file = io::ReadBack(ToPlanFile(result, ece::EceParams{}.so3_level));
+  const robot::RobotModel model = robot::RobotModel::FromUrdfFile(urdf);
+  const robot::MotionCollisionChecker checker = sim::SceneCollisionChecker(s, model, urdf);
+  const sim::PhysicsParams physics;
+  bool side_success = false;
+  for (std::size_t k = 0; k < file.plans.size(); ++k) {
+    control::CheckedAutomaton automaton;
+    const sim::PlanExecution run = sim::RunPlanOfFile(
+        s, urdf, physics, model, file, static_cast<int>(k), {}, &checker, {}, &automaton);
+    // A side grasp: the hand horizontal at its caging pre-grasp, its palm facing a face.
+    bool side = false;
+    for (const control::ControlMode& mode : automaton.automaton.modes) {
+      if (mode.kind != control::ModeKind::kCaging || mode.palm.waypoints.empty()) continue;
+      const Eigen::Matrix3d& R = mode.palm.waypoints.back().X_WH.linear();
+      for (const ece::SideFace& face : faces) {
+        side = side || R.col(2).dot(-face.normal_W) > std::cos(0.02);
+      }
+    }
+    EXPECT_TRUE(!side || run.grasp_kind == "surface_grasp");
+    if (side && run.result.success) side_success = true;
+  }
+  EXPECT_TRUE(side_success);
 }
 
 // CheckPlanCollisions checks the arm where the robot is known: in seed 2's kitchen_002, from

@@ -60,6 +60,16 @@ struct EceParams {
   static constexpr int kMaxFreeSpaceSteps = 100;
   double free_space_margin_m = 0.01;
   double default_hand_height_m = 0.3;
+  /// Side grasps, where the hand cannot come from above (under a shelf board or a cabinet):
+  /// the palm-down hand needs the column above the object's top visibly free this high [m]
+  /// (the BH-262's palm face to the WAM's wrist centre, 0.0785 + 0.06, plus the forearm's
+  /// radius and the caging clearance); otherwise each vertical face of the object with
+  /// visible free space in front of it gets a caging ECE and a surface grasp from the side
+  /// (palm facing the face, fingers closing along the support), if the object is at least
+  /// side_grasp_min_height_m tall (the hand's lower finger F1/F2 clears the support under
+  /// its single finger F3: 2 × (0.025 + 0.012) m and a margin) [m].
+  double top_grasp_headroom_m = 0.22;
+  double side_grasp_min_height_m = 0.055;
 
   /// Every field in range; otherwise *error names the field.
   bool IsValid(std::string* error = nullptr) const;
