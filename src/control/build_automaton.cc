@@ -26,6 +26,8 @@ using Eigen::Vector3d;
 constexpr double kWrenchEpsilon = 1e-6;
 // A guarded descent onto the object's support expects at least this much of the contact force.
 constexpr double kContactShare = 0.5;
+// A side grasp's hand pitched down about its closing axis [rad] (GraspOrientations).
+constexpr double kSidePitch_rad = 0.2;
 
 std::string Format(double value) {
   std::ostringstream out;
@@ -152,7 +154,7 @@ class Builder {
     // with the fingers already open around the object.
     side_ = std::abs(R_grasp.col(2).dot(up_)) < 0.5;
     if (side_) {
-      face_normal_ = -R_grasp.col(2);
+      face_normal_ = Tangent(-R_grasp.col(2), up_);
       slide_preshape_ = cage_preshape_;
     }
     X_hand_ = X_WH_start;
@@ -275,10 +277,14 @@ class Builder {
     return Pose(R_grasp_, p);
   }
 
-  // How far the side hand reaches below H toward the support: the palm plate's edge or the
-  // lower of F1, F2 (its x is vertical).
+  // How far the side hand reaches below H toward the support: the palm plate's front edge or
+  // the tip of the lower of F1, F2 (its x is about vertical), pitched down by kSidePitch_rad.
   double SideLowerExtent() const {
-    return std::max(o_.hand.palm_half_x_m, o_.hand.finger_offset_x_m + o_.hand.finger_half_width_m);
+    const double sin_pitch = std::max(0.0, -R_grasp_.col(2).dot(up_));
+    const double cos_pitch = std::sqrt(1.0 - sin_pitch * sin_pitch);
+    return std::max(o_.hand.palm_half_x_m * cos_pitch,
+                    (o_.hand.finger_offset_x_m + o_.hand.finger_half_width_m) * cos_pitch +
+                        o_.hand.ReachBeyondPalm(cage_preshape_) * sin_pitch);
   }
   // The side pre-grasp: the palm face `gap` in front of the object's face, the palm at the
   // object's mid-height, but with the lower finger a finger gap over the support and F3 (at
@@ -1070,6 +1076,11 @@ std::vector<Eigen::Matrix3d> GraspOrientations(const planning::Plan& plan,
       Matrix3d R;
       R << y.cross(z), y, z;
       if (n.norm() == 0.0) continue;
+      // Pitched down about the closing axis: the lower fingertip, not the arm's wrist behind
+      // the palm (4.5–5.7 cm round the wrist centre, 1–2 cm below the palm's edge), comes down
+      // on the support first.
+      const Matrix3d pitch = Eigen::AngleAxisd(kSidePitch_rad, y).toRotationMatrix();
+      R = (pitch * R).col(2).dot(up) < 0.0 ? Matrix3d(pitch * R) : Matrix3d(pitch.transpose() * R);
       candidates.push_back({R, RotationAngle(X_WH_start.linear(), R)});
     }
   }

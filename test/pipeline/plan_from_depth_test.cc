@@ -439,13 +439,13 @@ TEST(PlanFromDepthTest, AnObjectUnderAShelfBoardIsGraspedFromTheSide) {
     control::CheckedAutomaton automaton;
     const sim::PlanExecution run = sim::RunPlanOfFile(
         s, urdf, physics, model, file, static_cast<int>(k), {}, &checker, {}, &automaton);
-    // A side grasp: the hand horizontal at its caging pre-grasp, its palm facing a face.
+    // A side grasp: the hand about horizontal at its caging pre-grasp, its palm facing a face.
     bool side = false;
     for (const control::ControlMode& mode : automaton.automaton.modes) {
       if (mode.kind != control::ModeKind::kCaging || mode.palm.waypoints.empty()) continue;
       const Eigen::Matrix3d& R = mode.palm.waypoints.back().X_WH.linear();
       for (const ece::SideFace& face : faces) {
-        side = side || R.col(2).dot(-face.normal_W) > std::cos(0.02);
+        side = side || R.col(2).dot(-face.normal_W) > std::cos(0.25);  // pitched 0.2 rad
       }
     }
     EXPECT_TRUE(!side || run.grasp_kind == "surface_grasp");

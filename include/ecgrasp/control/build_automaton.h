@@ -84,6 +84,11 @@ struct AutomatonOptions {
 /// (toward its wall or edge; the fingers then cage it in that direction), else across the
 /// shorter side; the pair F1, F2 behind the object when it is pushed (two contacts push it
 /// straight, F3 alone lets it turn); then the smallest rotation from the start pose.
+/// A side pre-grasp (the plan's caging ECE beside the object, holding none of those; see
+/// ece::SideGraspFaces): the palm facing that face, closing along it, either way round, pitched
+/// 0.2 rad down about the closing axis (the lower fingertip, not the arm's wrist, comes down
+/// on the support first; within the grid resolution of the ECEs' cells), the smallest rotation
+/// from the start first.
 /// @throws std::invalid_argument as BuildAutomaton.
 std::vector<Eigen::Matrix3d> GraspOrientations(const planning::Plan& plan,
                                                const std::vector<ece::Ece>& eces,
