@@ -150,8 +150,8 @@ class Builder {
     const double slide =
         SlidingPreshape(o_.hand, half_close_, o_.finger_gap_m, height_ + o_.finger_gap_m);
     slide_preshape_ = slide >= 0.0 ? slide : 0.0;
-    // From the side (the approach horizontal): the hand slides on its side toward the face
-    // with the fingers already open around the object.
+    // From the side (the approach about horizontal): the hand comes down on its side at the
+    // pre-grasp, the fingers already open around the object.
     side_ = std::abs(R_grasp.col(2).dot(up_)) < 0.5;
     if (side_) {
       face_normal_ = Tangent(-R_grasp.col(2), up_);
@@ -232,6 +232,14 @@ class Builder {
   // The orientation of a mode exploiting `a` on the way to `b`: the pre-grasp orientation if
   // both hold it, else the cell of R_a ∩ R_b nearest to it.
   Matrix3d Orientation(const ece::Ece& a, const ece::Ece* b, bool* in_both) const {
+    if (side_) {
+      // A side grasp's ECEs hold the face's two rotations' cells; the hand keeps the pre-grasp
+      // orientation, pitched from them (GraspOrientations), in every mode.
+      const Eigen::Quaterniond pitched(R_grasp_);
+      *in_both = a.orientations.ContainsRotation(pitched) &&
+                 (b == nullptr || b->orientations.ContainsRotation(pitched));
+      return R_grasp_;
+    }
     const Eigen::Quaterniond preferred(R_grasp_);
     const bool a_has = a.orientations.ContainsRotation(preferred);
     const bool b_has = b == nullptr || b->orientations.ContainsRotation(preferred);
@@ -243,9 +251,7 @@ class Builder {
         b == nullptr ? a.orientations : a.orientations.And(b->orientations);
     const std::vector<int> cells = both.Cells();
     *in_both = !cells.empty();
-    // A side grasp's ECEs all hold the face's two rotations (to the grid's resolution): the
-    // pre-grasp orientation itself, not a grid cell up to its covering radius off it.
-    if (cells.empty() || side_) return R_grasp_;
+    if (cells.empty()) return R_grasp_;
     const core::So3Grid& grid = both.grid();
     int best = cells.front();
     double best_distance = std::numeric_limits<double>::infinity();
@@ -578,8 +584,11 @@ class Builder {
       pushed.source = static_cast<int>(a_.modes.size()) - 1;
       pushed.name = a_.modes.back().name + " pushing";
       pushed.target = pushed.source + 1;
+      // The pose switch fires within position_tolerance_m of its goal: the goal that far on.
       pushed.conditions = {PoseSwitch(
-          Waypoint{Pose(X_hand_.linear(), X_hand_.translation() - o_.finger_gap_m * n), false})};
+          Waypoint{Pose(X_hand_.linear(),
+                        X_hand_.translation() - (o_.finger_gap_m + o_.position_tolerance_m) * n),
+                   false})};
       a_.switches.push_back(std::move(pushed));
     }
   }
@@ -945,8 +954,8 @@ class Builder {
   double half_close_ = 0.0;
   double cage_preshape_ = 0.0;
   double slide_preshape_ = 0.0;
-  bool side_ = false;           // a side grasp: palm facing the object's face
-  Vector3d face_normal_ = up_;  // that face's outward normal
+  bool side_ = false;                        // a side grasp: palm facing the object's face
+  Vector3d face_normal_ = Vector3d::Zero();  // that face's outward normal (side_ only)
   // Where the hand and the object are expected to be when the next mode starts.
   Isometry3d X_hand_;
   Vector3d object_center_;
@@ -1068,14 +1077,16 @@ std::vector<Eigen::Matrix3d> GraspOrientations(const planning::Plan& plan,
   // first. Not checked against the caging ECE's cells: the face's rotations for this object
   // box (the true one, in simulation) may fall in a neighbouring cell of those of the
   // perceived box.
-  if (candidates.empty() && caging != nullptr) {
-    const Vector3d n = Tangent(caging->obb.center() - object_W.center(), up);
+  const Vector3d offset =
+      caging != nullptr ? Vector3d(caging->obb.center() - object_W.center()) : Vector3d::Zero();
+  const Vector3d n = Tangent(offset, up);
+  if (candidates.empty() && caging != nullptr && n.norm() > 0.0 &&
+      offset.dot(n) > object_W.HalfExtentAlong(n)) {
     for (const double sign : {1.0, -1.0}) {
       const Vector3d z = -n;
       const Vector3d y = sign * up.cross(n);
       Matrix3d R;
       R << y.cross(z), y, z;
-      if (n.norm() == 0.0) continue;
       // Pitched down about the closing axis: the lower fingertip, not the arm's wrist behind
       // the palm (4.5–5.7 cm round the wrist centre, 1–2 cm below the palm's edge), comes down
       // on the support first.

@@ -26,8 +26,9 @@ std::vector<SideFace> SideGraspFaces(const Environment& env, const EceParams& pa
   const Eigen::Vector3d up = env.object_up_W();
   const double half_height = box.HalfExtentAlong(up);
   if (2.0 * half_height < params.side_grasp_min_height_m) return {};
-  // Room above: nothing measured in the palm-down hand's column, every 4 cm from 6 cm over the
-  // top, on its axis and 3 cm to each side (what the camera cannot see is not an obstacle).
+  // Room above: nothing measured in front of the palm-down hand's column (neither a surface in
+  // it nor one hiding it), every 4 cm from 6 cm over the top, on its axis and 3 cm to each
+  // side; outside the image and where nothing was measured, nothing says there is no room.
   const Eigen::Vector3d top = box.center() + half_height * up;
   const Eigen::Vector3d a = up.unitOrthogonal();
   const Eigen::Vector3d b = up.cross(a);

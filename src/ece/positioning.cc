@@ -10,10 +10,10 @@
 namespace ecgrasp::ece {
 namespace {
 
-// A point is in visible free space when the camera sees it in front of the measured depth.
-// Where the depth is missing (projector shadows next to every occluder), the nearest surface
-// measured within a few pixels stands in for it: conservative, since it is the closest one.
 // The depth measured at p_C's pixel (NaN outside the image or with no measurement near).
+// Where the depth is missing (projector shadows next to every occluder), the nearest surface
+// measured within a few pixels stands in for it: conservative for free space, since it is the
+// closest one.
 float DepthAt(const perception::SceneFeatures& f, const Eigen::Vector3d& p_C) {
   const std::optional<Eigen::Vector2i> pixel = f.intrinsics.PixelOf(p_C);
   if (!pixel) return std::numeric_limits<float>::quiet_NaN();
@@ -36,6 +36,7 @@ float DepthAt(const perception::SceneFeatures& f, const Eigen::Vector3d& p_C) {
   return z;
 }
 
+// A point is in visible free space when the camera sees it in front of the measured depth.
 bool VisiblyFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Eigen::Vector3d& p_W,
                  double margin_m) {
   const Eigen::Vector3d p_C = X_CW * p_W;
@@ -64,8 +65,15 @@ bool GridFree(const Environment& env, const Eigen::Isometry3d& X_CW, const Eigen
 }  // namespace
 
 bool MeasuredInFront(const Environment& env, const Eigen::Vector3d& p_W, const EceParams& params) {
+  if (env.features == nullptr) return false;
+  const perception::SceneFeatures& f = *env.features;
   const Eigen::Vector3d p_C = env.X_WC.inverse() * p_W;
-  const float z = DepthAt(*env.features, p_C);
+  // The pixel's own depth only: VisiblyFree's nearest neighbour stands in for a missing one
+  // conservatively for free space, which here would read the object beside a shadow as a
+  // board above it.
+  const std::optional<Eigen::Vector2i> pixel = f.intrinsics.PixelOf(p_C);
+  if (!pixel) return false;
+  const float z = f.points_C[f.intrinsics.IndexOf(*pixel)].z();
   return std::isfinite(z) && p_C.z() >= z - params.free_space_margin_m;
 }
 

@@ -61,6 +61,25 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 //    directions of 1. whose foot the camera sees, each from its highest point down.
 // Poses that are not free are left out; if none is, the first candidate of 1. is returned
 // (it has no positioning ECE, and the planner says so).
+// The hand on its side facing each face of ece::SideGraspFaces, 20 cm out (beyond the
+// fingers' reach; with `more` also 14 cm) at the object's centre, where visibly free.
+std::vector<Eigen::Isometry3d> SideStartPoses(const ece::Environment& env,
+                                              const ece::EceParams& params, bool more) {
+  std::vector<Eigen::Isometry3d> poses;
+  const core::Obb& object = env.object_W;
+  for (const ece::SideFace& face : ece::SideGraspFaces(env, params)) {
+    for (const double stand_off : {0.2, 0.14}) {
+      Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
+      X_WH.translation() =
+          object.center() + (object.HalfExtentAlong(face.normal_W) + stand_off) * face.normal_W;
+      X_WH.linear() = face.rotations.front().toRotationMatrix();
+      if (ece::PositioningStartsAt(env, X_WH.translation(), params)) poses.push_back(X_WH);
+      if (!more) break;
+    }
+  }
+  return poses;
+}
+
 std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
                                                 const ece::EceParams& params, bool more) {
   const perception::SceneFeatures& features = *env.features;
@@ -131,19 +150,8 @@ std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
     if (!beside.empty() && !more) break;  // the first direction is all that is tried
   }
   const std::vector<Eigen::Isometry3d> above = free_column(object.center() + top * up);
-  std::vector<Eigen::Isometry3d> poses;
-  // Where the hand cannot come from above, the side pre-grasps first: the hand facing each
-  // side face, 20 cm out (beyond the fingers' reach), at the object's mid-height.
-  for (const ece::SideFace& face : ece::SideGraspFaces(env, params)) {
-    for (const double stand_off : {0.2, 0.14}) {
-      Eigen::Isometry3d X_WH = Eigen::Isometry3d::Identity();
-      X_WH.translation() =
-          object.center() + (object.HalfExtentAlong(face.normal_W) + stand_off) * face.normal_W;
-      X_WH.linear() = face.rotations.front().toRotationMatrix();
-      if (free(X_WH.translation())) poses.push_back(X_WH);
-      if (!more) break;
-    }
-  }
+  // Where the hand cannot come from above, the side pre-grasps first.
+  std::vector<Eigen::Isometry3d> poses = SideStartPoses(env, params, more);
   // Each column's highest point first: then beside's and above's lower points (only `more`
   // made any), then the other directions (only `more` looked for them).
   if (!beside.empty()) poses.push_back(beside.front().front());

@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include "ecgrasp/control/motion_check.h"
 #include "ecgrasp/pipeline/plan_from_depth.h"
+#include "ecgrasp/robot/robot_model.h"
 #include "ecgrasp/scene/scene.h"
+#include "ecgrasp/scene/scene_generator.h"
 #include "pipeline/rendered_inputs.h"
 
 namespace ecgrasp::control {
@@ -233,6 +236,92 @@ TEST(BuildAutomatonTest, PushesTowardAnEdgeSwitchOnTheFingersOrOnThePose) {
     }
   }
   EXPECT_GE(pushes, 4);  // banana's edge plans push, by caged sliding and straight after caging
+}
+
+// A side grasp (seed 1's shelf_013, the board over the object too low for the hand from
+// above): the hand pitched 0.2 rad down in every mode after the approach; at the positioning
+// target its lowest point (control::HandShape: palm housing and finger capsules, independent
+// of the builder's estimate) is clearance_m over the support; the contact with the face also
+// ends a finger gap (plus the pose tolerance) past where the face was. Banana's palm-down plans
+// never turn sideways.
+TEST(BuildAutomatonTest, SideGraspsComeDownOnTheFingertipAndMeetTheFace) {
+  const scene::Scene s = scene::GenerateClutterSceneAt(13, 1);
+  pipeline::PlanInputs inputs = test::InputsOf(s);
+  inputs.robot = pipeline::RobotPlacement{robot::DefaultUrdfPath(), s.X_WRobotBase};
+  const pipeline::PlanResult r = pipeline::PlanFromDepth(inputs);
+  const Vector3d up = Vector3d::UnitZ();
+  const double support = s.object.X_WO.translation().z() - 0.5 * s.object.extents_m.z();
+  const AutomatonOptions o;
+  int side_plans = 0;
+  for (const planning::Plan& plan : r.planner.search.plans) {
+    const HybridAutomaton a = BuildAutomaton(plan, r.eces, inputs.object, {0, 0, -9.81}, r.X_WH);
+    const ControlMode& positioning = a.modes[1];
+    ASSERT_EQ(positioning.kind, ModeKind::kPositioning);
+    const Eigen::Isometry3d X = positioning.palm.waypoints.back().X_WH;
+    if (std::abs(X.linear().col(2).dot(up)) > 0.5) continue;  // palm down
+    ++side_plans;
+    EXPECT_NEAR(std::asin(-X.linear().col(2).dot(up)), 0.2, 1e-9);  // pitched down
+    const HandShape shape(o.hand, a.modes[1].hand.proximal_rad);
+    double lowest = (X * shape.palm_center_H).z() + 10.0;
+    for (int cx = -1; cx <= 1; cx += 2) {
+      for (int cy = -1; cy <= 1; cy += 2) {
+        for (int cz = -1; cz <= 1; cz += 2) {
+          const Vector3d corner =
+              shape.palm_center_H + Vector3d(cx * shape.palm_half_extents_m.x(),
+                                             cy * shape.palm_half_extents_m.y(),
+                                             cz * shape.palm_half_extents_m.z());
+          lowest = std::min(lowest, (X * corner).z());
+        }
+      }
+    }
+    for (const auto& finger : shape.fingers) {
+      for (const Vector3d& point : finger) {
+        lowest = std::min(lowest, (X * point).z() - shape.finger_radius_m);
+      }
+    }
+    // The builder's estimate of the lowest point (the fingertip centre's depth plus its
+    // radius, the capsule's width) is a few mm off the capsules'.
+    EXPECT_NEAR(lowest - support, o.clearance_m, 0.008);
+    int pushing = 0;
+    for (std::size_t m = 0; m < a.modes.size(); ++m) {
+      if (m > 0) {
+        EXPECT_NEAR(a.modes[m].palm.waypoints.empty()
+                        ? 0.2
+                        : std::asin(-a.modes[m].palm.waypoints.back().X_WH.linear().col(2).dot(up)),
+                    0.2, 1e-9)
+            << a.modes[m].name;
+      }
+      for (const ControlSwitch& sw : a.switches) {
+        if (sw.source != static_cast<int>(m) || sw.name.find(" pushing") == std::string::npos) {
+          continue;
+        }
+        ++pushing;
+        EXPECT_EQ(a.modes[m].kind, ModeKind::kSurfaceGrasp);
+        const auto* pose = std::get_if<PoseReached>(&sw.conditions.at(0));
+        ASSERT_NE(pose, nullptr);
+        const Vector3d past =
+            pose->goal.X_WH.translation() - a.modes[m].palm.waypoints.back().X_WH.translation();
+        // The guarded move's end lies guarded_overshoot_m past the face; the switch a finger
+        // gap and the tolerance past it.
+        EXPECT_NEAR(past.norm(), o.guarded_overshoot_m - o.finger_gap_m - o.position_tolerance_m,
+                    1e-9);
+      }
+    }
+    EXPECT_EQ(pushing, 1);
+  }
+  EXPECT_GE(side_plans, 1);
+  const Banana& b = GetBanana();
+  for (const planning::Plan& plan : b.plans.planner.search.plans) {
+    const HybridAutomaton a =
+        BuildAutomaton(plan, b.plans.eces, b.object_W, b.gravity_W, b.plans.X_WH);
+    for (const ControlMode& mode : a.modes) {
+      for (const Waypoint& w : mode.palm.waypoints) {
+        if (!w.relative_to_entry) {
+          EXPECT_LT(w.X_WH.linear().col(2).dot(up), -0.8) << mode.name;
+        }
+      }
+    }
+  }
 }
 
 // Where the builder says a target lies in the intersection of consecutive ECEs, the ECEs'

@@ -430,6 +430,11 @@ TEST(PlanFromDepthTest, AnObjectUnderAShelfBoardIsGraspedFromTheSide) {
   const std::vector<ece::SideFace> faces =
       ece::SideGraspFaces(result.environment, ece::EceParams{});
   ASSERT_FALSE(faces.empty());
+  bool facing = false;
+  for (const ece::SideFace& face : faces) {
+    facing = facing || result.X_WH.linear().col(2).dot(-face.normal_W) > 0.99;
+  }
+  EXPECT_TRUE(facing);
   const io::PlanFile file = io::ReadBack(ToPlanFile(result, ece::EceParams{}.so3_level));
   const robot::RobotModel model = robot::RobotModel::FromUrdfFile(urdf);
   const robot::MotionCollisionChecker checker = sim::SceneCollisionChecker(s, model, urdf);

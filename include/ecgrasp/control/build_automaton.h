@@ -87,8 +87,9 @@ struct AutomatonOptions {
 /// A side pre-grasp (the plan's caging ECE beside the object, holding none of those; see
 /// ece::SideGraspFaces): the palm facing that face, closing along it, either way round, pitched
 /// 0.2 rad down about the closing axis (the lower fingertip, not the arm's wrist, comes down
-/// on the support first; within the grid resolution of the ECEs' cells), the smallest rotation
-/// from the start first.
+/// on the support first; the side ECEs hold the unpitched rotations' cells, so a mode's
+/// target_in_intersection is false where the pitched one falls outside them), the smallest
+/// rotation from the start first.
 /// @throws std::invalid_argument as BuildAutomaton.
 std::vector<Eigen::Matrix3d> GraspOrientations(const planning::Plan& plan,
                                                const std::vector<ece::Ece>& eces,

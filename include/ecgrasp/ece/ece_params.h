@@ -66,8 +66,9 @@ struct EceParams {
   /// radius and the caging clearance); otherwise each vertical face of the object with
   /// visible free space in front of it gets a caging ECE and a surface grasp from the side
   /// (palm facing the face, fingers closing along the support), if the object is at least
-  /// side_grasp_min_height_m tall (the hand's lower finger F1/F2 clears the support under
-  /// its single finger F3: 2 × (0.025 + 0.012) m and a margin) [m].
+  /// side_grasp_min_height_m tall: the side hand, pitched 0.2 rad down, holds its palm centre
+  /// about 7 cm over the support (its lower fingertip, 5.6 cm below it, a finger gap over the
+  /// support), and F3's fingertip, 2 cm below the palm centre, must still meet the object [m].
   double top_grasp_headroom_m = 0.22;
   double side_grasp_min_height_m = 0.055;
 

@@ -21,9 +21,9 @@ std::vector<Ece> ExtractPositioning(const Environment& env, const Eigen::Vector3
 /// around p_WH, is free), without growing the box.
 bool PositioningStartsAt(const Environment& env, const Eigen::Vector3d& p_WH,
                          const EceParams& params);
-/// Whether the camera measured a surface in front of p_W (at its pixel, or the nearest measured
-/// within a few pixels where its own is missing), within free_space_margin_m: p_W is occupied
-/// or hidden behind something. False where nothing is known (outside the image, no depth).
+/// Whether the camera measured a surface in front of p_W at its pixel, within
+/// free_space_margin_m: p_W is occupied or hidden behind something. False where nothing is
+/// known (no features, outside the image, no depth at the pixel).
 bool MeasuredInFront(const Environment& env, const Eigen::Vector3d& p_W, const EceParams& params);
 /// Object-constrained caging: the box pre-grasp above the object's top; R = approaches from
 /// above closing across the object's shorter side; w = 0, C = {away, caged}. Plus, per face of
@@ -47,7 +47,7 @@ struct SideFace {
 /// more steeply from the side than any other ECE's orientation set reaches (palm-down sets to
 /// sliding_tolerance_rad or grasp_tolerance_rad from vertical; wall and edge sets to their
 /// approach tilt plus grasp_tolerance_rad, 79° by default): side pre-grasps lead only to side
-/// grasps.
+/// grasps (and to sliding {away} on a wall the palm faces, as any caging ECE may).
 std::vector<SideFace> SideGraspFaces(const Environment& env, const EceParams& params);
 /// Surface-constrained sliding: per planar segment, the maximum inscribed rectangle offset by
 /// the palm ({away}) or by the object ({caged}); R = palm facing the surface, any yaw; w = the
