@@ -293,8 +293,9 @@ class Builder {
                         o_.hand.ReachBeyondPalm(cage_preshape_) * sin_pitch);
   }
   // The side pre-grasp: the palm face `gap` in front of the object's face, the palm at the
-  // object's mid-height, but with the lower finger a finger gap over the support and F3 (at
-  // H's height) 1.2 cm under the top where the two conflict... the lower bound wins.
+  // object's mid-height, at most a finger's half width under its top (F3 stays on it) and at
+  // least high enough for the lower fingertip to clear the support by a finger gap; where the
+  // two bounds conflict (a low object), the lower one wins.
   Isometry3d SidePreGrasp(double gap) const {
     const double low = SideLowerExtent() + o_.finger_gap_m;
     const double high = height_ - o_.hand.finger_half_width_m;

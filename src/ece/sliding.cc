@@ -65,16 +65,14 @@ std::vector<Ece> ExtractSliding(const Environment& env, const EceParams& params)
   // it, from the face to half finger_reach_m out, across the face and a palm beyond each side;
   // R = the side pre-grasp's.
   if (env.object_support) {
-    const Eigen::Vector3d& n = env.surfaces[static_cast<size_t>(*env.object_support)].normal_W;
-    const Eigen::Vector3d up = env.object_up_W();
-    const double bottom = object.HalfExtentAlong(up);
+    const Eigen::Vector3d n = env.object_up_W();  // the support's normal
+    const double bottom = object.HalfExtentAlong(n);
     for (const SideFace& face : SideGraspFaces(env, params)) {
       const Eigen::Vector3d& out = face.normal_W;
       const double depth = 0.25 * params.finger_reach_m;
       const Eigen::Matrix3d R = internal::Frame(out, n);
-      const Eigen::Vector3d center = object.center() - bottom * up +
-                                     (object.HalfExtentAlong(out) + depth) * out +
-                                     params.slab_half_thickness_m * n;
+      const Eigen::Vector3d center = object.center() + (params.slab_half_thickness_m - bottom) * n +
+                                     (object.HalfExtentAlong(out) + depth) * out;
       const core::Obb slab(
           center, R,
           Eigen::Vector3d(depth, object.HalfExtentAlong(R.col(1)) + 2.0 * params.palm_half_size_m,

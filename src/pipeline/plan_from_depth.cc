@@ -42,25 +42,6 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// The default hand poses when none is given, in the order they are tried, palm down (hand z
-// along −up), at points where the positioning extractor finds visible free space, up to
-// default_hand_height above the object's top, that free space reaches from 6 cm above the top
-// (under a shelf board, lower; never on the board's far side):
-// 0. where the hand cannot come from above (ece::SideGraspFaces), first the hand on its side
-//    facing each such face, 20 cm out at the object's centre (with `more` also 14 cm), where
-//    free;
-// 1. beside the object by its half size and a palm, over the support, at the highest such
-//    point: straight above it the free-space box could not grow down past the object to the
-//    surface the hand slides on first. Of eight directions around the object (toward the
-//    camera first), the first whose foot point the camera sees on the support;
-// 2. straight above the object, at the highest such point: the free-space box grows down to
-//    the object's top, the way to cage an object taller than the open hand sliding on the
-//    support;
-// 3. with `more` (the robot known: for a start the robot cannot stand at), the points of 1. and
-//    2. lower, every 4 cm down the free column (to 6 or 8 cm above the top); then the other
-//    directions of 1. whose foot the camera sees, each from its highest point down.
-// Poses that are not free are left out; if none is, the first candidate of 1. is returned
-// (it has no positioning ECE, and the planner says so).
 // The hand on its side facing each face of ece::SideGraspFaces, 20 cm out (beyond the
 // fingers' reach; with `more` also 14 cm) at the object's centre, where visibly free.
 std::vector<Eigen::Isometry3d> SideStartPoses(const ece::Environment& env,
@@ -80,6 +61,23 @@ std::vector<Eigen::Isometry3d> SideStartPoses(const ece::Environment& env,
   return poses;
 }
 
+// The default hand poses when none is given, in the order they are tried, palm down (hand z
+// along −up) but for 0., at points where the positioning extractor finds visible free space, up to
+// default_hand_height above the object's top, that free space reaches from 6 cm above the top
+// (under a shelf board, lower; never on the board's far side):
+// 0. where the hand cannot come from above (ece::SideGraspFaces), first SideStartPoses;
+// 1. beside the object by its half size and a palm, over the support, at the highest such
+//    point: straight above it the free-space box could not grow down past the object to the
+//    surface the hand slides on first. Of eight directions around the object (toward the
+//    camera first), the first whose foot point the camera sees on the support;
+// 2. straight above the object, at the highest such point: the free-space box grows down to
+//    the object's top, the way to cage an object taller than the open hand sliding on the
+//    support;
+// 3. with `more` (the robot known: for a start the robot cannot stand at), the points of 1. and
+//    2. lower, every 4 cm down the free column (to 6 or 8 cm above the top); then the other
+//    directions of 1. whose foot the camera sees, each from its highest point down.
+// Poses that are not free are left out; if none is, the first candidate of 1. is returned
+// (it has no positioning ECE, and the planner says so).
 std::vector<Eigen::Isometry3d> DefaultHandPoses(const ece::Environment& env,
                                                 const ece::EceParams& params, bool more) {
   const perception::SceneFeatures& features = *env.features;

@@ -1,5 +1,6 @@
 #include "ecgrasp/control/build_automaton.h"
 
+#include <limits>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -262,18 +263,9 @@ TEST(BuildAutomatonTest, SideGraspsComeDownOnTheFingertipAndMeetTheFace) {
     ++side_plans;
     EXPECT_NEAR(std::asin(-X.linear().col(2).dot(up)), 0.2, 1e-9);  // pitched down
     const HandShape shape(o.hand, a.modes[1].hand.proximal_rad);
-    double lowest = (X * shape.palm_center_H).z() + 10.0;
-    for (int cx = -1; cx <= 1; cx += 2) {
-      for (int cy = -1; cy <= 1; cy += 2) {
-        for (int cz = -1; cz <= 1; cz += 2) {
-          const Vector3d corner =
-              shape.palm_center_H + Vector3d(cx * shape.palm_half_extents_m.x(),
-                                             cy * shape.palm_half_extents_m.y(),
-                                             cz * shape.palm_half_extents_m.z());
-          lowest = std::min(lowest, (X * corner).z());
-        }
-      }
-    }
+    double lowest = std::numeric_limits<double>::infinity();
+    const core::Obb palm(X * shape.palm_center_H, X.linear(), shape.palm_half_extents_m);
+    for (const Vector3d& corner : palm.Corners()) lowest = std::min(lowest, corner.z());
     for (const auto& finger : shape.fingers) {
       for (const Vector3d& point : finger) {
         lowest = std::min(lowest, (X * point).z() - shape.finger_radius_m);
